@@ -1,0 +1,447 @@
+//! [`Connectivity`]: edges, incidences and components derived from a [`VertexPool`].
+//!
+//! Half-edge `h = 3·f + s` of facet `f` runs from corner `s` to corner
+//! `(s + 1) mod 3`. The half-edges of collapsed facets that join a vertex to
+//! itself belong to no edge. Undirected edges are numbered in increasing
+//! `(low vertex, high vertex)` order, so every array here is the same whatever
+//! the thread count. Built in O(n) by counting sorts over vertices.
+
+use crate::{Csr, VertexPool};
+
+/// Marks a half-edge that belongs to no edge (the self-edge of a collapsed facet).
+const NO_EDGE: u32 = u32::MAX;
+
+/// The topology of a welded mesh: edges, incidences, components.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Connectivity {
+    /// Number of vertices of the pool it was built from.
+    vertex_count: usize,
+    /// Unique undirected edges `[lo, hi]` with `lo < hi`, sorted increasingly.
+    edges: Vec<[u32; 2]>,
+    /// Edge → its half-edges, ascending. Row lengths are the incident-facet counts.
+    edge_halfedges: Csr,
+    /// Half-edge → its edge, or `NO_EDGE` for a self-edge; `3 · facets` entries.
+    halfedge_edge: Vec<u32>,
+    /// Vertex → the facets using it, ascending, each once.
+    vertex_facets: Csr,
+    /// Vertex → the vertices sharing an edge with it, ascending.
+    vertex_neighbours: Csr,
+    /// Facet → its component; components are numbered by their lowest facet.
+    facet_component: Vec<u32>,
+    /// Number of components (facets connected through shared edges).
+    component_count: usize,
+    /// Facets with a repeated vertex index.
+    collapsed_facets: usize,
+    /// Edges used by exactly one half-edge.
+    boundary_edges: usize,
+    /// Edges used by three or more half-edges.
+    nonmanifold_edges: usize,
+    /// Two-use edges traversed twice in the same direction.
+    misoriented_edges: usize,
+}
+
+/// The kind of an edge by the number of half-edges on it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum EdgeKind {
+    /// Used once: on the border of an open surface.
+    Boundary,
+    /// Used twice: the two facets meet like a surface.
+    Manifold,
+    /// Used three times or more.
+    NonManifold,
+}
+
+impl Connectivity {
+    /// Derives the connectivity of `pool`.
+    #[must_use]
+    pub fn new(pool: &VertexPool) -> Self {
+        let facets = pool.facets();
+        let nv = pool.vertex_count();
+        let nh = facets.len() * 3;
+        let ends = |h: usize| {
+            let f = &facets[h / 3];
+            (f[h % 3], f[(h % 3 + 1) % 3])
+        };
+        // Half-edges bucketed by their low vertex, then sorted by (high vertex, h).
+        let by_low = Csr::from_counting(
+            nv,
+            nh,
+            |h| {
+                let (a, b) = ends(h);
+                (a != b).then_some(a.min(b))
+            },
+            |h| h as u32,
+        );
+        let (offsets, mut sorted) = (by_low.offsets().to_vec(), by_low.values().to_vec());
+        let high = |h: u32| {
+            let (a, b) = ends(h as usize);
+            a.max(b)
+        };
+        for r in 0..nv {
+            let row = &mut sorted[offsets[r] as usize..offsets[r + 1] as usize];
+            if row.len() > 1 {
+                row.sort_unstable_by_key(|&h| (high(h), h));
+            }
+        }
+        // Group equal (low, high) runs into edges.
+        let mut edges = Vec::with_capacity(nh / 2 + 1);
+        let mut edge_offsets = Vec::with_capacity(nh / 2 + 2);
+        let mut halfedge_edge = vec![NO_EDGE; nh];
+        for r in 0..nv {
+            let (from, to) = (offsets[r] as usize, offsets[r + 1] as usize);
+            let mut previous = u32::MAX;
+            for (i, &h) in sorted[from..to].iter().enumerate() {
+                let hi = high(h);
+                if i == 0 || hi != previous {
+                    edge_offsets.push((from + i) as u32);
+                    edges.push([r as u32, hi]);
+                    previous = hi;
+                }
+                halfedge_edge[h as usize] = (edges.len() - 1) as u32;
+            }
+        }
+        edge_offsets.push(sorted.len() as u32);
+        let edge_halfedges =
+            Csr::try_from_parts(edge_offsets, sorted).expect("edge runs tile the half-edges");
+
+        let vertex_facets = Csr::from_counting(
+            nv,
+            nh,
+            |c| {
+                let (f, s) = (&facets[c / 3], c % 3);
+                // A vertex repeated in a collapsed facet lists the facet once.
+                (!f[..s].contains(&f[s])).then_some(f[s])
+            },
+            |c| (c / 3) as u32,
+        );
+        let vertex_neighbours = neighbours(nv, &edges);
+
+        let mut boundary_edges = 0;
+        let mut nonmanifold_edges = 0;
+        let mut misoriented_edges = 0;
+        for e in 0..edges.len() {
+            let row = edge_halfedges.row(e);
+            match row.len() {
+                1 => boundary_edges += 1,
+                2 => {
+                    let forward = |h: u32| {
+                        let (a, b) = ends(h as usize);
+                        a < b
+                    };
+                    if forward(row[0]) == forward(row[1]) {
+                        misoriented_edges += 1;
+                    }
+                }
+                _ => nonmanifold_edges += 1,
+            }
+        }
+        let collapsed_facets = facets
+            .iter()
+            .filter(|f| f[0] == f[1] || f[1] == f[2] || f[0] == f[2])
+            .count();
+        let (facet_component, component_count) = components(facets.len(), &edge_halfedges);
+        let c = Self {
+            vertex_count: nv,
+            edges,
+            edge_halfedges,
+            halfedge_edge,
+            vertex_facets,
+            vertex_neighbours,
+            facet_component,
+            component_count,
+            collapsed_facets,
+            boundary_edges,
+            nonmanifold_edges,
+            misoriented_edges,
+        };
+        debug_assert_eq!(c.validate(pool), Ok(()));
+        c
+    }
+
+    /// The unique undirected edges, `[lo, hi]` with `lo < hi`, sorted.
+    #[must_use]
+    pub fn edges(&self) -> &[[u32; 2]] {
+        &self.edges
+    }
+
+    /// Edge → its half-edges (`3 · facet + side`). `row_len(e)` is the number
+    /// of facet sides on edge `e`.
+    #[must_use]
+    pub fn edge_halfedges(&self) -> &Csr {
+        &self.edge_halfedges
+    }
+
+    /// The number of facet sides on edge `e`.
+    #[must_use]
+    pub fn edge_use_count(&self, e: usize) -> usize {
+        self.edge_halfedges.row_len(e)
+    }
+
+    /// The kind of edge `e`.
+    #[must_use]
+    pub fn edge_kind(&self, e: usize) -> EdgeKind {
+        match self.edge_use_count(e) {
+            1 => EdgeKind::Boundary,
+            2 => EdgeKind::Manifold,
+            _ => EdgeKind::NonManifold,
+        }
+    }
+
+    /// The edge under half-edge `h = 3 · facet + side`, or `None` for the
+    /// self-edge of a collapsed facet.
+    #[must_use]
+    pub fn halfedge_edge(&self, h: usize) -> Option<u32> {
+        let e = self.halfedge_edge[h];
+        (e != NO_EDGE).then_some(e)
+    }
+
+    /// The facet across side `side` of `facet` when that edge is manifold.
+    #[must_use]
+    pub fn opposite_facet(&self, facet: usize, side: usize) -> Option<u32> {
+        let e = self.halfedge_edge(3 * facet + side)? as usize;
+        match self.edge_halfedges.row(e) {
+            &[a, b] => Some(if a as usize / 3 == facet { b / 3 } else { a / 3 }),
+            _ => None,
+        }
+    }
+
+    /// The facets sharing an edge with `facet` (across manifold and
+    /// non-manifold edges), in edge order; a facet appears once per shared edge.
+    pub fn facet_neighbours(&self, facet: usize) -> impl Iterator<Item = u32> + '_ {
+        (0..3)
+            .filter_map(move |s| self.halfedge_edge(3 * facet + s))
+            .flat_map(move |e| self.edge_halfedges.row(e as usize).iter())
+            .map(|&h| h / 3)
+            .filter(move |&f| f as usize != facet)
+    }
+
+    /// Vertex → the facets using it.
+    #[must_use]
+    pub fn vertex_facets(&self) -> &Csr {
+        &self.vertex_facets
+    }
+
+    /// Vertex → its neighbour vertices (across edges), ascending.
+    #[must_use]
+    pub fn vertex_neighbours(&self) -> &Csr {
+        &self.vertex_neighbours
+    }
+
+    /// Facet → its component index.
+    #[must_use]
+    pub fn facet_components(&self) -> &[u32] {
+        &self.facet_component
+    }
+
+    /// The number of components (facets connected through shared edges).
+    #[must_use]
+    pub fn component_count(&self) -> usize {
+        self.component_count
+    }
+
+    /// The number of edges.
+    #[must_use]
+    pub fn edge_count(&self) -> usize {
+        self.edges.len()
+    }
+
+    /// Edges used by exactly one facet side.
+    #[must_use]
+    pub fn boundary_edge_count(&self) -> usize {
+        self.boundary_edges
+    }
+
+    /// Edges used by three or more facet sides.
+    #[must_use]
+    pub fn nonmanifold_edge_count(&self) -> usize {
+        self.nonmanifold_edges
+    }
+
+    /// Two-use edges whose facets traverse them in the same direction.
+    #[must_use]
+    pub fn misoriented_edge_count(&self) -> usize {
+        self.misoriented_edges
+    }
+
+    /// Facets with a repeated vertex.
+    #[must_use]
+    pub fn collapsed_facet_count(&self) -> usize {
+        self.collapsed_facets
+    }
+
+    /// `V − E + F`, counting every vertex of the pool.
+    #[must_use]
+    pub fn euler_characteristic(&self) -> i64 {
+        self.vertex_count as i64 - self.edges.len() as i64 + self.facet_component.len() as i64
+    }
+
+    /// No boundary edges, no non-manifold edges and no collapsed facets.
+    #[must_use]
+    pub fn is_closed(&self) -> bool {
+        self.boundary_edges == 0 && self.nonmanifold_edges == 0 && self.collapsed_facets == 0
+    }
+
+    /// No edge is used by three or more facet sides.
+    #[must_use]
+    pub fn is_manifold(&self) -> bool {
+        self.nonmanifold_edges == 0
+    }
+
+    /// Every two-use edge is traversed once in each direction.
+    #[must_use]
+    pub fn is_oriented(&self) -> bool {
+        self.misoriented_edges == 0
+    }
+
+    /// Checks the invariants documented on the fields against `pool`.
+    ///
+    /// # Errors
+    /// A message naming the first broken invariant.
+    pub fn validate(&self, pool: &VertexPool) -> Result<(), String> {
+        let facets = pool.facets();
+        if self.halfedge_edge.len() != facets.len() * 3 || self.facet_component.len() != facets.len() {
+            return Err("sizes disagree with the pool".into());
+        }
+        if self.edges.windows(2).any(|w| w[0] >= w[1]) || self.edges.iter().any(|e| e[0] >= e[1]) {
+            return Err("edges are not unique, sorted and low-high".into());
+        }
+        for (h, &e) in self.halfedge_edge.iter().enumerate() {
+            let f = facets[h / 3];
+            let (a, b) = (f[h % 3], f[(h % 3 + 1) % 3]);
+            if e == NO_EDGE {
+                if a != b {
+                    return Err(format!("half-edge {h} has no edge"));
+                }
+            } else if self.edges[e as usize] != [a.min(b), a.max(b)]
+                || !self.edge_halfedges.row(e as usize).contains(&(h as u32))
+            {
+                return Err(format!("half-edge {h} and edge {e} disagree"));
+            }
+        }
+        for v in 0..self.vertex_count {
+            if self.vertex_neighbours.row(v).windows(2).any(|w| w[0] >= w[1]) {
+                return Err(format!("neighbours of vertex {v} are not sorted"));
+            }
+        }
+        if self
+            .facet_component
+            .iter()
+            .any(|&c| c as usize >= self.component_count)
+        {
+            return Err("component index out of range".into());
+        }
+        Ok(())
+    }
+}
+
+/// Vertex → neighbours from sorted edges: filling rows in edge order leaves
+/// each row ascending (every lower neighbour comes from an earlier edge).
+fn neighbours(nv: usize, edges: &[[u32; 2]]) -> Csr {
+    let mut offsets = vec![0u32; nv + 1];
+    for &[a, b] in edges {
+        offsets[a as usize + 1] += 1;
+        offsets[b as usize + 1] += 1;
+    }
+    for v in 0..nv {
+        offsets[v + 1] += offsets[v];
+    }
+    let mut cursor = offsets[..nv].to_vec();
+    let mut values = vec![0u32; offsets[nv] as usize];
+    for &[a, b] in edges {
+        values[cursor[a as usize] as usize] = b;
+        cursor[a as usize] += 1;
+        values[cursor[b as usize] as usize] = a;
+        cursor[b as usize] += 1;
+    }
+    Csr::try_from_parts(offsets, values).expect("counted rows")
+}
+
+/// Facet components through shared edges, numbered by their lowest facet.
+fn components(nf: usize, edge_halfedges: &Csr) -> (Vec<u32>, usize) {
+    let mut parent: Vec<u32> = (0..nf as u32).collect();
+    fn find(parent: &mut [u32], mut v: u32) -> u32 {
+        while parent[v as usize] != v {
+            let p = parent[parent[v as usize] as usize];
+            parent[v as usize] = p;
+            v = p;
+        }
+        v
+    }
+    for row in edge_halfedges.iter() {
+        if let Some((&first, rest)) = row.split_first() {
+            let mut root = find(&mut parent, first / 3);
+            for &h in rest {
+                let other = find(&mut parent, h / 3);
+                if other != root {
+                    let (lo, hi) = (root.min(other), root.max(other));
+                    parent[hi as usize] = lo;
+                    root = lo;
+                }
+            }
+        }
+    }
+    let mut label = vec![0u32; nf];
+    let mut count = 0;
+    for f in 0..nf {
+        let r = find(&mut parent, f as u32) as usize;
+        if r == f {
+            label[f] = count;
+            count += 1;
+        } else {
+            label[f] = label[r];
+        }
+    }
+    (label, count as usize)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    fn tetra() -> VertexPool {
+        let p = vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z];
+        VertexPool::from_indexed(p, vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]]).unwrap()
+    }
+
+    #[test]
+    fn tetrahedron_is_closed_oriented_sphere() {
+        let pool = tetra();
+        let c = Connectivity::new(&pool);
+        assert_eq!(c.edge_count(), 6);
+        assert_eq!(c.euler_characteristic(), 2);
+        assert!(c.is_closed() && c.is_manifold() && c.is_oriented());
+        assert_eq!(c.component_count(), 1);
+        assert_eq!(c.vertex_neighbours().row(0), &[1, 2, 3]);
+        assert_eq!(c.vertex_facets().row(3), &[1, 2, 3]);
+        let mut n: Vec<u32> = c.facet_neighbours(0).collect();
+        n.sort_unstable();
+        assert_eq!(n, vec![1, 2, 3]);
+        assert_eq!(c.validate(&pool), Ok(()));
+    }
+
+    #[test]
+    fn one_flipped_facet_gives_three_misoriented_edges() {
+        let (p, mut f) = tetra().into_parts();
+        f[0] = [0, 1, 2];
+        let pool = VertexPool::from_indexed(p, f).unwrap();
+        let c = Connectivity::new(&pool);
+        assert_eq!(c.misoriented_edge_count(), 3);
+        assert!(c.is_closed() && !c.is_oriented());
+    }
+
+    #[test]
+    fn collapsed_facet_drops_its_self_edge() {
+        let p = vec![DVec3::ZERO, DVec3::X, DVec3::Y];
+        let pool = VertexPool::from_indexed(p, vec![[0, 1, 2], [0, 0, 1]]).unwrap();
+        let c = Connectivity::new(&pool);
+        assert_eq!(c.edge_count(), 3);
+        assert_eq!(c.collapsed_facet_count(), 1);
+        assert_eq!(c.halfedge_edge(3), None);
+        // Edge {0,1}: side 0 of facet 0, sides 1 and 2 of facet 1.
+        assert_eq!(c.edge_use_count(0), 3);
+        assert_eq!(c.vertex_facets().row(0), &[0, 1]);
+        assert!(!c.is_closed());
+        assert_eq!(c.component_count(), 1);
+    }
+}

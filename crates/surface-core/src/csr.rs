@@ -1,0 +1,124 @@
+//! [`Csr`]: compressed sparse rows, the layout of every one-to-many map here
+//! (vertex → facets, vertex → neighbours, edge → half-edges).
+
+/// Rows of `u32` stored back to back: row `i` is `values[offsets[i]..offsets[i + 1]]`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Csr {
+    /// Row starts; `offsets.len() == rows + 1`, `offsets[0] == 0`, non-decreasing,
+    /// and the last entry equals `values.len()`.
+    offsets: Vec<u32>,
+    /// The concatenated rows.
+    values: Vec<u32>,
+}
+
+impl Csr {
+    /// Builds from parts; `None` if the offsets do not describe `values`.
+    #[must_use]
+    pub fn try_from_parts(offsets: Vec<u32>, values: Vec<u32>) -> Option<Self> {
+        let csr = Self { offsets, values };
+        csr.validate().ok().map(|()| csr)
+    }
+
+    /// Builds rows by counting: `row_of(item)` gives each item's row, items are
+    /// visited in order `0..items` and kept in that order within each row.
+    pub(crate) fn from_counting(
+        rows: usize,
+        items: usize,
+        row_of: impl Fn(usize) -> Option<u32>,
+        value_of: impl Fn(usize) -> u32,
+    ) -> Self {
+        let mut offsets = vec![0u32; rows + 1];
+        for i in 0..items {
+            if let Some(r) = row_of(i) {
+                offsets[r as usize + 1] += 1;
+            }
+        }
+        for r in 0..rows {
+            offsets[r + 1] += offsets[r];
+        }
+        let mut cursor: Vec<u32> = offsets[..rows].to_vec();
+        let mut values = vec![0u32; offsets[rows] as usize];
+        for i in 0..items {
+            if let Some(r) = row_of(i) {
+                let slot = &mut cursor[r as usize];
+                values[*slot as usize] = value_of(i);
+                *slot += 1;
+            }
+        }
+        let csr = Self { offsets, values };
+        debug_assert!(csr.validate().is_ok());
+        csr
+    }
+
+    /// The number of rows.
+    #[must_use]
+    pub fn rows(&self) -> usize {
+        self.offsets.len() - 1
+    }
+
+    /// Row `i`.
+    ///
+    /// # Panics
+    /// Panics when `i >= self.rows()`.
+    #[must_use]
+    pub fn row(&self, i: usize) -> &[u32] {
+        &self.values[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+    }
+
+    /// The length of row `i`.
+    #[must_use]
+    pub fn row_len(&self, i: usize) -> usize {
+        (self.offsets[i + 1] - self.offsets[i]) as usize
+    }
+
+    /// The row starts (`rows() + 1` entries).
+    #[must_use]
+    pub fn offsets(&self) -> &[u32] {
+        &self.offsets
+    }
+
+    /// All rows concatenated.
+    #[must_use]
+    pub fn values(&self) -> &[u32] {
+        &self.values
+    }
+
+    /// Iterates over the rows.
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = &[u32]> + '_ {
+        (0..self.rows()).map(move |i| self.row(i))
+    }
+
+    /// Checks the invariants documented on the fields.
+    ///
+    /// # Errors
+    /// A message naming the first broken invariant.
+    pub fn validate(&self) -> Result<(), String> {
+        match self.offsets.first() {
+            Some(0) => {}
+            _ => return Err("offsets must start with 0".into()),
+        }
+        if let Some(i) = self.offsets.windows(2).position(|w| w[0] > w[1]) {
+            return Err(format!("offsets decrease at row {i}"));
+        }
+        if *self.offsets.last().unwrap_or(&0) as usize != self.values.len() {
+            return Err("last offset must equal the number of values".into());
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counting_keeps_item_order_within_rows() {
+        let rows_of = [2u32, 0, 2, 1, 0];
+        let csr = Csr::from_counting(4, 5, |i| Some(rows_of[i]), |i| i as u32 * 10);
+        assert_eq!(csr.row(0), &[10, 40]);
+        assert_eq!(csr.row(1), &[30]);
+        assert_eq!(csr.row(2), &[0, 20]);
+        assert_eq!(csr.row(3), &[] as &[u32]);
+        assert!(Csr::try_from_parts(vec![0, 2, 1], vec![1]).is_none());
+    }
+}

@@ -1,0 +1,60 @@
+//! Triangle surfaces from real STL files: reading and writing, a welded vertex
+//! pool with full connectivity, measures, and sanitizing.
+//!
+//! - [`read_stl`] (or [`read_stl_bytes`], [`read_stl_from`]) returns an
+//!   [`StlFile`]: `f32` facets as stored, the [`StlFormat`], named [`Solid`]s
+//!   and any [`ReadWarning`]s. [`write_stl`] saves atomically.
+//! - [`Mesh`] welds facets into a [`VertexPool`] (f64 positions, facet-corner →
+//!   vertex map) and derives its [`Connectivity`] (edges, boundary and
+//!   non-manifold edges, vertex → facets and vertex → neighbours as [`Csr`]
+//!   arrays, components, orientation, Euler characteristic).
+//! - [`Measures`] gives area, signed volume, centroid, bounding box and the
+//!   collapsed / zero-area / duplicate counts; [`sanitize`] repairs.
+//!
+//! ```
+//! use surface_core::{Mesh, ReadOptions, WeldOptions, read_stl_bytes};
+//!
+//! let text = b"solid tetra
+//! facet normal 0 0 0 outer loop vertex 0 0 0 vertex 0 1 0 vertex 1 0 0 endloop endfacet
+//! facet normal 0 0 0 outer loop vertex 0 0 0 vertex 1 0 0 vertex 0 0 1 endloop endfacet
+//! facet normal 0 0 0 outer loop vertex 1 0 0 vertex 0 1 0 vertex 0 0 1 endloop endfacet
+//! facet normal 0 0 0 outer loop vertex 0 0 0 vertex 0 0 1 vertex 0 1 0 endloop endfacet
+//! endsolid tetra";
+//! let stl = read_stl_bytes(text, ReadOptions::STRICT)?;
+//! let mesh = Mesh::from_stl(&stl, &WeldOptions::EXACT)?;
+//! let topology = mesh.connectivity();
+//! assert_eq!(mesh.pool().vertex_count(), 4);
+//! assert!(topology.is_closed() && topology.is_oriented());
+//! assert_eq!(topology.euler_characteristic(), 2);
+//! assert!((mesh.measures().volume - 1.0 / 6.0).abs() < 1e-15);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! This crate knows nothing of trees, smoothing or solvers; it does no I/O
+//! outside [`stl`].
+
+#![deny(missing_docs)]
+
+mod connectivity;
+mod csr;
+mod facet;
+pub mod measure;
+mod mesh;
+mod sanitize;
+pub mod stl;
+mod weld;
+
+pub use connectivity::{Connectivity, EdgeKind};
+pub use csr::Csr;
+pub use facet::Facet;
+pub use measure::{Aabb, Measures};
+pub use mesh::Mesh;
+pub use sanitize::{SanitizeError, SanitizeOptions, SanitizeReport, sanitize};
+pub use stl::{
+    ReadOptions, ReadWarning, Recovery, Solid, StlError, StlErrorKind, StlFile, StlFormat, WriteError,
+    read_stl, read_stl_bytes, read_stl_from, write_stl,
+};
+pub use weld::{PoolError, VertexPool, WeldOptions};
+
+/// Re-exported so that users name the same vector types.
+pub use glam;

@@ -1,0 +1,431 @@
+//! The ASCII encoding, read line by line with 1-based line numbers in every error.
+//!
+//! Keywords match in any case; tokens are separated by any ASCII whitespace
+//! (tabs, CR of CRLF files); blank lines are skipped; `end solid` is taken for
+//! `endsolid`. A file may hold several solids: all their facets are read, in
+//! order, and each solid keeps its name (the rest of its `solid` line, trimmed).
+//! A facet is complete at its `endloop`; the numbers after `facet normal` are
+//! ignored. Coordinates are parsed as `f64` and rounded to `f32`, as a binary
+//! file would store them.
+
+use glam::Vec3;
+
+use super::{ReadOptions, ReadWarning, Solid, StlError, StlErrorKind, StlFile, StlFormat};
+
+/// Where the parser is inside the grammar.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum State {
+    /// Between solids.
+    Outside,
+    /// Inside a solid, between facets.
+    InSolid,
+    /// After `facet`, before `outer loop`.
+    InFacet,
+    /// Inside `outer loop`, with this many vertices read.
+    InLoop(usize),
+    /// After `endloop`, before `endfacet`.
+    LoopDone,
+    /// Lenient recovery: skipping the rest of a broken facet.
+    Skipping,
+}
+
+struct Parser {
+    lenient: bool,
+    state: State,
+    facets: Vec<[Vec3; 3]>,
+    corners: [Vec3; 3],
+    /// Index of the facet being read, counting every facet met (skipped too).
+    facet_index: usize,
+    solids: Vec<Solid>,
+    /// Line of the `solid` keyword of the open solid.
+    open_solid_line: Option<usize>,
+    warnings: Vec<ReadWarning>,
+}
+
+fn syntax(line: usize, message: String) -> StlErrorKind {
+    StlErrorKind::Syntax { line, message }
+}
+
+fn shown(token: &[u8]) -> String {
+    let s = String::from_utf8_lossy(token);
+    if s.chars().count() > 40 {
+        format!("{}…", s.chars().take(40).collect::<String>())
+    } else {
+        s.into_owned()
+    }
+}
+
+fn is_kw(token: &[u8], keyword: &str) -> bool {
+    token.eq_ignore_ascii_case(keyword.as_bytes())
+}
+
+/// Words that start a grammar element (numbers such as `nan` or `inf` are not among them).
+fn is_keyword(token: &[u8]) -> bool {
+    const WORDS: [&str; 10] = [
+        "solid", "endsolid", "end", "facet", "normal", "outer", "loop", "vertex", "endloop", "endfacet",
+    ];
+    WORDS.iter().any(|w| is_kw(token, w))
+}
+
+fn parse_number(token: &[u8]) -> Option<f32> {
+    let text = std::str::from_utf8(token).ok()?;
+    // Parse to f64 then round, as a binary file would have stored the value.
+    text.parse::<f64>().ok().map(|x| x as f32)
+}
+
+impl Parser {
+    fn new(options: ReadOptions) -> Self {
+        Self {
+            lenient: options.is_lenient(),
+            state: State::Outside,
+            facets: Vec::new(),
+            corners: [Vec3::ZERO; 3],
+            facet_index: 0,
+            solids: Vec::new(),
+            open_solid_line: None,
+            warnings: Vec::new(),
+        }
+    }
+
+    /// A problem on `line`: an error when strict; when lenient, a warning and a
+    /// state from which reading can go on.
+    fn problem(&mut self, line: usize, message: String) -> Result<(), StlErrorKind> {
+        if !self.lenient {
+            return Err(syntax(line, message));
+        }
+        match self.state {
+            State::InFacet | State::InLoop(_) | State::LoopDone | State::Skipping => {
+                if self.state != State::Skipping {
+                    self.warnings.push(ReadWarning::SkippedFacet {
+                        line: Some(line),
+                        reason: message,
+                    });
+                }
+                self.state = State::Skipping;
+            }
+            State::Outside | State::InSolid => self.warnings.push(ReadWarning::IgnoredLine {
+                line,
+                reason: message,
+            }),
+        }
+        Ok(())
+    }
+
+    fn open_solid(&mut self, line: usize, name: &[u8]) {
+        self.solids.push(Solid {
+            name: String::from_utf8_lossy(name.trim_ascii()).into_owned(),
+            facets: self.facets.len()..self.facets.len(),
+        });
+        self.open_solid_line = Some(line);
+        self.state = State::InSolid;
+    }
+
+    fn close_solid(&mut self) {
+        if let Some(solid) = self.solids.last_mut() {
+            solid.facets.end = self.facets.len();
+        }
+        self.open_solid_line = None;
+        self.state = State::Outside;
+    }
+
+    fn flag_missing_endsolid(&mut self) {
+        if let Some(line) = self.open_solid_line {
+            self.warnings.push(ReadWarning::MissingEndsolid {
+                solid: self.solids.len() - 1,
+                line,
+            });
+            self.close_solid();
+        }
+    }
+
+    fn in_facet(&self) -> bool {
+        matches!(
+            self.state,
+            State::InFacet | State::InLoop(_) | State::LoopDone | State::Skipping
+        )
+    }
+
+    /// Reads one line. Keywords may follow each other on a line (some writers
+    /// put a whole facet on one); each takes its arguments from the same line.
+    fn line(&mut self, line: usize, raw: &[u8]) -> Result<(), StlErrorKind> {
+        let mut tokens = raw
+            .split(u8::is_ascii_whitespace)
+            .filter(|t| !t.is_empty())
+            .peekable();
+        while let Some(first) = tokens.next() {
+            if is_kw(first, "solid")
+                || is_kw(first, "endsolid")
+                || (is_kw(first, "end") && tokens.peek().is_some_and(|t| is_kw(t, "solid")))
+            {
+                // The rest of the line is the name.
+                let opening = is_kw(first, "solid");
+                return if opening {
+                    self.solid(line, raw)
+                } else {
+                    self.endsolid(line)
+                };
+            }
+            let mut args = Vec::new();
+            while let Some(t) = tokens.next_if(|t| !is_keyword(t)) {
+                args.push(t);
+            }
+            self.keyword(line, first, &args)?;
+        }
+        Ok(())
+    }
+
+    fn solid(&mut self, line: usize, raw: &[u8]) -> Result<(), StlErrorKind> {
+        if self.in_facet() {
+            return self.problem(line, "'solid' inside a facet".into());
+        }
+        self.flag_missing_endsolid();
+        let at = raw
+            .windows(5)
+            .position(|w| w.eq_ignore_ascii_case(b"solid"))
+            .map_or(raw.len(), |p| p + 5);
+        self.open_solid(line, &raw[at..]);
+        Ok(())
+    }
+
+    fn endsolid(&mut self, line: usize) -> Result<(), StlErrorKind> {
+        match self.state {
+            State::InSolid => {
+                self.close_solid();
+                Ok(())
+            }
+            State::Outside => self.problem(line, "'endsolid' without an open solid".into()),
+            _ => {
+                let r = self.problem(line, "'endsolid' inside a facet".into());
+                self.close_solid();
+                r
+            }
+        }
+    }
+
+    fn keyword(&mut self, line: usize, first: &[u8], args: &[&[u8]]) -> Result<(), StlErrorKind> {
+        if self.state == State::Outside {
+            return self.problem(line, format!("expected 'solid', found '{}'", shown(first)));
+        }
+        if is_kw(first, "facet") || is_kw(first, "normal") {
+            // `facet normal nx ny nz`: the stored normal is ignored.
+            if is_kw(first, "normal") {
+                return if self.state == State::InFacet {
+                    Ok(())
+                } else {
+                    self.problem(line, "'normal' outside 'facet'".into())
+                };
+            }
+            if self.in_facet() && self.state != State::Skipping {
+                return self.problem(line, "'facet' before the previous facet's 'endfacet'".into());
+            }
+            self.state = State::InFacet;
+            return Ok(());
+        }
+        if is_kw(first, "outer") || is_kw(first, "loop") {
+            if is_kw(first, "outer") {
+                return Ok(());
+            }
+            return match self.state {
+                State::InFacet | State::InSolid | State::Skipping => {
+                    self.state = State::InLoop(0);
+                    Ok(())
+                }
+                _ => self.problem(line, "'outer loop' inside a loop".into()),
+            };
+        }
+        if is_kw(first, "vertex") {
+            let n = match self.state {
+                State::InLoop(n) => n,
+                State::Skipping => return Ok(()),
+                _ => return self.problem(line, "'vertex' outside 'outer loop'".into()),
+            };
+            if args.len() != 3 {
+                return self.problem(
+                    line,
+                    format!("a vertex needs 3 coordinates, found {}", args.len()),
+                );
+            }
+            let mut xyz = [0f32; 3];
+            for (x, t) in xyz.iter_mut().zip(args) {
+                match parse_number(t) {
+                    Some(v) => *x = v,
+                    None => return self.problem(line, format!("bad number '{}'", shown(t))),
+                }
+            }
+            if n == 3 {
+                return self.problem(line, "a loop with more than 3 vertices".into());
+            }
+            self.corners[n] = Vec3::from_array(xyz);
+            self.state = State::InLoop(n + 1);
+            return Ok(());
+        }
+        if !args.is_empty() && self.state != State::Skipping {
+            return self.problem(
+                line,
+                format!("unexpected '{}' after '{}'", shown(args[0]), shown(first)),
+            );
+        }
+        if is_kw(first, "endloop") {
+            return match self.state {
+                State::InLoop(3) => self.finish_facet(line),
+                State::InLoop(n) => self.problem(line, format!("a loop with {n} vertices, expected 3")),
+                State::Skipping => Ok(()),
+                _ => self.problem(line, "'endloop' outside a loop".into()),
+            };
+        }
+        if is_kw(first, "endfacet") {
+            return match self.state {
+                State::LoopDone | State::Skipping => {
+                    self.state = State::InSolid;
+                    Ok(())
+                }
+                State::InFacet => self.problem(line, "a facet without 'outer loop'".into()),
+                _ => self.problem(line, "'endfacet' outside a facet".into()),
+            };
+        }
+        if self.state == State::Skipping {
+            return Ok(());
+        }
+        self.problem(line, format!("unexpected '{}'", shown(first)))
+    }
+
+    fn finish_facet(&mut self, line: usize) -> Result<(), StlErrorKind> {
+        let facet = self.facet_index;
+        self.facet_index += 1;
+        self.state = State::LoopDone;
+        if self.corners.iter().all(|v| v.is_finite()) {
+            self.facets.push(self.corners);
+        } else if self.lenient {
+            self.warnings.push(ReadWarning::NonFiniteFacet { facet });
+        } else {
+            return Err(StlErrorKind::NonFinite {
+                facet,
+                line: Some(line),
+            });
+        }
+        Ok(())
+    }
+
+    fn finish(mut self, last_line: usize) -> Result<StlFile, StlErrorKind> {
+        if self.in_facet() && self.state != State::Skipping {
+            let message = "the file ends inside a facet (truncated?)".to_string();
+            if !self.lenient {
+                return Err(syntax(last_line, message));
+            }
+            // A facet complete at its `endloop` is kept, as a reader that
+            // stops there would keep it.
+            if self.state != State::LoopDone {
+                self.warnings.push(ReadWarning::SkippedFacet {
+                    line: Some(last_line),
+                    reason: message,
+                });
+            }
+        }
+        self.flag_missing_endsolid();
+        if u32::try_from(self.facets.len()).is_err() {
+            return Err(StlErrorKind::TooLarge {
+                facets: self.facets.len() as u64,
+            });
+        }
+        Ok(StlFile {
+            facets: self.facets,
+            format: StlFormat::Ascii,
+            solids: self.solids,
+            warnings: self.warnings,
+        })
+    }
+}
+
+/// Reads ASCII STL from bytes that start (after whitespace) with `solid`.
+pub(super) fn read(bytes: &[u8], options: ReadOptions) -> Result<StlFile, StlError> {
+    let mut parser = Parser::new(options);
+    let mut line = 0;
+    for raw in bytes.split(|&b| b == b'\n') {
+        line += 1;
+        parser.line(line, raw)?;
+    }
+    Ok(parser.finish(line)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read_strict(text: &str) -> Result<StlFile, StlErrorKind> {
+        read(text.as_bytes(), ReadOptions::STRICT).map_err(|e| match e.kind() {
+            StlErrorKind::Syntax { line, message } => syntax(*line, message.clone()),
+            StlErrorKind::NonFinite { facet, line } => StlErrorKind::NonFinite {
+                facet: *facet,
+                line: *line,
+            },
+            other => panic!("unexpected {other}"),
+        })
+    }
+
+    const ONE: &str = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
+
+    #[test]
+    fn reads_one_facet() {
+        let f = read_strict(ONE).unwrap();
+        assert_eq!(f.facets, vec![[Vec3::ZERO, Vec3::X, Vec3::Y]]);
+        assert_eq!(f.solids[0].name, "t");
+        assert!(f.warnings.is_empty());
+    }
+
+    #[test]
+    fn uppercase_tabs_crlf_and_exponents() {
+        let t = "SOLID  my part \r\n\tFACET NORMAL 0 0 1\r\n\t\tOUTER LOOP\r\n\t\t\tVERTEX 0E0 0 0\r\n\t\t\tVERTEX 1.0e+00 0 0\r\n\t\t\tVERTEX 0 1E-0 0\r\n\t\tENDLOOP\r\n\tENDFACET\r\n\r\nEND SOLID\r\n";
+        let f = read_strict(t).unwrap();
+        assert_eq!(f.facets, vec![[Vec3::ZERO, Vec3::X, Vec3::Y]]);
+        assert_eq!(f.solids[0].name, "my part");
+    }
+
+    #[test]
+    fn several_solids_keep_names_and_ranges() {
+        let t = format!("{ONE}{}", ONE.replace(" t", " second"));
+        let f = read_strict(&t).unwrap();
+        assert_eq!(f.facets.len(), 2);
+        assert_eq!(f.solids.len(), 2);
+        assert_eq!(f.solids[1].name, "second");
+        assert_eq!(f.solids[1].facets, 1..2);
+    }
+
+    #[test]
+    fn missing_endsolid_is_flagged() {
+        let t = ONE.replace("endsolid t\n", "");
+        let f = read_strict(&t).unwrap();
+        assert_eq!(
+            f.warnings,
+            vec![ReadWarning::MissingEndsolid { solid: 0, line: 1 }]
+        );
+    }
+
+    #[test]
+    fn errors_carry_the_line() {
+        let t = ONE.replace("vertex 1 0 0", "vertex 1 0");
+        match read_strict(&t) {
+            Err(StlErrorKind::Syntax { line: 5, .. }) => {}
+            other => panic!("{other:?}"),
+        }
+        let t = ONE.replace("vertex 1 0 0", "vertex 1 0 nan");
+        match read_strict(&t) {
+            Err(StlErrorKind::NonFinite {
+                facet: 0,
+                line: Some(7),
+            }) => {}
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn lenient_skips_the_broken_facet_only() {
+        let broken = ONE.replace("vertex 1 0 0", "vertex 1 0 9,");
+        let t = format!("{}{}", broken.replace("endsolid t\n", ""), &ONE[8..]);
+        let f = read(t.as_bytes(), ReadOptions::LENIENT).unwrap();
+        assert_eq!(f.facets.len(), 1);
+        assert!(matches!(
+            f.warnings[0],
+            ReadWarning::SkippedFacet { line: Some(5), .. }
+        ));
+    }
+}

@@ -1,0 +1,425 @@
+//! STL reading and writing.
+//!
+//! [`read_stl`], [`read_stl_from`] and [`read_stl_bytes`] return an [`StlFile`]:
+//! the facets as stored (`f32`), the detected [`StlFormat`], the solids with their
+//! names, and the [`ReadWarning`]s of a reading that went on past a problem.
+//! [`write_stl`] replaces a file atomically.
+//!
+//! # Format detection
+//! The first word of a file is not trusted: binary files whose 80-byte header
+//! starts with `solid` are common (SolidWorks writes them). The rules, in order:
+//! 1. **Binary** when the file is at least 84 bytes long and its length equals
+//!    `84 + 50 · count`, `count` being the little-endian `u32` at byte 80.
+//! 2. **ASCII** when, after optional whitespace, it starts with `solid` in any
+//!    case and holds no NUL byte (text STL never does; binary padding nearly
+//!    always does).
+//! 3. Otherwise, a file of at least 84 bytes is a binary file whose facet count
+//!    disagrees with its length: [`StlErrorKind::FacetCountMismatch`], or with
+//!    [`ReadOptions::lenient`] the `min(count, whole records present)` facets
+//!    with a [`ReadWarning::FacetCountMismatch`]. One exception is accepted even
+//!    when strict: exactly `count` whole records followed by fewer than 50 stray
+//!    bytes (some writers append a newline); this gives [`ReadWarning::TrailingBytes`].
+//! 4. Anything shorter is [`StlErrorKind::Empty`] or [`StlErrorKind::UnknownFormat`].
+//!
+//! Stored normals are ignored: normals are always recomputed from the corners.
+//! Non-finite coordinates are rejected with the facet index
+//! ([`StlErrorKind::NonFinite`]); the lenient reading drops those facets instead.
+
+mod ascii;
+mod binary;
+mod write;
+
+use std::fmt;
+use std::fs::File;
+use std::io::{self, Read};
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+
+pub use write::{WriteError, write_stl, write_stl_to};
+
+/// The two encodings of STL.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum StlFormat {
+    /// Text: `solid … facet normal … outer loop … vertex x y z … endsolid`.
+    Ascii,
+    /// An 80-byte header, a `u32` facet count and 50 bytes per facet.
+    Binary,
+}
+
+impl StlFormat {
+    /// `"ascii"` or `"binary"`.
+    #[must_use]
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::Ascii => "ascii",
+            Self::Binary => "binary",
+        }
+    }
+}
+
+impl fmt::Display for StlFormat {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// How a reader treats a file that breaks the format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Recovery {
+    /// The first problem is an error.
+    Strict,
+    /// The documented best reading: keep every whole, finite facet and report
+    /// each thing skipped as a [`ReadWarning`].
+    Lenient,
+}
+
+/// Options of the STL readers; use a preset.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct ReadOptions {
+    /// What to do on a broken file.
+    pub recovery: Recovery,
+}
+
+impl ReadOptions {
+    /// Errors on the first problem.
+    pub const STRICT: Self = Self {
+        recovery: Recovery::Strict,
+    };
+    /// Reads what can be read and reports what was skipped.
+    pub const LENIENT: Self = Self {
+        recovery: Recovery::Lenient,
+    };
+
+    /// [`Self::STRICT`].
+    #[must_use]
+    pub const fn strict() -> Self {
+        Self::STRICT
+    }
+
+    /// [`Self::LENIENT`].
+    #[must_use]
+    pub const fn lenient() -> Self {
+        Self::LENIENT
+    }
+
+    pub(crate) fn is_lenient(self) -> bool {
+        self.recovery == Recovery::Lenient
+    }
+}
+
+/// One `solid … endsolid` block of an ASCII file (a binary file has one solid,
+/// named by its header).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Solid {
+    /// The name after `solid` (ASCII) or the header text (binary), trimmed;
+    /// bytes that are not UTF-8 are replaced.
+    pub name: String,
+    /// The facets of this solid, as a range into [`StlFile::facets`].
+    pub facets: Range<usize>,
+}
+
+/// What a reading met and went past.
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ReadWarning {
+    /// A solid reaches the end of the file without `endsolid`.
+    MissingEndsolid {
+        /// Index of the solid in [`StlFile::solids`].
+        solid: usize,
+        /// The line of its `solid` keyword (1-based).
+        line: usize,
+    },
+    /// Stray bytes after the last whole binary record.
+    TrailingBytes {
+        /// How many.
+        bytes: u64,
+    },
+    /// The binary facet count disagrees with the file length (lenient only).
+    FacetCountMismatch {
+        /// The count in the header.
+        declared: u32,
+        /// Whole 50-byte records present.
+        present: u64,
+        /// Facets read: `min(declared, present)`.
+        read: u64,
+    },
+    /// A facet that could not be read was skipped (lenient only).
+    SkippedFacet {
+        /// The line where the problem was found (ASCII) or `None` (binary).
+        line: Option<usize>,
+        /// What was wrong.
+        reason: String,
+    },
+    /// A line outside any facet that could not be understood was ignored (lenient only).
+    IgnoredLine {
+        /// The line (1-based).
+        line: usize,
+        /// What was wrong.
+        reason: String,
+    },
+    /// A facet with a NaN or infinite coordinate was skipped (lenient only).
+    NonFiniteFacet {
+        /// Its index among the facets of the file, counting skipped ones.
+        facet: usize,
+    },
+}
+
+impl fmt::Display for ReadWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::MissingEndsolid { solid, line } => {
+                write!(f, "solid #{solid} (line {line}) has no endsolid")
+            }
+            Self::TrailingBytes { bytes } => {
+                write!(f, "{bytes} stray byte(s) after the last facet were ignored")
+            }
+            Self::FacetCountMismatch {
+                declared,
+                present,
+                read,
+            } => write!(
+                f,
+                "the header declares {declared} facets but {present} whole records are present; read {read}"
+            ),
+            Self::SkippedFacet {
+                line: Some(line),
+                reason,
+            } => write!(f, "line {line}: skipped a facet: {reason}"),
+            Self::SkippedFacet { line: None, reason } => write!(f, "skipped a facet: {reason}"),
+            Self::IgnoredLine { line, reason } => write!(f, "line {line}: ignored: {reason}"),
+            Self::NonFiniteFacet { facet } => {
+                write!(f, "facet {facet} has a non-finite coordinate and was skipped")
+            }
+        }
+    }
+}
+
+/// The contents of an STL file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StlFile {
+    /// The facets as stored, three corners each, in file order.
+    pub facets: Vec<[Vec3; 3]>,
+    /// The encoding found.
+    pub format: StlFormat,
+    /// The solids, in file order; their facet ranges tile `facets`.
+    pub solids: Vec<Solid>,
+    /// What the reading went past (always empty for a clean file).
+    pub warnings: Vec<ReadWarning>,
+}
+
+/// An STL reading that failed: what went wrong and, when known, in which file.
+#[derive(Debug, thiserror::Error)]
+#[error("{}{kind}", path.as_ref().map(|p| format!("{}: ", p.display())).unwrap_or_default())]
+pub struct StlError {
+    path: Option<PathBuf>,
+    #[source]
+    kind: StlErrorKind,
+}
+
+impl StlError {
+    /// What went wrong.
+    #[must_use]
+    pub fn kind(&self) -> &StlErrorKind {
+        &self.kind
+    }
+
+    /// The file, when the reading was given a path.
+    #[must_use]
+    pub fn path(&self) -> Option<&Path> {
+        self.path.as_deref()
+    }
+
+    fn with_path(mut self, path: &Path) -> Self {
+        self.path = Some(path.to_path_buf());
+        self
+    }
+}
+
+impl From<StlErrorKind> for StlError {
+    fn from(kind: StlErrorKind) -> Self {
+        Self { path: None, kind }
+    }
+}
+
+/// The reasons an STL reading fails.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum StlErrorKind {
+    /// The file could not be read.
+    #[error("cannot read: {0}")]
+    Io(#[from] io::Error),
+    /// A 0-byte (or whitespace-only) file.
+    #[error("the file is empty")]
+    Empty,
+    /// Neither ASCII (`solid …`) nor long enough for a binary header.
+    #[error(
+        "not an STL file: {bytes} bytes, too short for a binary header (84 bytes) and no 'solid' keyword"
+    )]
+    UnknownFormat {
+        /// The file length.
+        bytes: u64,
+    },
+    /// A binary file whose header count disagrees with its length.
+    #[error(
+        "binary STL declares {declared} facets but {present} whole 50-byte records are present ({bytes} bytes){}",
+        if *byte_swapped_fits { "; the byte-swapped count fits: a big-endian file?" } else { "" }
+    )]
+    FacetCountMismatch {
+        /// The count at byte 80.
+        declared: u32,
+        /// Whole records present after the header.
+        present: u64,
+        /// The file length.
+        bytes: u64,
+        /// Whether the count read big-endian matches the length exactly.
+        byte_swapped_fits: bool,
+    },
+    /// An ASCII file breaks the grammar.
+    #[error("line {line}: {message}")]
+    Syntax {
+        /// 1-based line number.
+        line: usize,
+        /// What was expected and what was found.
+        message: String,
+    },
+    /// A facet has a NaN or infinite coordinate.
+    #[error("facet {facet}{}: a coordinate is not finite", line.map(|l| format!(" (line {l})")).unwrap_or_default())]
+    NonFinite {
+        /// 0-based facet index in file order.
+        facet: usize,
+        /// The line of the offending vertex (ASCII).
+        line: Option<usize>,
+    },
+    /// More facets than 32-bit indices can address.
+    #[error("{facets} facets: more than this library's limit of 2^32 - 1")]
+    TooLarge {
+        /// How many facets the file holds.
+        facets: u64,
+    },
+}
+
+/// Reads an STL file, detecting its format (see the module docs).
+///
+/// Binary files are streamed in fixed-size blocks; ASCII files are read whole.
+///
+/// # Errors
+/// [`StlError`] naming the file and the problem.
+pub fn read_stl(path: impl AsRef<Path>, options: ReadOptions) -> Result<StlFile, StlError> {
+    let path = path.as_ref();
+    read_path(path, options).map_err(|e| e.with_path(path))
+}
+
+fn read_path(path: &Path, options: ReadOptions) -> Result<StlFile, StlError> {
+    let mut file = File::open(path).map_err(StlErrorKind::Io)?;
+    let len = file.metadata().map_err(StlErrorKind::Io)?.len();
+    if len >= 84 {
+        let mut head = [0u8; 84];
+        file.read_exact(&mut head).map_err(StlErrorKind::Io)?;
+        let count = binary::declared_count(&head);
+        if binary::exact_binary_len(count) == Some(len) {
+            return binary::read_stream(&head, count, &mut file, options);
+        }
+        let mut bytes = Vec::with_capacity(usize::try_from(len).unwrap_or(0));
+        bytes.extend_from_slice(&head);
+        file.read_to_end(&mut bytes).map_err(StlErrorKind::Io)?;
+        return read_stl_bytes(&bytes, options);
+    }
+    let mut bytes = Vec::new();
+    file.read_to_end(&mut bytes).map_err(StlErrorKind::Io)?;
+    read_stl_bytes(&bytes, options)
+}
+
+/// Reads STL from any reader (read to its end first, since detection needs the length).
+///
+/// # Errors
+/// [`StlError`] naming the problem.
+pub fn read_stl_from(mut reader: impl Read, options: ReadOptions) -> Result<StlFile, StlError> {
+    let mut bytes = Vec::new();
+    reader.read_to_end(&mut bytes).map_err(StlErrorKind::Io)?;
+    read_stl_bytes(&bytes, options)
+}
+
+/// Reads STL from bytes in memory.
+///
+/// # Errors
+/// [`StlError`] naming the problem.
+pub fn read_stl_bytes(bytes: &[u8], options: ReadOptions) -> Result<StlFile, StlError> {
+    match detect(bytes) {
+        Detected::Binary { count } => binary::read_exact(bytes, count, options),
+        Detected::Ascii => ascii::read(bytes, options),
+        Detected::BinaryMismatch { count } => binary::read_mismatched(bytes, count, options),
+        Detected::Empty => Err(StlErrorKind::Empty.into()),
+        Detected::Unknown => Err(StlErrorKind::UnknownFormat {
+            bytes: bytes.len() as u64,
+        }
+        .into()),
+    }
+}
+
+/// What the detection rules of the module docs make of some bytes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Detected {
+    Binary { count: u32 },
+    Ascii,
+    BinaryMismatch { count: u32 },
+    Empty,
+    Unknown,
+}
+
+fn detect(bytes: &[u8]) -> Detected {
+    let count = (bytes.len() >= 84).then(|| binary::declared_count(bytes));
+    if let Some(count) = count {
+        if binary::exact_binary_len(count) == Some(bytes.len() as u64) {
+            return Detected::Binary { count };
+        }
+    }
+    let text = bytes.trim_ascii_start();
+    if text.len() >= 5 && text[..5].eq_ignore_ascii_case(b"solid") && !bytes.contains(&0) {
+        return Detected::Ascii;
+    }
+    match count {
+        Some(count) => Detected::BinaryMismatch { count },
+        None if text.is_empty() => Detected::Empty,
+        None => Detected::Unknown,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn binary_with_header(header: &[u8], count: u32, records: usize) -> Vec<u8> {
+        let mut b = vec![0u8; 80];
+        b[..header.len()].copy_from_slice(header);
+        b.extend_from_slice(&count.to_le_bytes());
+        b.resize(84 + 50 * records, 0);
+        b
+    }
+
+    #[test]
+    fn binary_header_starting_with_solid_is_binary_by_size() {
+        let b = binary_with_header(b"solid part\n", 2, 2);
+        assert_eq!(detect(&b), Detected::Binary { count: 2 });
+    }
+
+    #[test]
+    fn ascii_allows_leading_whitespace_and_any_case() {
+        assert_eq!(detect(b"  \r\nSOLID x\nendsolid"), Detected::Ascii);
+        assert_eq!(detect(b"Solid"), Detected::Ascii);
+    }
+
+    #[test]
+    fn solid_text_with_nul_bytes_is_a_mismatched_binary() {
+        let b = binary_with_header(b"solid test.stl", 35, 0);
+        assert_eq!(detect(&b), Detected::BinaryMismatch { count: 35 });
+    }
+
+    #[test]
+    fn short_inputs_are_empty_or_unknown() {
+        assert_eq!(detect(b""), Detected::Empty);
+        assert_eq!(detect(b" \n\t"), Detected::Empty);
+        assert_eq!(detect(b"hello"), Detected::Unknown);
+    }
+}

@@ -1,0 +1,519 @@
+//! Welding: turning a facet soup into a [`VertexPool`] of shared vertices.
+//!
+//! **Exact welding** (the default) merges corners whose coordinates are
+//! bitwise equal after mapping −0.0 to +0.0. It hashes every corner, scatters
+//! the corners into buckets by hash, and resolves each bucket in parallel with
+//! a small open-addressing table; every corner then points at the first corner
+//! with the same key. Vertices are numbered in order of first appearance in the
+//! facet list. The work is O(n), and the result does not depend on the number
+//! of threads: each bucket is resolved in corner order, and buckets are fixed
+//! by the hash alone.
+//!
+//! **Tolerance welding** ([`WeldOptions::tolerance`]) further merges vertices
+//! closer than `relative × bounding-box diagonal`, transitively (single
+//! linkage), over a uniform grid with cells one tolerance wide. Each cluster
+//! keeps the position of its first-seen member.
+
+use glam::{DVec3, Vec3};
+use rayon::prelude::*;
+
+use crate::Facet;
+
+/// How corners are merged into vertices; use a preset.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WeldOptions {
+    /// `None`: exact welding only. `Some(r)`: also merge vertices closer than
+    /// `r` times the bounding-box diagonal (`r ≥ 0`, finite).
+    pub relative_tolerance: Option<f64>,
+}
+
+impl WeldOptions {
+    /// Bitwise-equal coordinates only (−0.0 equals +0.0).
+    pub const EXACT: Self = Self {
+        relative_tolerance: None,
+    };
+
+    /// Exact welding, then merging of vertices within `relative` times the
+    /// bounding-box diagonal.
+    #[must_use]
+    pub const fn tolerance(relative: f64) -> Self {
+        Self {
+            relative_tolerance: Some(relative),
+        }
+    }
+}
+
+/// Vertices shared by facets: positions and the facet-corner → vertex map.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VertexPool {
+    /// Vertex positions, finite, in order of first appearance in the facet list
+    /// (for a pool built from indexed input, in the caller's order).
+    positions: Vec<DVec3>,
+    /// For each facet, its three vertex indices; each is `< positions.len()`.
+    facets: Vec<[u32; 3]>,
+}
+
+/// Why a pool could not be built.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PoolError {
+    /// A corner coordinate is NaN or infinite.
+    #[error("facet {facet}: a coordinate is not finite")]
+    NonFinite {
+        /// 0-based facet index.
+        facet: usize,
+    },
+    /// A vertex position (indexed input) is NaN or infinite.
+    #[error("vertex {vertex}: a coordinate is not finite")]
+    NonFiniteVertex {
+        /// 0-based vertex index.
+        vertex: usize,
+    },
+    /// An index does not name a vertex.
+    #[error("facet {facet}: vertex index {index} is out of range ({vertices} vertices)")]
+    IndexOutOfRange {
+        /// 0-based facet index.
+        facet: usize,
+        /// The offending index.
+        index: u32,
+        /// How many vertices there are.
+        vertices: usize,
+    },
+    /// More facets or vertices than 32-bit indices can address.
+    #[error("{count} {what}: more than this library's limit of 2^32 - 1")]
+    TooLarge {
+        /// What overflowed.
+        what: &'static str,
+        /// How many.
+        count: usize,
+    },
+    /// The tolerance is negative or not finite.
+    #[error("weld tolerance {0} must be finite and non-negative")]
+    BadTolerance(f64),
+}
+
+/// A per-corner welding key: bitwise coordinates with −0.0 mapped to +0.0.
+trait Key: Copy + Eq + Send + Sync {
+    fn hash(self) -> u64;
+}
+
+impl Key for [u32; 3] {
+    fn hash(self) -> u64 {
+        let lo = u64::from(self[0]) | (u64::from(self[1]) << 32);
+        mix(mix(lo) ^ u64::from(self[2]))
+    }
+}
+
+impl Key for [u64; 3] {
+    fn hash(self) -> u64 {
+        mix(mix(mix(self[0]) ^ self[1]) ^ self[2])
+    }
+}
+
+/// A 64-bit finaliser (from the SplitMix64 generator): every input bit affects
+/// every output bit.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+fn key32(v: Vec3) -> [u32; 3] {
+    // Adding +0.0 maps −0.0 to +0.0 and leaves every other value alone.
+    (v + Vec3::ZERO).to_array().map(f32::to_bits)
+}
+
+fn key64(v: DVec3) -> [u64; 3] {
+    (v + DVec3::ZERO).to_array().map(f64::to_bits)
+}
+
+const BUCKET_BITS: u32 = 10;
+const CHUNK: usize = 1 << 16;
+
+/// For each corner, the first corner with an equal key (itself if none precedes it).
+fn first_equal_corner<K: Key>(n: usize, key: impl Fn(usize) -> K + Sync) -> Vec<u32> {
+    let buckets = 1usize << BUCKET_BITS;
+    let bucket_of = |h: u64| (h >> (64 - BUCKET_BITS)) as usize;
+    let hashes: Vec<u64> = (0..n)
+        .into_par_iter()
+        .with_min_len(CHUNK)
+        .map(|c| key(c).hash())
+        .collect();
+    // Stable counting sort of corners by bucket.
+    let mut start = vec![0u32; buckets + 1];
+    for &h in &hashes {
+        start[bucket_of(h) + 1] += 1;
+    }
+    for b in 0..buckets {
+        start[b + 1] += start[b];
+    }
+    let mut cursor = start.clone();
+    let mut sorted = vec![0u32; n];
+    for (c, &h) in hashes.iter().enumerate() {
+        let slot = &mut cursor[bucket_of(h)];
+        sorted[*slot as usize] = c as u32;
+        *slot += 1;
+    }
+    // Resolve each bucket in corner order.
+    let mut first_sorted = vec![0u32; n];
+    let mut rest: &mut [u32] = &mut first_sorted;
+    let mut slices = Vec::with_capacity(buckets);
+    for b in 0..buckets {
+        let (head, tail) = rest.split_at_mut((start[b + 1] - start[b]) as usize);
+        slices.push((b, head));
+        rest = tail;
+    }
+    slices.into_par_iter().for_each(|(b, out)| {
+        let members = &sorted[start[b] as usize..start[b + 1] as usize];
+        let size = (members.len() * 2).next_power_of_two().max(4);
+        let mask = size - 1;
+        let mut table = vec![u32::MAX; size];
+        for (slot_out, &c) in out.iter_mut().zip(members) {
+            let k = key(c as usize);
+            let mut i = (hashes[c as usize] as usize) & mask;
+            loop {
+                let t = table[i];
+                if t == u32::MAX {
+                    table[i] = c;
+                    *slot_out = c;
+                    break;
+                }
+                if key(t as usize) == k {
+                    *slot_out = t;
+                    break;
+                }
+                i = (i + 1) & mask;
+            }
+        }
+    });
+    let mut first = vec![0u32; n];
+    for (&c, &f) in sorted.iter().zip(&first_sorted) {
+        first[c as usize] = f;
+    }
+    first
+}
+
+impl VertexPool {
+    /// Welds the facets of an STL file (`f32` corners) exactly.
+    ///
+    /// # Errors
+    /// [`PoolError::NonFinite`] or [`PoolError::TooLarge`].
+    pub fn weld_f32(facets: &[[Vec3; 3]], options: &WeldOptions) -> Result<Self, PoolError> {
+        check_tolerance(options)?;
+        check_count("facets", facets.len())?;
+        if let Some(facet) = facets.iter().position(|t| !t.iter().all(|v| v.is_finite())) {
+            return Err(PoolError::NonFinite { facet });
+        }
+        let corner = |c: usize| facets[c / 3][c % 3];
+        let first = first_equal_corner(facets.len() * 3, |c| key32(corner(c)));
+        let pool = Self::from_first(&first, |c| corner(c).as_dvec3());
+        pool.then_tolerance(options)
+    }
+
+    /// Welds `f64` facets exactly (bitwise-equal `f64` coordinates): FOSSIL's
+    /// `adopt_facets` step.
+    ///
+    /// # Errors
+    /// [`PoolError::NonFinite`] or [`PoolError::TooLarge`].
+    pub fn weld(facets: &[Facet], options: &WeldOptions) -> Result<Self, PoolError> {
+        check_tolerance(options)?;
+        check_count("facets", facets.len())?;
+        if let Some(facet) = facets.iter().position(|f| !f.is_finite()) {
+            return Err(PoolError::NonFinite { facet });
+        }
+        let corner = |c: usize| facets[c / 3].vertices[c % 3];
+        let first = first_equal_corner(facets.len() * 3, |c| key64(corner(c)));
+        let pool = Self::from_first(&first, corner);
+        pool.then_tolerance(options)
+    }
+
+    /// A pool from positions and indices as given (no welding).
+    ///
+    /// # Errors
+    /// [`PoolError::NonFiniteVertex`], [`PoolError::IndexOutOfRange`] or
+    /// [`PoolError::TooLarge`].
+    pub fn from_indexed(positions: Vec<DVec3>, facets: Vec<[u32; 3]>) -> Result<Self, PoolError> {
+        check_count("vertices", positions.len())?;
+        check_count("facets", facets.len())?;
+        if let Some(vertex) = positions.iter().position(|p| !p.is_finite()) {
+            return Err(PoolError::NonFiniteVertex { vertex });
+        }
+        for (facet, f) in facets.iter().enumerate() {
+            if let Some(&index) = f.iter().find(|&&i| i as usize >= positions.len()) {
+                return Err(PoolError::IndexOutOfRange {
+                    facet,
+                    index,
+                    vertices: positions.len(),
+                });
+            }
+        }
+        Ok(Self { positions, facets })
+    }
+
+    /// Numbers vertices in order of first appearance.
+    fn from_first(first: &[u32], position: impl Fn(usize) -> DVec3) -> Self {
+        let mut vertex_of = vec![0u32; first.len()];
+        let mut positions = Vec::new();
+        for (c, &f) in first.iter().enumerate() {
+            if f as usize == c {
+                vertex_of[c] = positions.len() as u32;
+                positions.push(position(c));
+            } else {
+                vertex_of[c] = vertex_of[f as usize];
+            }
+        }
+        let facets = vertex_of.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
+        let pool = Self { positions, facets };
+        debug_assert_eq!(pool.validate(), Ok(()));
+        pool
+    }
+
+    fn then_tolerance(self, options: &WeldOptions) -> Result<Self, PoolError> {
+        match options.relative_tolerance {
+            None => Ok(self),
+            Some(r) => {
+                let (lo, hi) = bounds(&self.positions);
+                Ok(self.merge_within((hi - lo).length() * r))
+            }
+        }
+    }
+
+    /// Merges vertices closer than `distance` (absolute), transitively; each
+    /// cluster keeps its first member's position. Returns the pool unchanged
+    /// when `distance` is zero.
+    #[must_use]
+    pub fn merge_within(self, distance: f64) -> Self {
+        if !(distance > 0.0) || self.positions.len() < 2 {
+            return self;
+        }
+        let n = self.positions.len();
+        let (lo, _) = bounds(&self.positions);
+        let cell = |p: DVec3| ((p - lo) / distance).floor().as_i64vec3();
+        let mut order: Vec<u32> = (0..n as u32).collect();
+        let cells: Vec<glam::I64Vec3> = self.positions.par_iter().map(|&p| cell(p)).collect();
+        order.par_sort_unstable_by_key(|&v| {
+            let c = cells[v as usize];
+            (c.x, c.y, c.z, v)
+        });
+        // Union-find whose root is the smallest index of its set.
+        let mut parent: Vec<u32> = (0..n as u32).collect();
+        fn find(parent: &mut [u32], mut v: u32) -> u32 {
+            while parent[v as usize] != v {
+                let p = parent[v as usize];
+                parent[v as usize] = parent[p as usize];
+                v = p;
+            }
+            v
+        }
+        let range_of = |key: glam::I64Vec3| {
+            let from = order.partition_point(|&v| {
+                let c = cells[v as usize];
+                (c.x, c.y, c.z) < (key.x, key.y, key.z)
+            });
+            let to = order.partition_point(|&v| {
+                let c = cells[v as usize];
+                (c.x, c.y, c.z) <= (key.x, key.y, key.z)
+            });
+            from..to
+        };
+        let d2 = distance * distance;
+        for v in 0..n as u32 {
+            let c = cells[v as usize];
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for dz in -1..=1 {
+                        let r = range_of(c + glam::I64Vec3::new(dx, dy, dz));
+                        for &w in &order[r] {
+                            if w > v
+                                && self.positions[v as usize].distance_squared(self.positions[w as usize])
+                                    <= d2
+                            {
+                                let (a, b) = (find(&mut parent, v), find(&mut parent, w));
+                                let (lo, hi) = (a.min(b), a.max(b));
+                                parent[hi as usize] = lo;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let mut new_index = vec![u32::MAX; n];
+        let mut positions = Vec::new();
+        // Renumber in order of first use by the facets, then isolated vertices.
+        let mut visit = |v: u32, parent: &mut [u32], positions: &mut Vec<DVec3>| {
+            let root = find(parent, v) as usize;
+            if new_index[root] == u32::MAX {
+                new_index[root] = positions.len() as u32;
+                positions.push(self.positions[root]);
+            }
+            new_index[root]
+        };
+        let facets: Vec<[u32; 3]> = self
+            .facets
+            .iter()
+            .map(|f| f.map(|v| visit(v, &mut parent, &mut positions)))
+            .collect();
+        for v in 0..n as u32 {
+            visit(v, &mut parent, &mut positions);
+        }
+        let pool = Self { positions, facets };
+        debug_assert_eq!(pool.validate(), Ok(()));
+        pool
+    }
+
+    /// The vertex positions.
+    #[must_use]
+    pub fn positions(&self) -> &[DVec3] {
+        &self.positions
+    }
+
+    /// The facets as vertex-index triples (the facet-corner → vertex map).
+    #[must_use]
+    pub fn facets(&self) -> &[[u32; 3]] {
+        &self.facets
+    }
+
+    /// The number of vertices.
+    #[must_use]
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// The number of facets.
+    #[must_use]
+    pub fn facet_count(&self) -> usize {
+        self.facets.len()
+    }
+
+    /// Facet `i` with its corner positions.
+    #[must_use]
+    pub fn facet(&self, i: usize) -> Facet {
+        let [a, b, c] = self.facets[i];
+        Facet::new(
+            self.positions[a as usize],
+            self.positions[b as usize],
+            self.positions[c as usize],
+        )
+    }
+
+    /// Every facet with its corner positions, in order.
+    pub fn iter_facets(&self) -> impl ExactSizeIterator<Item = Facet> + '_ {
+        (0..self.facets.len()).map(|i| self.facet(i))
+    }
+
+    /// Splits the pool into positions and index triples.
+    #[must_use]
+    pub fn into_parts(self) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+        (self.positions, self.facets)
+    }
+
+    /// Checks the invariants documented on the fields.
+    ///
+    /// # Errors
+    /// A message naming the first broken invariant.
+    pub fn validate(&self) -> Result<(), String> {
+        if let Some(v) = self.positions.iter().position(|p| !p.is_finite()) {
+            return Err(format!("vertex {v} is not finite"));
+        }
+        let n = self.positions.len();
+        if let Some(f) = self
+            .facets
+            .iter()
+            .position(|f| f.iter().any(|&i| i as usize >= n))
+        {
+            return Err(format!("facet {f} has an index out of range"));
+        }
+        Ok(())
+    }
+}
+
+fn check_count(what: &'static str, count: usize) -> Result<(), PoolError> {
+    // Three corners per facet are indexed by u32 while welding.
+    let limit = if what == "facets" {
+        u32::MAX as usize / 3
+    } else {
+        u32::MAX as usize - 1
+    };
+    if count > limit {
+        return Err(PoolError::TooLarge { what, count });
+    }
+    Ok(())
+}
+
+fn check_tolerance(options: &WeldOptions) -> Result<(), PoolError> {
+    match options.relative_tolerance {
+        Some(r) if !(r.is_finite() && r >= 0.0) => Err(PoolError::BadTolerance(r)),
+        _ => Ok(()),
+    }
+}
+
+/// Component-wise minimum and maximum (zero vectors for no points).
+pub(crate) fn bounds(points: &[DVec3]) -> (DVec3, DVec3) {
+    if points.is_empty() {
+        return (DVec3::ZERO, DVec3::ZERO);
+    }
+    points
+        .par_chunks(CHUNK)
+        .map(|c| {
+            c.iter()
+                .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &p| {
+                    (lo.min(p), hi.max(p))
+                })
+        })
+        .reduce(
+            || (DVec3::INFINITY, DVec3::NEG_INFINITY),
+            |(a, b), (c, d)| (a.min(c), b.max(d)),
+        )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn negative_zero_welds_with_positive_zero() {
+        let t = [
+            [Vec3::new(-0.0, 0.0, 0.0), Vec3::X, Vec3::Y],
+            [Vec3::ZERO, Vec3::Y, Vec3::NEG_X],
+        ];
+        let pool = VertexPool::weld_f32(&t, &WeldOptions::EXACT).unwrap();
+        assert_eq!(pool.vertex_count(), 4);
+        assert_eq!(pool.facets(), &[[0, 1, 2], [0, 2, 3]]);
+    }
+
+    #[test]
+    fn tolerance_merges_near_vertices_only() {
+        let e = 1e-7;
+        let t = [
+            Facet::new(DVec3::ZERO, DVec3::X, DVec3::Y),
+            Facet::new(DVec3::new(e, 0.0, 0.0), DVec3::Y, DVec3::new(-1.0, e, 0.0)),
+        ];
+        let exact = VertexPool::weld(&t, &WeldOptions::EXACT).unwrap();
+        assert_eq!(exact.vertex_count(), 5);
+        let merged = VertexPool::weld(&t, &WeldOptions::tolerance(1e-6)).unwrap();
+        assert_eq!(merged.vertex_count(), 4);
+        assert_eq!(
+            merged.positions()[0],
+            DVec3::ZERO,
+            "the first-seen position is kept"
+        );
+    }
+
+    #[test]
+    fn bad_input_is_named() {
+        let t = [[Vec3::ZERO, Vec3::X, Vec3::new(f32::NAN, 0.0, 0.0)]];
+        assert_eq!(
+            VertexPool::weld_f32(&t, &WeldOptions::EXACT),
+            Err(PoolError::NonFinite { facet: 0 })
+        );
+        assert_eq!(
+            VertexPool::from_indexed(vec![DVec3::ZERO], vec![[0, 0, 1]]),
+            Err(PoolError::IndexOutOfRange {
+                facet: 0,
+                index: 1,
+                vertices: 1
+            })
+        );
+    }
+}
