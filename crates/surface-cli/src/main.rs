@@ -1,1 +1,54 @@
-fn main() {}
+//! The `surface` command.
+//!
+//! Thin by design: argument parsing, printing and exit codes. All work is done
+//! by the library crates. Every failure prints one line to stderr and exits
+//! with status 2.
+
+mod info;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Inspect and prepare triangle surfaces (STL) for solvers.
+#[derive(Parser)]
+#[command(name = "surface", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Read an STL file and print its topology and measures.
+    #[command(
+        after_help = "Examples:\n  surface info part.stl\n  surface info scan.stl --json\n  surface info cad.stl --weld-tolerance 1e-6 --lenient"
+    )]
+    Info(info::Args),
+}
+
+fn main() -> ExitCode {
+    // Errors are reported as values; should a bug still panic, the user sees
+    // one line rather than a backtrace.
+    std::panic::set_hook(Box::new(|info| {
+        let msg = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(ToString::to_string)
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        eprintln!("surface: internal error: {msg}");
+    }));
+    let cli = Cli::parse();
+    let result = std::panic::catch_unwind(|| match cli.command {
+        Command::Info(args) => info::run(&args),
+    });
+    match result {
+        Ok(Ok(())) => ExitCode::SUCCESS,
+        Ok(Err(message)) => {
+            eprintln!("surface: {message}");
+            ExitCode::from(2)
+        }
+        Err(_) => ExitCode::from(2),
+    }
+}

@@ -1,0 +1,122 @@
+//! `surface info FILE`: topology and measures of an STL file.
+
+use std::path::PathBuf;
+
+use serde_json::{Value, json};
+use surface::core::{Mesh, ReadOptions, StlFile, WeldOptions, read_stl};
+
+/// Arguments of `surface info`.
+#[derive(clap::Args)]
+pub(crate) struct Args {
+    /// The STL file (ASCII or binary; the format is detected).
+    file: PathBuf,
+    /// Print one JSON object instead of a summary.
+    #[arg(long)]
+    json: bool,
+    /// Also merge vertices closer than REL times the bounding-box diagonal.
+    #[arg(long, value_name = "REL")]
+    weld_tolerance: Option<f64>,
+    /// Read what can be read from a broken file and report what was skipped.
+    #[arg(long)]
+    lenient: bool,
+}
+
+pub(crate) fn run(args: &Args) -> Result<(), String> {
+    let weld = match args.weld_tolerance {
+        None => WeldOptions::EXACT,
+        Some(r) if r.is_finite() && r >= 0.0 => WeldOptions::tolerance(r),
+        Some(r) => return Err(format!("--weld-tolerance {r}: must be a finite number >= 0")),
+    };
+    let options = if args.lenient {
+        ReadOptions::LENIENT
+    } else {
+        ReadOptions::STRICT
+    };
+    let stl = read_stl(&args.file, options).map_err(|e| e.to_string())?;
+    let mesh = Mesh::from_stl(&stl, &weld).map_err(|e| format!("{}: {e}", args.file.display()))?;
+    let report = summary(&stl, &mesh);
+    if args.json {
+        println!("{report}");
+    } else {
+        print_text(&args.file, &report);
+    }
+    for w in &stl.warnings {
+        eprintln!("surface: warning: {}: {w}", args.file.display());
+    }
+    Ok(())
+}
+
+fn summary(stl: &StlFile, mesh: &Mesh) -> Value {
+    let c = mesh.connectivity();
+    let m = mesh.measures();
+    let bbox = |pick: fn(&surface::core::Aabb) -> surface::glam::DVec3| {
+        m.bounding_box
+            .as_ref()
+            .map_or(Value::Null, |b| json!(pick(b).to_array()))
+    };
+    json!({
+        "format": stl.format.as_str(),
+        "solids": stl.solids.iter().map(|s| s.name.as_str()).collect::<Vec<_>>(),
+        "faces": mesh.facets().len(),
+        "vertices": mesh.positions().len(),
+        "edges": c.edge_count(),
+        "boundary_edges": c.boundary_edge_count(),
+        "nonmanifold_edges": c.nonmanifold_edge_count(),
+        "misoriented_edges": c.misoriented_edge_count(),
+        "collapsed_faces": m.collapsed_facets,
+        "zero_area_faces": m.zero_area_facets,
+        "duplicate_faces": m.duplicate_facets,
+        "components": c.component_count(),
+        "euler": c.euler_characteristic(),
+        "oriented": c.is_oriented(),
+        "closed": c.is_closed(),
+        "manifold": c.is_manifold(),
+        "area": m.area,
+        "volume": m.volume,
+        "centroid": m.centroid.to_array(),
+        "bbox_min": bbox(|b| b.min),
+        "bbox_max": bbox(|b| b.max),
+        "warnings": stl.warnings.iter().map(ToString::to_string).collect::<Vec<_>>(),
+    })
+}
+
+fn print_text(file: &std::path::Path, r: &Value) {
+    let yes = |k: &str| if r[k].as_bool() == Some(true) { "yes" } else { "no" };
+    println!("{}", file.display());
+    println!(
+        "  format      {} ({} solid(s): {})",
+        r["format"].as_str().unwrap_or(""),
+        r["solids"].as_array().map_or(0, Vec::len),
+        r["solids"]
+    );
+    println!(
+        "  facets      {}   vertices {}   edges {}",
+        r["faces"], r["vertices"], r["edges"]
+    );
+    println!(
+        "  closed      {}   oriented {}   manifold {}",
+        yes("closed"),
+        yes("oriented"),
+        yes("manifold")
+    );
+    println!(
+        "  edges       boundary {}   non-manifold {}   misoriented {}",
+        r["boundary_edges"], r["nonmanifold_edges"], r["misoriented_edges"]
+    );
+    println!(
+        "  facets      collapsed {}   zero-area {}   duplicate {}",
+        r["collapsed_faces"], r["zero_area_faces"], r["duplicate_faces"]
+    );
+    println!(
+        "  components  {}   Euler characteristic {}",
+        r["components"], r["euler"]
+    );
+    println!("  area        {}", r["area"]);
+    let note = if r["closed"].as_bool() == Some(true) && r["oriented"].as_bool() == Some(true) {
+        ""
+    } else {
+        "   (not closed and oriented: depends on the reference point)"
+    };
+    println!("  volume      {}{note}", r["volume"]);
+    println!("  bbox        {} .. {}", r["bbox_min"], r["bbox_max"]);
+}
