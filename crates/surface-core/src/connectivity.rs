@@ -6,7 +6,31 @@
 //! `(low vertex, high vertex)` order, so every array here is the same whatever
 //! the thread count. Built in O(n) by counting sorts over vertices.
 
+use rayon::prelude::*;
+
+use crate::csr::counting_sort;
+use crate::par::DisjointWriter;
 use crate::{Csr, VertexPool};
+
+/// Applies `f` to every row of a row-partitioned slice, in parallel.
+fn for_each_row_mut<T: Send>(offsets: &[u32], values: &mut [T], f: impl Fn(&mut [T]) + Sync) {
+    let rows = offsets.len() - 1;
+    let block = 4096;
+    let mut pieces = Vec::with_capacity(rows.div_ceil(block));
+    let mut rest = values;
+    for b in (0..rows).step_by(block) {
+        let end = (b + block).min(rows);
+        let (head, tail) = rest.split_at_mut((offsets[end] - offsets[b]) as usize);
+        pieces.push((b, end, head));
+        rest = tail;
+    }
+    pieces.into_par_iter().for_each(|(b, end, piece)| {
+        let base = offsets[b];
+        for r in b..end {
+            f(&mut piece[(offsets[r] - base) as usize..(offsets[r + 1] - base) as usize]);
+        }
+    });
+}
 
 /// Marks a half-edge that belongs to no edge (the self-edge of a collapsed facet).
 const NO_EDGE: u32 = u32::MAX;
@@ -62,45 +86,99 @@ impl Connectivity {
             let f = &facets[h / 3];
             (f[h % 3], f[(h % 3 + 1) % 3])
         };
-        // Half-edges bucketed by their low vertex, then sorted by (high vertex, h).
-        let by_low = Csr::from_counting(
+        // Half-edges bucketed by their low vertex, each as the key
+        // `high << 32 | h << 1 | forward` (h < 2^31 by the pool's size limit),
+        // then sorted within each bucket: runs of equal `high` are the edges.
+        let (offsets, mut keys) = counting_sort(
             nv,
             nh,
             |h| {
                 let (a, b) = ends(h);
                 (a != b).then_some(a.min(b))
             },
-            |h| h as u32,
+            |h| {
+                let (a, b) = ends(h);
+                (u64::from(a.max(b)) << 32) | ((h as u64) << 1) | u64::from(a < b)
+            },
         );
-        let (offsets, mut sorted) = (by_low.offsets().to_vec(), by_low.values().to_vec());
-        let high = |h: u32| {
-            let (a, b) = ends(h as usize);
-            a.max(b)
-        };
-        for r in 0..nv {
-            let row = &mut sorted[offsets[r] as usize..offsets[r + 1] as usize];
-            if row.len() > 1 {
-                row.sort_unstable_by_key(|&h| (high(h), h));
-            }
+        let row = |r: usize| offsets[r] as usize..offsets[r + 1] as usize;
+        for_each_row_mut(&offsets, &mut keys, |k| k.sort_unstable());
+        let high = |k: u64| (k >> 32) as u32;
+        let half = |k: u64| ((k as u32) >> 1) as usize;
+        let forward = |k: u64| k & 1 == 1;
+        // Edges per low vertex, then their global numbering.
+        let per_row: Vec<u32> = (0..nv)
+            .into_par_iter()
+            .with_min_len(4096)
+            .map(|r| {
+                let k = &keys[row(r)];
+                k.iter()
+                    .enumerate()
+                    .filter(|&(i, &x)| i == 0 || high(x) != high(k[i - 1]))
+                    .count() as u32
+            })
+            .collect();
+        let mut edge_base = Vec::with_capacity(nv + 1);
+        let mut total = 0usize;
+        for &c in &per_row {
+            edge_base.push(total);
+            total += c as usize;
         }
-        // Group equal (low, high) runs into edges.
-        let mut edges = Vec::with_capacity(nh / 2 + 1);
-        let mut edge_offsets = Vec::with_capacity(nh / 2 + 2);
+        let ne = total;
+        let mut edges: Vec<[u32; 2]> = Vec::with_capacity(ne);
+        let mut edge_offsets: Vec<u32> = Vec::with_capacity(ne + 1);
         let mut halfedge_edge = vec![NO_EDGE; nh];
-        for r in 0..nv {
-            let (from, to) = (offsets[r] as usize, offsets[r + 1] as usize);
-            let mut previous = u32::MAX;
-            for (i, &h) in sorted[from..to].iter().enumerate() {
-                let hi = high(h);
-                if i == 0 || hi != previous {
-                    edge_offsets.push((from + i) as u32);
-                    edges.push([r as u32, hi]);
-                    previous = hi;
-                }
-                halfedge_edge[h as usize] = (edges.len() - 1) as u32;
-            }
+        let counts = {
+            let edges_w = DisjointWriter::new(&mut edges.spare_capacity_mut()[..ne]);
+            let offsets_w = DisjointWriter::new(&mut edge_offsets.spare_capacity_mut()[..ne]);
+            let he = crate::par::DisjointSlice::new(&mut halfedge_edge);
+            (0..nv)
+                .into_par_iter()
+                .with_min_len(4096)
+                .map(|r| {
+                    let (from, k) = (offsets[r] as usize, &keys[row(r)]);
+                    let mut e = edge_base[r];
+                    let mut counts = [0usize; 3];
+                    let mut i = 0;
+                    while i < k.len() {
+                        let mut j = i + 1;
+                        while j < k.len() && high(k[j]) == high(k[i]) {
+                            j += 1;
+                        }
+                        // SAFETY: edge numbers e of row r are its own (edge_base),
+                        // and each half-edge is in exactly one run.
+                        unsafe {
+                            edges_w.write(e, [r as u32, high(k[i])]);
+                            offsets_w.write(e, (from + i) as u32);
+                            for &x in &k[i..j] {
+                                he.write(half(x), e as u32);
+                            }
+                        }
+                        match j - i {
+                            1 => counts[0] += 1,
+                            2 => counts[2] += usize::from(forward(k[i]) == forward(k[i + 1])),
+                            _ => counts[1] += 1,
+                        }
+                        e += 1;
+                        i = j;
+                    }
+                    counts
+                })
+                .reduce(|| [0; 3], |a, b| [a[0] + b[0], a[1] + b[1], a[2] + b[2]])
+        };
+        // SAFETY: every edge number 0..ne was written once above.
+        unsafe {
+            edges.set_len(ne);
+            edge_offsets.set_len(ne);
         }
-        edge_offsets.push(sorted.len() as u32);
+        edge_offsets.push(keys.len() as u32);
+        let [boundary_edges, nonmanifold_edges, misoriented_edges] = counts;
+        let sorted: Vec<u32> = keys
+            .par_iter()
+            .with_min_len(1 << 14)
+            .map(|&k| half(k) as u32)
+            .collect();
+        drop(keys);
         let edge_halfedges =
             Csr::try_from_parts(edge_offsets, sorted).expect("edge runs tile the half-edges");
 
@@ -114,29 +192,16 @@ impl Connectivity {
             },
             |c| (c / 3) as u32,
         );
-        let vertex_neighbours = neighbours(nv, &edges);
-
-        let mut boundary_edges = 0;
-        let mut nonmanifold_edges = 0;
-        let mut misoriented_edges = 0;
-        for e in 0..edges.len() {
-            let row = edge_halfedges.row(e);
-            match row.len() {
-                1 => boundary_edges += 1,
-                2 => {
-                    let forward = |h: u32| {
-                        let (a, b) = ends(h as usize);
-                        a < b
-                    };
-                    if forward(row[0]) == forward(row[1]) {
-                        misoriented_edges += 1;
-                    }
-                }
-                _ => nonmanifold_edges += 1,
-            }
-        }
+        // Lower neighbours first (edges are sorted by their low end), then higher.
+        let vertex_neighbours = Csr::from_counting(
+            nv,
+            2 * ne,
+            |i| Some(if i < ne { edges[i][1] } else { edges[i - ne][0] }),
+            |i| if i < ne { edges[i][0] } else { edges[i - ne][1] },
+        );
         let collapsed_facets = facets
-            .iter()
+            .par_iter()
+            .with_min_len(1 << 14)
             .filter(|f| f[0] == f[1] || f[1] == f[2] || f[0] == f[2])
             .count();
         let (facet_component, component_count) = components(facets.len(), &edge_halfedges);
@@ -332,28 +397,6 @@ impl Connectivity {
         }
         Ok(())
     }
-}
-
-/// Vertex → neighbours from sorted edges: filling rows in edge order leaves
-/// each row ascending (every lower neighbour comes from an earlier edge).
-fn neighbours(nv: usize, edges: &[[u32; 2]]) -> Csr {
-    let mut offsets = vec![0u32; nv + 1];
-    for &[a, b] in edges {
-        offsets[a as usize + 1] += 1;
-        offsets[b as usize + 1] += 1;
-    }
-    for v in 0..nv {
-        offsets[v + 1] += offsets[v];
-    }
-    let mut cursor = offsets[..nv].to_vec();
-    let mut values = vec![0u32; offsets[nv] as usize];
-    for &[a, b] in edges {
-        values[cursor[a as usize] as usize] = b;
-        cursor[a as usize] += 1;
-        values[cursor[b as usize] as usize] = a;
-        cursor[b as usize] += 1;
-    }
-    Csr::try_from_parts(offsets, values).expect("counted rows")
 }
 
 /// Facet components through shared edges, numbered by their lowest facet.

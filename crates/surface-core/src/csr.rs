@@ -1,6 +1,10 @@
 //! [`Csr`]: compressed sparse rows, the layout of every one-to-many map here
 //! (vertex → facets, vertex → neighbours, edge → half-edges).
 
+use rayon::prelude::*;
+
+use crate::par::DisjointWriter;
+
 /// Rows of `u32` stored back to back: row `i` is `values[offsets[i]..offsets[i + 1]]`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Csr {
@@ -19,35 +23,25 @@ impl Csr {
         csr.validate().ok().map(|()| csr)
     }
 
-    /// Builds rows by counting: `row_of(item)` gives each item's row, items are
-    /// visited in order `0..items` and kept in that order within each row.
+    /// Builds rows by counting: `row_of(item)` gives each item's row (or
+    /// `None` to leave it out), items are visited in order `0..items` and kept
+    /// in that order within each row.
     pub(crate) fn from_counting(
         rows: usize,
         items: usize,
-        row_of: impl Fn(usize) -> Option<u32>,
-        value_of: impl Fn(usize) -> u32,
+        row_of: impl Fn(usize) -> Option<u32> + Sync,
+        value_of: impl Fn(usize) -> u32 + Sync,
     ) -> Self {
-        let mut offsets = vec![0u32; rows + 1];
-        for i in 0..items {
-            if let Some(r) = row_of(i) {
-                offsets[r as usize + 1] += 1;
-            }
-        }
-        for r in 0..rows {
-            offsets[r + 1] += offsets[r];
-        }
-        let mut cursor: Vec<u32> = offsets[..rows].to_vec();
-        let mut values = vec![0u32; offsets[rows] as usize];
-        for i in 0..items {
-            if let Some(r) = row_of(i) {
-                let slot = &mut cursor[r as usize];
-                values[*slot as usize] = value_of(i);
-                *slot += 1;
-            }
-        }
+        let (offsets, values) = counting_sort(rows, items, row_of, value_of);
         let csr = Self { offsets, values };
         debug_assert!(csr.validate().is_ok());
         csr
+    }
+
+    /// Splits into row starts and values.
+    #[must_use]
+    pub fn into_parts(self) -> (Vec<u32>, Vec<u32>) {
+        (self.offsets, self.values)
     }
 
     /// The number of rows.
@@ -105,6 +99,64 @@ impl Csr {
         }
         Ok(())
     }
+}
+
+/// A stable counting sort of `0..items` by row, in parallel: each thread
+/// counts and scatters one contiguous block of items. A stable sort has one
+/// result, so the output does not depend on the number of blocks.
+pub(crate) fn counting_sort<T: Send + Copy + Default>(
+    rows: usize,
+    items: usize,
+    row_of: impl Fn(usize) -> Option<u32> + Sync,
+    value_of: impl Fn(usize) -> T + Sync,
+) -> (Vec<u32>, Vec<T>) {
+    let blocks = rayon::current_num_threads()
+        .clamp(1, 8)
+        .min(items.div_ceil(1 << 15).max(1));
+    let block = items.div_ceil(blocks).max(1);
+    let range = |k: usize| (k * block).min(items)..((k + 1) * block).min(items);
+    let mut counts: Vec<Vec<u32>> = (0..blocks)
+        .into_par_iter()
+        .map(|k| {
+            let mut c = vec![0u32; rows];
+            for i in range(k) {
+                if let Some(r) = row_of(i) {
+                    c[r as usize] += 1;
+                }
+            }
+            c
+        })
+        .collect();
+    let mut offsets = vec![0u32; rows + 1];
+    let mut running = 0u32;
+    for r in 0..rows {
+        offsets[r] = running;
+        for c in &mut counts {
+            let here = c[r];
+            c[r] = running;
+            running += here;
+        }
+    }
+    offsets[rows] = running;
+    let total = running as usize;
+    let mut values: Vec<T> = Vec::with_capacity(total);
+    {
+        let writer = DisjointWriter::new(&mut values.spare_capacity_mut()[..total]);
+        counts.into_par_iter().enumerate().for_each(|(k, mut cursor)| {
+            for i in range(k) {
+                if let Some(r) = row_of(i) {
+                    let slot = &mut cursor[r as usize];
+                    // SAFETY: block k owns slots cursor[r].. of its runs, and
+                    // the runs of all blocks and rows tile 0..total.
+                    unsafe { writer.write(*slot as usize, value_of(i)) };
+                    *slot += 1;
+                }
+            }
+        });
+    }
+    // SAFETY: every slot of 0..total was written exactly once above.
+    unsafe { values.set_len(total) };
+    (offsets, values)
 }
 
 #[cfg(test)]

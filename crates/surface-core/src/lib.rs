@@ -40,6 +40,7 @@ mod csr;
 mod facet;
 pub mod measure;
 mod mesh;
+mod par;
 mod sanitize;
 pub mod stl;
 mod weld;

@@ -18,6 +18,7 @@ use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
 use crate::Facet;
+use crate::par::DisjointWriter;
 
 /// How corners are merged into vertices; use a preset.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -80,7 +81,7 @@ pub enum PoolError {
         vertices: usize,
     },
     /// More facets or vertices than 32-bit indices can address.
-    #[error("{count} {what}: more than this library's limit of 2^32 - 1")]
+    #[error("{count} {what}: more than this library's limit (715,827,882 facets or 2^32 - 1 vertices)")]
     TooLarge {
         /// What overflowed.
         what: &'static str,
@@ -132,65 +133,87 @@ const BUCKET_BITS: u32 = 10;
 const CHUNK: usize = 1 << 16;
 
 /// For each corner, the first corner with an equal key (itself if none precedes it).
+///
+/// Corners are scattered with their keys into buckets (a stable counting sort by
+/// the hash's top bits, in parallel over fixed chunks), so that each bucket is
+/// resolved from memory it owns, in cache, rather than by random reads of the
+/// facet array.
 fn first_equal_corner<K: Key>(n: usize, key: impl Fn(usize) -> K + Sync) -> Vec<u32> {
     let buckets = 1usize << BUCKET_BITS;
     let bucket_of = |h: u64| (h >> (64 - BUCKET_BITS)) as usize;
-    let hashes: Vec<u64> = (0..n)
+    let chunks = n.div_ceil(CHUNK);
+    let chunk_range = |k: usize| k * CHUNK..((k + 1) * CHUNK).min(n);
+    // Per-chunk histograms.
+    let mut partial: Vec<Vec<u32>> = (0..chunks)
         .into_par_iter()
-        .with_min_len(CHUNK)
-        .map(|c| key(c).hash())
-        .collect();
-    // Stable counting sort of corners by bucket.
-    let mut start = vec![0u32; buckets + 1];
-    for &h in &hashes {
-        start[bucket_of(h) + 1] += 1;
-    }
-    for b in 0..buckets {
-        start[b + 1] += start[b];
-    }
-    let mut cursor = start.clone();
-    let mut sorted = vec![0u32; n];
-    for (c, &h) in hashes.iter().enumerate() {
-        let slot = &mut cursor[bucket_of(h)];
-        sorted[*slot as usize] = c as u32;
-        *slot += 1;
-    }
-    // Resolve each bucket in corner order.
-    let mut first_sorted = vec![0u32; n];
-    let mut rest: &mut [u32] = &mut first_sorted;
-    let mut slices = Vec::with_capacity(buckets);
-    for b in 0..buckets {
-        let (head, tail) = rest.split_at_mut((start[b + 1] - start[b]) as usize);
-        slices.push((b, head));
-        rest = tail;
-    }
-    slices.into_par_iter().for_each(|(b, out)| {
-        let members = &sorted[start[b] as usize..start[b + 1] as usize];
-        let size = (members.len() * 2).next_power_of_two().max(4);
-        let mask = size - 1;
-        let mut table = vec![u32::MAX; size];
-        for (slot_out, &c) in out.iter_mut().zip(members) {
-            let k = key(c as usize);
-            let mut i = (hashes[c as usize] as usize) & mask;
-            loop {
-                let t = table[i];
-                if t == u32::MAX {
-                    table[i] = c;
-                    *slot_out = c;
-                    break;
-                }
-                if key(t as usize) == k {
-                    *slot_out = t;
-                    break;
-                }
-                i = (i + 1) & mask;
+        .map(|k| {
+            let mut counts = vec![0u32; buckets];
+            for c in chunk_range(k) {
+                counts[bucket_of(key(c).hash())] += 1;
             }
+            counts
+        })
+        .collect();
+    // Bucket starts, and for each chunk the slot where its run of each bucket
+    // begins (chunks in order within a bucket: the scatter is stable).
+    let mut start = vec![0u32; buckets + 1];
+    let mut running = 0u32;
+    for b in 0..buckets {
+        start[b] = running;
+        for counts in &mut partial {
+            let here = counts[b];
+            counts[b] = running;
+            running += here;
         }
-    });
-    let mut first = vec![0u32; n];
-    for (&c, &f) in sorted.iter().zip(&first_sorted) {
-        first[c as usize] = f;
     }
+    start[buckets] = running;
+    let mut sorted: Vec<(K, u32)> = Vec::with_capacity(n);
+    {
+        let writer = DisjointWriter::new(&mut sorted.spare_capacity_mut()[..n]);
+        partial.into_par_iter().enumerate().for_each(|(k, mut cursor)| {
+            for c in chunk_range(k) {
+                let kc = key(c);
+                let slot = &mut cursor[bucket_of(kc.hash())];
+                // SAFETY: each chunk owns the slots cursor[b] .. of its own
+                // runs, which tile 0..n across chunks and buckets.
+                unsafe { writer.write(*slot as usize, (kc, c as u32)) };
+                *slot += 1;
+            }
+        });
+    }
+    // SAFETY: every slot of 0..n was written exactly once above.
+    unsafe { sorted.set_len(n) };
+    // Resolve each bucket in corner order.
+    let mut first: Vec<u32> = Vec::with_capacity(n);
+    {
+        let writer = DisjointWriter::new(&mut first.spare_capacity_mut()[..n]);
+        (0..buckets).into_par_iter().for_each(|b| {
+            let members = &sorted[start[b] as usize..start[b + 1] as usize];
+            let size = (members.len() * 2).next_power_of_two().max(4);
+            let mask = size - 1;
+            // Slots hold a member's local index + 1; 0 is empty.
+            let mut table = vec![0u32; size];
+            for (local, &(k, c)) in members.iter().enumerate() {
+                let mut i = (k.hash() as usize) & mask;
+                let f = loop {
+                    let t = table[i];
+                    if t == 0 {
+                        table[i] = local as u32 + 1;
+                        break c;
+                    }
+                    let (other, first) = members[t as usize - 1];
+                    if other == k {
+                        break first;
+                    }
+                    i = (i + 1) & mask;
+                };
+                // SAFETY: each corner is in exactly one bucket, once.
+                unsafe { writer.write(c as usize, f) };
+            }
+        });
+    }
+    // SAFETY: every corner 0..n was written exactly once above.
+    unsafe { first.set_len(n) };
     first
 }
 
@@ -251,19 +274,62 @@ impl VertexPool {
         Ok(Self { positions, facets })
     }
 
-    /// Numbers vertices in order of first appearance.
-    fn from_first(first: &[u32], position: impl Fn(usize) -> DVec3) -> Self {
-        let mut vertex_of = vec![0u32; first.len()];
-        let mut positions = Vec::new();
-        for (c, &f) in first.iter().enumerate() {
-            if f as usize == c {
-                vertex_of[c] = positions.len() as u32;
-                positions.push(position(c));
-            } else {
-                vertex_of[c] = vertex_of[f as usize];
+    /// Numbers vertices in order of first appearance, in parallel over fixed
+    /// chunks: each chunk's new vertices take a contiguous range of numbers.
+    fn from_first(first: &[u32], position: impl Fn(usize) -> DVec3 + Sync) -> Self {
+        let n = first.len();
+        let chunk_range = |k: usize| k * CHUNK..((k + 1) * CHUNK).min(n);
+        let chunks = n.div_ceil(CHUNK);
+        let news: Vec<usize> = (0..chunks)
+            .into_par_iter()
+            .map(|k| chunk_range(k).filter(|&c| first[c] as usize == c).count())
+            .collect();
+        let total: usize = news.iter().sum();
+        let mut positions = vec![DVec3::ZERO; total];
+        let mut vertex_of = vec![0u32; n];
+        {
+            // Split both outputs by chunk: chunk k owns its corners and its
+            // range of new vertex numbers.
+            let mut pos_rest: &mut [DVec3] = &mut positions;
+            let mut vid_rest: &mut [u32] = &mut vertex_of;
+            let mut pieces = Vec::with_capacity(chunks);
+            let mut base = 0usize;
+            for (k, &count) in news.iter().enumerate() {
+                let (p, pr) = pos_rest.split_at_mut(count);
+                let (v, vr) = vid_rest.split_at_mut(chunk_range(k).len());
+                pieces.push((k, base, p, v));
+                pos_rest = pr;
+                vid_rest = vr;
+                base += count;
             }
+            pieces.into_par_iter().for_each(|(k, base, pos, vid)| {
+                let mut next = 0;
+                for (c, slot) in chunk_range(k).zip(vid.iter_mut()) {
+                    if first[c] as usize == c {
+                        *slot = (base + next) as u32;
+                        pos[next] = position(c);
+                        next += 1;
+                    }
+                }
+            });
         }
-        let facets = vertex_of.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
+        // Corners that repeat an earlier one take its number.
+        let numbered = vertex_of.clone();
+        vertex_of
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(c, v)| {
+                let f = first[c] as usize;
+                if f != c {
+                    *v = numbered[f];
+                }
+            });
+        let facets = vertex_of
+            .par_chunks_exact(3)
+            .with_min_len(CHUNK)
+            .map(|t| [t[0], t[1], t[2]])
+            .collect();
         let pool = Self { positions, facets };
         debug_assert_eq!(pool.validate(), Ok(()));
         pool
