@@ -14,7 +14,7 @@ pub(crate) struct Args {
     #[arg(long)]
     json: bool,
     /// Also merge vertices closer than REL times the bounding-box diagonal.
-    #[arg(long, value_name = "REL")]
+    #[arg(long, value_name = "REL", allow_negative_numbers = true)]
     weld_tolerance: Option<f64>,
     /// Read what can be read from a broken file and report what was skipped.
     #[arg(long)]

@@ -350,7 +350,7 @@ impl VertexPool {
     /// when `distance` is zero.
     #[must_use]
     pub fn merge_within(self, distance: f64) -> Self {
-        if !(distance > 0.0) || self.positions.len() < 2 {
+        if distance.is_nan() || distance <= 0.0 || self.positions.len() < 2 {
             return self;
         }
         let n = self.positions.len();

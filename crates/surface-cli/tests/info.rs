@@ -1,0 +1,122 @@
+//! `surface info` against the shared corpus catalog, as a user runs it.
+//! Skips when the corpus is absent unless `SURFACE_REQUIRE_CORPUS=1`.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn corpus() -> Option<(PathBuf, Vec<Value>)> {
+    let dir = std::env::var_os("SURFACE_CORPUS").map_or_else(
+        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"),
+        PathBuf::from,
+    );
+    let Ok(text) = std::fs::read_to_string(dir.join("catalog.json")) else {
+        assert!(
+            std::env::var_os("SURFACE_REQUIRE_CORPUS").is_none_or(|v| v != "1"),
+            "SURFACE_REQUIRE_CORPUS=1 but no corpus at {}",
+            dir.display()
+        );
+        eprintln!("skipping: no corpus at {}", dir.display());
+        return None;
+    };
+    // The catalog writes NaN/Infinity for files with non-finite coordinates;
+    // those figures are not compared here.
+    let text = text
+        .replace("NaN", "null")
+        .replace("-Infinity", "null")
+        .replace("Infinity", "null");
+    Some((dir, serde_json::from_str(&text).expect("catalog parses")))
+}
+
+fn surface(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_surface"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+#[test]
+fn info_json_agrees_with_the_catalog_on_every_mesh() {
+    let Some((dir, entries)) = corpus() else { return };
+    let mut checked = 0;
+    for e in entries.iter().filter(|e| e["malformed"] != true) {
+        let path = dir.join(e["file"].as_str().unwrap());
+        let out = surface(&["info", path.to_str().unwrap(), "--json"]);
+        assert!(
+            out.status.success(),
+            "{}: {}",
+            e["name"],
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let ours: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let s = &e["stats"];
+        let name = &e["name"];
+        for (key, theirs) in [
+            ("faces", "faces"),
+            ("vertices", "vertices_welded"),
+            ("edges", "edges"),
+            ("boundary_edges", "boundary_edges"),
+            ("nonmanifold_edges", "nonmanifold_edges"),
+            ("collapsed_faces", "collapsed_faces"),
+            ("zero_area_faces", "zero_area_faces"),
+            ("duplicate_faces", "duplicate_faces"),
+            ("components", "components"),
+            ("euler", "euler"),
+            ("oriented", "oriented"),
+            ("closed", "closed"),
+            ("bbox_min", "bbox_min"),
+            ("bbox_max", "bbox_max"),
+        ] {
+            assert_eq!(ours[key], s[theirs], "{name}: {key}");
+        }
+        assert_eq!(ours["format"], e["read"]["format"], "{name}");
+        let rel = |a: &Value, b: &Value| {
+            let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+            (a - b).abs() / a.abs().max(b.abs())
+        };
+        assert!(rel(&ours["area"], &s["area"]) <= 1e-9, "{name}: area");
+        if s["closed"] == true && s["oriented"] == true {
+            assert!(rel(&ours["volume"], &s["volume"]) <= 1e-9, "{name}: volume");
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 110);
+}
+
+#[test]
+fn info_on_malformed_files_reads_or_exits_2_with_one_line() {
+    let Some((dir, entries)) = corpus() else { return };
+    for e in entries.iter().filter(|e| e["malformed"] == true) {
+        let path = dir.join(e["file"].as_str().unwrap());
+        let out = surface(&["info", path.to_str().unwrap(), "--json"]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{}: {stderr}", e["name"]);
+        match out.status.code() {
+            Some(0) => {
+                let ours: Value = serde_json::from_slice(&out.stdout).unwrap();
+                let reference = e["stats"]["faces"].as_u64().unwrap_or(0);
+                assert_eq!(ours["faces"].as_u64(), Some(reference), "{}", e["name"]);
+            }
+            Some(2) => {
+                assert_eq!(stderr.lines().count(), 1, "{}: {stderr}", e["name"]);
+                assert!(
+                    stderr.contains(path.file_name().unwrap().to_str().unwrap()),
+                    "{stderr}"
+                );
+                assert!(out.stdout.is_empty());
+            }
+            other => panic!("{}: exit {other:?}", e["name"]),
+        }
+    }
+}
+
+#[test]
+fn bad_arguments_exit_2_naming_the_problem() {
+    let out = surface(&["info", "no-such-file.stl"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no-such-file.stl"));
+    let out = surface(&["info", "x.stl", "--weld-tolerance", "-1"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--weld-tolerance"));
+}
