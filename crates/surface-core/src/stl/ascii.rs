@@ -165,11 +165,17 @@ impl Parser {
                     self.endsolid(line)
                 };
             }
-            let mut args = Vec::new();
+            // Up to four arguments are kept (a vertex needs three; a fourth
+            // proves there are too many), without allocating.
+            let mut args: [&[u8]; 4] = [&[]; 4];
+            let mut count = 0;
             while let Some(t) = tokens.next_if(|t| !is_keyword(t)) {
-                args.push(t);
+                if count < args.len() {
+                    args[count] = t;
+                }
+                count += 1;
             }
-            self.keyword(line, first, &args)?;
+            self.keyword(line, first, &args[..count.min(4)], count)?;
         }
         Ok(())
     }
@@ -202,7 +208,14 @@ impl Parser {
         }
     }
 
-    fn keyword(&mut self, line: usize, first: &[u8], args: &[&[u8]]) -> Result<(), StlErrorKind> {
+    /// One keyword with its first arguments `args` out of `count` on the line.
+    fn keyword(
+        &mut self,
+        line: usize,
+        first: &[u8],
+        args: &[&[u8]],
+        count: usize,
+    ) -> Result<(), StlErrorKind> {
         if self.state == State::Outside {
             return self.problem(line, format!("expected 'solid', found '{}'", shown(first)));
         }
@@ -239,11 +252,8 @@ impl Parser {
                 State::Skipping => return Ok(()),
                 _ => return self.problem(line, "'vertex' outside 'outer loop'".into()),
             };
-            if args.len() != 3 {
-                return self.problem(
-                    line,
-                    format!("a vertex needs 3 coordinates, found {}", args.len()),
-                );
+            if count != 3 {
+                return self.problem(line, format!("a vertex needs 3 coordinates, found {count}"));
             }
             let mut xyz = [0f32; 3];
             for (x, t) in xyz.iter_mut().zip(args) {

@@ -121,3 +121,57 @@ fn tolerance_welding_closes_the_files_that_need_it() {
         assert!(welded.positions().len() < exact.positions().len(), "{name}");
     }
 }
+
+#[test]
+fn sanitize_repairs_what_the_catalog_says_is_wrong() {
+    use surface_core::{SanitizeOptions, sanitize};
+    let Some(entries) = catalog() else { return };
+    for (path, e) in entries.iter().filter(|(_, e)| !is_malformed(e)) {
+        let name = e["name"].as_str().unwrap();
+        let s = &e["stats"];
+        let stl = read_stl(path, ReadOptions::STRICT).unwrap();
+        let mesh = Mesh::from_stl(&stl, &WeldOptions::EXACT).unwrap();
+        let (clean, report) = sanitize(&mesh, &SanitizeOptions::ALL).unwrap();
+        clean.validate().unwrap();
+        let m = clean.measures();
+        let c = clean.connectivity();
+        // Nothing degenerate or repeated is left, and the removals add up.
+        assert_eq!(
+            (m.collapsed_facets, m.zero_area_facets, m.duplicate_facets),
+            (0, 0, 0),
+            "{name}"
+        );
+        assert_eq!(
+            report.removed_collapsed,
+            s["collapsed_faces"].as_u64().unwrap() as usize,
+            "{name}"
+        );
+        assert_eq!(
+            report.removed_collapsed + report.removed_degenerate,
+            s["zero_area_faces"].as_u64().unwrap() as usize,
+            "{name}"
+        );
+        assert!(
+            report.removed_duplicates <= s["duplicate_faces"].as_u64().unwrap() as usize,
+            "{name}"
+        );
+        // Meshes that were closed but misoriented (or inward) come out
+        // oriented, outward, with the volume's magnitude preserved for those
+        // only inverted as a whole.
+        if s["closed"] == true && report.non_orientable_pieces == 0 {
+            assert!(c.is_oriented(), "{name}");
+            assert!(m.volume > 0.0, "{name}: {}", m.volume);
+            if s["oriented"] == true {
+                let v = s["volume"].as_f64().unwrap().abs();
+                assert!(
+                    crate::close(m.volume, v, 1e-9, 0.0),
+                    "{name}: {} vs {v}",
+                    m.volume
+                );
+            }
+        }
+        if report.is_unchanged() {
+            assert_eq!(clean.facets(), mesh.facets(), "{name}");
+        }
+    }
+}
