@@ -1,9 +1,51 @@
-//! Smoothing of triangle surfaces: uniform-Laplacian explicit steps, Taubin
-//! λ|μ band-pass filtering and the implicit `(M − τL)V = MV` solve, on a
-//! [`surface_core::Mesh`].
+//! Smoothing of noisy triangle surfaces, on a [`surface_core::Mesh`].
 //!
-//! The smoothers arrive with their own issue; until then this crate only fixes
-//! its place in the dependency graph (it depends on `surface-core` and never on
-//! `surface-bvh`).
+//! - [`Method`] picks the smoother: [`Explicit`] uniform-Laplacian steps,
+//!   [`Taubin`] λ|μ band-pass pairs (the default: λ = 0.5, μ = −0.53, 5 pairs),
+//!   or [`Implicit`] `(M − τL)V' = MV` solves with the cotangent Laplacian.
+//! - [`SmoothOptions`] adds constraints, all off in [`SmoothOptions::NONE`]:
+//!   a fixed [`Boundary`], a vertex mask, a feature lock by dihedral angle,
+//!   volume preservation.
+//! - [`Smoother`] runs a method on positions and returns a [`SmoothReport`]
+//!   (its [`Status`] says whether degenerate triangles were met), or a
+//!   [`SmoothError`] naming the bad input, and then the positions are untouched.
+//! - [`Operators`] exposes the cotangent Laplacian `L` and the lumped mass `M`;
+//!   [`mean_curvature`] and [`gaussian_curvature`] are built on them.
+//!
+//! Why uniform weights for the explicit steps: the area-normalised cotangent
+//! operator `M⁻¹L` has a huge largest eigenvalue on dense meshes (vertex areas
+//! of 1e-6 on a 100k-facet scan), so explicit steps with it blow up unless λ
+//! is tiny, while the uniform operator is stable for every λ ≤ 1. The implicit
+//! method is stable for every τ and may use the cotangent weights.
+//!
+//! ```
+//! use surface_core::{Mesh, glam::DVec3};
+//! use surface_smooth::{Method, SmoothOptions, Taubin, smooth};
+//!
+//! // An octahedron whose top vertex sticks out.
+//! let p = vec![DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y, DVec3::Z * 3.0, -DVec3::Z];
+//! let f = vec![[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]];
+//! let mesh = Mesh::from_indexed(p, f)?;
+//! let (smoothed, report) = smooth(&mesh, &Method::Taubin(Taubin::DEFAULT), &SmoothOptions::NONE)?;
+//! assert_eq!(report.laplacian_applications, 10);
+//! assert!(smoothed[4].z < 3.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! This crate depends on `surface-core` alone: never on `surface-bvh`.
 
 #![deny(missing_docs)]
+
+mod cotangent;
+mod curvature;
+mod implicit;
+mod method;
+mod options;
+mod smooth;
+mod uniform;
+
+pub use cotangent::Operators;
+pub use curvature::{gaussian_curvature, mean_curvature};
+pub use method::{Explicit, Implicit, Method, Taubin};
+pub use options::{Boundary, SmoothError, SmoothOptions, SmoothReport, Status};
+pub use smooth::{Smoother, smooth};

@@ -1,0 +1,108 @@
+//! The cotangent Laplacian `L` and the lumped mass `M` (Pinkall & Polthier
+//! 1993; Meyer, Desbrun, Schröder & Barr 2003).
+//!
+//! `L_ij = ½ (cot α_ij + cot β_ij)` for every edge `ij`, with `α`, `β` the
+//! angles opposite the edge, and `L_ii = −Σ_j L_ij`: symmetric, rows summing to
+//! zero, negative semidefinite (it is minus the stiffness matrix of linear
+//! finite elements). `M_ii` is one third of the area of the facets around `i`
+//! (barycentric lumping), so `Σ M_ii` is the surface area. Degenerate facets
+//! (area below the tolerance) contribute to neither: their cotangents are
+//! unbounded.
+
+use faer::sparse::{SparseColMat, Triplet};
+use glam::DVec3;
+use surface_core::{Aabb, Mesh};
+
+/// The cotangent Laplacian and the lumped mass of a mesh.
+#[derive(Clone, Debug)]
+pub struct Operators {
+    /// `L`, symmetric, `n × n`, both triangles stored.
+    pub laplacian: SparseColMat<usize, f64>,
+    /// The diagonal of `M` (vertex areas), `n` entries, each `≥ 0`.
+    pub mass: Vec<f64>,
+    /// Facets left out as degenerate.
+    pub degenerate_facets: usize,
+}
+
+/// For each facet, the three half cotangents opposite its sides
+/// (`[side 0 = (a,b), side 1 = (b,c), side 2 = (c,a)]`) and its area, or
+/// `None` when the facet is degenerate.
+pub(crate) fn facet_cotangents(p: [DVec3; 3], min_area: f64) -> Option<([f64; 3], f64)> {
+    let [a, b, c] = p;
+    let twice = (b - a).cross(c - a).length();
+    if !(twice > 2.0 * min_area) {
+        return None;
+    }
+    // cot of the angle at a corner = dot / |cross| of its two edges.
+    let cot = |o: DVec3, u: DVec3, v: DVec3| (u - o).dot(v - o) / twice;
+    Some((
+        [0.5 * cot(c, a, b), 0.5 * cot(a, b, c), 0.5 * cot(b, c, a)],
+        0.5 * twice,
+    ))
+}
+
+/// The absolute area below which a facet is degenerate.
+pub(crate) fn min_area(mesh: &Mesh, relative: f64) -> f64 {
+    let d = Aabb::of_points(mesh.positions()).map_or(0.0, |b| b.diagonal());
+    relative * d * d
+}
+
+impl Operators {
+    /// Assembles `L` and `M` at `positions` (one per vertex of `mesh`);
+    /// facets with area below `relative_min_area · diagonal²` are left out.
+    #[must_use]
+    pub fn at(mesh: &Mesh, positions: &[DVec3], relative_min_area: f64) -> Self {
+        let n = positions.len();
+        let tol = min_area(mesh, relative_min_area);
+        let mut triplets = Vec::with_capacity(mesh.facets().len() * 12);
+        let mut mass = vec![0.0; n];
+        let mut degenerate_facets = 0;
+        for f in mesh.facets() {
+            let p = f.map(|v| positions[v as usize]);
+            let Some((w, area)) = facet_cotangents(p, tol) else {
+                degenerate_facets += 1;
+                continue;
+            };
+            for (side, &wk) in w.iter().enumerate() {
+                let (i, j) = (f[side] as usize, f[(side + 1) % 3] as usize);
+                if i == j {
+                    continue;
+                }
+                triplets.push(Triplet::new(i, j, wk));
+                triplets.push(Triplet::new(j, i, wk));
+                triplets.push(Triplet::new(i, i, -wk));
+                triplets.push(Triplet::new(j, j, -wk));
+            }
+            for &v in f {
+                mass[v as usize] += area / 3.0;
+            }
+        }
+        let laplacian = SparseColMat::try_new_from_triplets(n, n, &triplets).expect("indices are in range");
+        Self {
+            laplacian,
+            mass,
+            degenerate_facets,
+        }
+    }
+
+    /// Assembles at the mesh's own positions.
+    #[must_use]
+    pub fn new(mesh: &Mesh, relative_min_area: f64) -> Self {
+        Self::at(mesh, mesh.positions(), relative_min_area)
+    }
+
+    /// `L · x` for one coordinate column.
+    #[must_use]
+    pub fn apply(&self, x: &[f64]) -> Vec<f64> {
+        let l = self.laplacian.as_ref();
+        let mut y = vec![0.0; x.len()];
+        for (j, &xj) in x.iter().enumerate() {
+            let rows = l.symbolic().row_idx_of_col_raw(j);
+            let vals = l.val_of_col(j);
+            for (&i, &v) in rows.iter().zip(vals) {
+                y[i] += v * xj;
+            }
+        }
+        y
+    }
+}

@@ -1,0 +1,242 @@
+//! [`Smoother`]: validation, pins, and the run of a [`Method`].
+
+use std::sync::OnceLock;
+
+use glam::DVec3;
+use rayon::prelude::*;
+use surface_core::{Aabb, Mesh};
+
+use crate::cotangent::min_area;
+use crate::uniform::Uniform;
+use crate::{Boundary, Method, SmoothError, SmoothOptions, SmoothReport, Status, implicit};
+
+/// A smoother for one mesh and one set of options.
+///
+/// Building it checks the options and finds the pinned vertices; the
+/// uniform-Laplacian arrays are built on first use (or by [`Smoother::prepare`]).
+/// It can then smooth any positions of that mesh, any number of times.
+#[derive(Debug)]
+pub struct Smoother<'m> {
+    mesh: &'m Mesh,
+    options: SmoothOptions,
+    /// Original vertex index → whether it must stay in place.
+    pinned: Vec<bool>,
+    uniform: OnceLock<Uniform>,
+}
+
+impl<'m> Smoother<'m> {
+    /// Checks `options` against `mesh` and finds the pinned vertices.
+    ///
+    /// # Errors
+    /// [`SmoothError`] for an empty surface or bad options.
+    pub fn new(mesh: &'m Mesh, options: &SmoothOptions) -> Result<Self, SmoothError> {
+        if mesh.facets().is_empty() {
+            return Err(SmoothError::EmptySurface);
+        }
+        options.validate(mesh.positions().len())?;
+        let pinned = pins(mesh, options);
+        Ok(Self {
+            mesh,
+            options: options.clone(),
+            pinned,
+            uniform: OnceLock::new(),
+        })
+    }
+
+    /// Builds what `method` needs before the first run (the neighbour arrays
+    /// in locality order for the uniform methods), so that a run measures
+    /// the smoothing alone.
+    pub fn prepare(&self, method: &Method) {
+        if !matches!(method, Method::Implicit(_)) {
+            self.uniform();
+        }
+    }
+
+    fn uniform(&self) -> &Uniform {
+        self.uniform.get_or_init(|| Uniform::new(self.mesh, &self.pinned))
+    }
+
+    /// Smooths `positions` (one per vertex of the mesh) in place.
+    ///
+    /// # Errors
+    /// [`SmoothError`] for bad parameters; `positions` are then untouched.
+    pub fn smooth(&self, method: &Method, positions: &mut [DVec3]) -> Result<SmoothReport, SmoothError> {
+        method.validate()?;
+        let n = self.mesh.positions().len();
+        if positions.len() != n {
+            return Err(SmoothError::PositionCount {
+                positions: positions.len(),
+                vertices: n,
+            });
+        }
+        if let Some(bad) = positions.iter().find(|p| !p.is_finite()) {
+            return Err(SmoothError::NotFinite {
+                parameter: "positions",
+                value: bad.max_element(),
+            });
+        }
+        let volume_before = if self.options.preserve_volume {
+            let c = self.mesh.connectivity();
+            let (v, _) = volume_and_centroid(self.mesh.facets(), positions);
+            if !(c.is_closed() && c.is_oriented()) || v == 0.0 {
+                return Err(SmoothError::NoVolume);
+            }
+            Some(v)
+        } else {
+            None
+        };
+        let tol = min_area(self.mesh, self.options.degenerate_area);
+        let mut report = match method {
+            Method::Implicit(imp) => {
+                let moving: Vec<bool> = self.pinned.iter().map(|&p| !p).collect();
+                let (degenerate, pinned) =
+                    implicit::run(self.mesh, positions, &moving, imp, self.options.degenerate_area)?;
+                SmoothReport {
+                    status: if degenerate > 0 {
+                        Status::Degenerate {
+                            triangles: degenerate,
+                            steps: 1,
+                        }
+                    } else {
+                        Status::Ok
+                    },
+                    laplacian_applications: 0,
+                    solves: imp.iterations as usize,
+                    pinned_vertices: pinned,
+                    volume_scale: None,
+                }
+            }
+            _ => self.run_uniform(method, positions, tol),
+        };
+        if let Some(v0) = volume_before {
+            let (v1, centre) = volume_and_centroid(self.mesh.facets(), positions);
+            if v1 != 0.0 && v1.signum() == v0.signum() {
+                let s = (v0 / v1).cbrt();
+                positions
+                    .par_iter_mut()
+                    .for_each(|p| *p = centre + s * (*p - centre));
+                report.volume_scale = Some(s);
+            }
+        }
+        Ok(report)
+    }
+
+    fn run_uniform(&self, method: &Method, positions: &mut [DVec3], tol: f64) -> SmoothReport {
+        let factors: Vec<f64> = match *method {
+            Method::Explicit(e) => vec![e.lambda; e.iterations as usize],
+            Method::Taubin(t) => (0..t.iterations).flat_map(|_| [t.lambda, t.mu]).collect(),
+            Method::Implicit(_) => unreachable!("handled by the caller"),
+        };
+        let u = self.uniform();
+        let mut cur = u.gather(positions);
+        let mut next = vec![DVec3::ZERO; cur.len()];
+        let (mut worst, mut steps) = (0usize, 0usize);
+        for &factor in &factors {
+            let degenerate = u.step(self.mesh, &cur, &mut next, factor, 2.0 * tol);
+            if !degenerate.is_empty() {
+                worst = worst.max(degenerate.len());
+                steps += 1;
+            }
+            std::mem::swap(&mut cur, &mut next);
+        }
+        u.scatter(&cur, positions);
+        SmoothReport {
+            status: if steps == 0 {
+                Status::Ok
+            } else {
+                Status::Degenerate {
+                    triangles: worst,
+                    steps,
+                }
+            },
+            laplacian_applications: factors.len(),
+            solves: 0,
+            pinned_vertices: u.pinned_count(),
+            volume_scale: None,
+        }
+    }
+}
+
+/// Smooths a copy of the mesh's positions; returns them with the report.
+///
+/// # Errors
+/// [`SmoothError`] for an empty surface or bad parameters.
+pub fn smooth(
+    mesh: &Mesh,
+    method: &Method,
+    options: &SmoothOptions,
+) -> Result<(Vec<DVec3>, SmoothReport), SmoothError> {
+    let smoother = Smoother::new(mesh, options)?;
+    let mut positions = mesh.positions().to_vec();
+    let report = smoother.smooth(method, &mut positions)?;
+    Ok((positions, report))
+}
+
+/// The vertices that stay in place under `options` (original indices).
+fn pins(mesh: &Mesh, options: &SmoothOptions) -> Vec<bool> {
+    let n = mesh.positions().len();
+    let c = mesh.connectivity();
+    let mut pinned: Vec<bool> = match &options.mask {
+        Some(mask) => mask.iter().map(|&m| !m).collect(),
+        None => vec![false; n],
+    };
+    let facet_normal = |f: usize| mesh.facet(f).try_normal();
+    let cos_limit = options.feature_angle.map(|deg| deg.to_radians().cos());
+    for (e, &[a, b]) in c.edges().iter().enumerate() {
+        let halves = c.edge_halfedges().row(e);
+        let pin = match halves.len() {
+            1 => options.boundary == Boundary::Fixed,
+            2 => cos_limit.is_some_and(|limit| {
+                let (f, g) = (halves[0] as usize / 3, halves[1] as usize / 3);
+                match (facet_normal(f), facet_normal(g)) {
+                    (Some(nf), Some(ng)) => {
+                        // Two facets that run the edge the same way are
+                        // misoriented: compare against the flipped normal.
+                        let same_way = {
+                            let dir = |h: usize| {
+                                let t = mesh.facets()[h / 3];
+                                t[h % 3] < t[(h % 3 + 1) % 3]
+                            };
+                            dir(halves[0] as usize) == dir(halves[1] as usize)
+                        };
+                        let ng = if same_way { -ng } else { ng };
+                        nf.dot(ng) < limit
+                    }
+                    _ => false,
+                }
+            }),
+            _ => cos_limit.is_some(),
+        };
+        if pin {
+            pinned[a as usize] = true;
+            pinned[b as usize] = true;
+        }
+    }
+    pinned
+}
+
+/// The signed volume (about the box centre) and the area-weighted centroid,
+/// summed in fixed chunks so that the result does not depend on threads.
+fn volume_and_centroid(facets: &[[u32; 3]], positions: &[DVec3]) -> (f64, DVec3) {
+    let r = Aabb::of_points(positions).map_or(DVec3::ZERO, |b| b.center());
+    let parts: Vec<(f64, f64, DVec3)> = facets
+        .par_chunks(1 << 14)
+        .map(|chunk| {
+            chunk.iter().fold((0.0, 0.0, DVec3::ZERO), |(v, a, c), f| {
+                let [p, q, s] = f.map(|i| positions[i as usize] - r);
+                let twice = (q - p).cross(s - p).length();
+                (
+                    v + p.dot(q.cross(s)) / 6.0,
+                    a + 0.5 * twice,
+                    c + (p + q + s) / 3.0 * (0.5 * twice),
+                )
+            })
+        })
+        .collect();
+    let (v, a, c) = parts
+        .into_iter()
+        .fold((0.0, 0.0, DVec3::ZERO), |(v, a, c), (pv, pa, pc)| {
+            (v + pv, a + pa, c + pc)
+        });
+    (v, if a > 0.0 { r + c / a } else { r })
+}

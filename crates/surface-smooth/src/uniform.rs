@@ -1,0 +1,326 @@
+//! The uniform-Laplacian engine behind [`Explicit`](crate::Explicit) and
+//! [`Taubin`](crate::Taubin) (Taubin, "A signal processing approach to fair
+//! surface design", SIGGRAPH 1995).
+//!
+//! `ΔV_i = (1/|N(i)|) Σ_{j ∈ N(i)} (V_j − V_i)` over the *distinct* neighbours of
+//! `i` (the unique undirected edges). On a closed manifold this equals the
+//! per-triangle accumulation in which every edge is visited twice; where an
+//! edge has one facet (a boundary) or three or more (non-manifold), the
+//! per-triangle accumulation would weight that neighbour 1× or 3× against 2×
+//! elsewhere, while here every neighbour weighs the same: the textbook operator.
+//!
+//! Speed comes from memory locality: the engine renumbers the vertices in
+//! breadth-first order over the mesh (each component from its lowest vertex),
+//! so that the neighbours read by a vertex lie in a narrow band of memory
+//! around it, and keeps its own neighbour arrays in that order. Each
+//! application is one parallel pass over the vertices, reading one buffer and
+//! writing the other; every vertex sums its neighbours in a fixed order, so the
+//! result is bit-identical for any number of threads.
+//!
+//! Degenerate triangles are found in the same pass: each facet is owned by its
+//! lowest vertex, whose neighbours include the facet's other corners, so the
+//! owner tests the facet's area on the differences `V_j − V_i` it has just
+//! computed. The pass assumes no facet is degenerate; when some are, the few
+//! vertices on the edges they invalidate are recomputed from the same input
+//! buffer, which gives exactly the result of a pass that knew beforehand.
+//! Collapsed facets (a repeated vertex) are degenerate in every step.
+
+use glam::DVec3;
+use rayon::prelude::*;
+use surface_core::Mesh;
+
+/// Vertices per parallel task.
+const CHUNK: usize = 8192;
+
+/// The uniform-Laplacian arrays of a mesh in locality order, with the pins.
+#[derive(Clone, Debug)]
+pub(crate) struct Uniform {
+    /// New index → original vertex index (a permutation).
+    order: Vec<u32>,
+    /// Original vertex index → new index (the inverse of `order`).
+    rank: Vec<u32>,
+    /// Row starts of `neighbours`, `order.len() + 1` entries.
+    offsets: Vec<u32>,
+    /// Distinct neighbours of each vertex, in new indices, ascending.
+    neighbours: Vec<u32>,
+    /// Whether each vertex (new index) moves.
+    moving: Vec<bool>,
+    /// Row starts of `owned`, `order.len() + 1` entries.
+    owned_offsets: Vec<u32>,
+    /// For each vertex, the non-collapsed facets it owns (it is their lowest
+    /// corner), as the positions of their two other corners in the vertex's
+    /// row of `neighbours`, in winding order.
+    owned: Vec<[u32; 2]>,
+    /// Original facet index of each entry of `owned`.
+    owned_origin: Vec<u32>,
+    /// Collapsed facets (original indices, ascending): degenerate in every step.
+    collapsed: Vec<u32>,
+}
+
+/// Breadth-first order over the neighbour graph, each component from its
+/// lowest vertex.
+fn breadth_first_order(mesh: &Mesh) -> Vec<u32> {
+    let graph = mesh.connectivity().vertex_neighbours();
+    let n = graph.rows();
+    let mut seen = vec![false; n];
+    let mut order = Vec::with_capacity(n);
+    for seed in 0..n {
+        if seen[seed] {
+            continue;
+        }
+        seen[seed] = true;
+        let mut head = order.len();
+        order.push(seed as u32);
+        while head < order.len() {
+            let v = order[head] as usize;
+            head += 1;
+            for &w in graph.row(v) {
+                if !seen[w as usize] {
+                    seen[w as usize] = true;
+                    order.push(w);
+                }
+            }
+        }
+    }
+    order
+}
+
+impl Uniform {
+    /// Builds the arrays; `pinned[v]` (original indices) keeps `v` in place.
+    pub(crate) fn new(mesh: &Mesh, pinned: &[bool]) -> Self {
+        let n = mesh.positions().len();
+        let order = breadth_first_order(mesh);
+        let mut rank = vec![0u32; n];
+        for (new, &old) in order.iter().enumerate() {
+            rank[old as usize] = new as u32;
+        }
+        let graph = mesh.connectivity().vertex_neighbours();
+        let mut offsets = Vec::with_capacity(n + 1);
+        offsets.push(0u32);
+        for &old in &order {
+            let last = *offsets.last().expect("starts with 0");
+            offsets.push(last + graph.row_len(old as usize) as u32);
+        }
+        let mut neighbours = vec![0u32; graph.values().len()];
+        {
+            let mut pieces = Vec::with_capacity(n.div_ceil(CHUNK));
+            let mut rest: &mut [u32] = &mut neighbours;
+            for start in (0..n).step_by(CHUNK) {
+                let end = (start + CHUNK).min(n);
+                let (head, tail) = rest.split_at_mut((offsets[end] - offsets[start]) as usize);
+                pieces.push((start, end, head));
+                rest = tail;
+            }
+            pieces.into_par_iter().for_each(|(start, end, out)| {
+                let mut at = 0;
+                for &old in &order[start..end] {
+                    let row = &mut out[at..at + graph.row_len(old as usize)];
+                    for (slot, &j) in row.iter_mut().zip(graph.row(old as usize)) {
+                        *slot = rank[j as usize];
+                    }
+                    row.sort_unstable();
+                    at += row.len();
+                }
+            });
+        }
+        let moving: Vec<bool> = (0..n)
+            .map(|i| !pinned[order[i] as usize] && offsets[i + 1] > offsets[i])
+            .collect();
+        // Each facet goes to its lowest new corner (a stable counting sort),
+        // with its other two corners as positions in that corner's row.
+        let mut collapsed = Vec::new();
+        let mut owner_of = Vec::with_capacity(mesh.facets().len());
+        for (k, f) in mesh.facets().iter().enumerate() {
+            let r = f.map(|v| rank[v as usize]);
+            if r[0] == r[1] || r[1] == r[2] || r[0] == r[2] {
+                collapsed.push(k as u32);
+                owner_of.push(None);
+            } else {
+                owner_of.push(Some(r));
+            }
+        }
+        let owner = |r: &[u32; 3]| r[0].min(r[1]).min(r[2]);
+        let mut owned_offsets = vec![0u32; n + 1];
+        for r in owner_of.iter().flatten() {
+            owned_offsets[owner(r) as usize + 1] += 1;
+        }
+        for i in 0..n {
+            owned_offsets[i + 1] += owned_offsets[i];
+        }
+        let total = owned_offsets[n] as usize;
+        let mut cursor = owned_offsets[..n].to_vec();
+        let mut owned = vec![[0u32; 2]; total];
+        let mut owned_origin = vec![0u32; total];
+        for (k, r) in owner_of.iter().enumerate() {
+            let Some(r) = r else { continue };
+            let o = owner(r);
+            let at = r.iter().position(|&v| v == o).expect("the owner is a corner");
+            let row = &neighbours[offsets[o as usize] as usize..offsets[o as usize + 1] as usize];
+            let local = |v: u32| row.binary_search(&v).expect("corners of a facet are neighbours") as u32;
+            let slot = &mut cursor[o as usize];
+            owned[*slot as usize] = [local(r[(at + 1) % 3]), local(r[(at + 2) % 3])];
+            owned_origin[*slot as usize] = k as u32;
+            *slot += 1;
+        }
+        Self {
+            order,
+            rank,
+            offsets,
+            neighbours,
+            moving,
+            owned_offsets,
+            owned,
+            owned_origin,
+            collapsed,
+        }
+    }
+
+    /// Vertices that do not move (pinned or without neighbours).
+    pub(crate) fn pinned_count(&self) -> usize {
+        self.moving.iter().filter(|&&m| !m).count()
+    }
+
+    /// Positions in the engine's order.
+    pub(crate) fn gather(&self, positions: &[DVec3]) -> Vec<DVec3> {
+        self.order
+            .par_iter()
+            .with_min_len(CHUNK)
+            .map(|&o| positions[o as usize])
+            .collect()
+    }
+
+    /// Writes engine-order positions back in the original order.
+    pub(crate) fn scatter(&self, ordered: &[DVec3], positions: &mut [DVec3]) {
+        positions
+            .par_iter_mut()
+            .with_min_len(CHUNK)
+            .zip(self.rank.par_iter())
+            .for_each(|(p, &r)| *p = ordered[r as usize]);
+    }
+
+    /// The edges (new indices, `lo < hi`) all of whose facets are degenerate,
+    /// sorted, and a per-vertex flag for their endpoints.
+    fn invalid_edges(&self, mesh: &Mesh, degenerate: &[u32]) -> (Vec<(u32, u32)>, Vec<bool>) {
+        let c = mesh.connectivity();
+        let mut invalid = Vec::new();
+        for &f in degenerate {
+            for s in 0..3 {
+                let Some(e) = c.halfedge_edge(3 * f as usize + s) else {
+                    continue;
+                };
+                let all = c
+                    .edge_halfedges()
+                    .row(e as usize)
+                    .iter()
+                    .all(|&h| degenerate.binary_search(&(h / 3)).is_ok());
+                if all {
+                    let [a, b] = c.edges()[e as usize].map(|v| self.rank[v as usize]);
+                    invalid.push((a.min(b), a.max(b)));
+                }
+            }
+        }
+        invalid.sort_unstable();
+        invalid.dedup();
+        let mut affected = vec![false; self.order.len()];
+        for &(a, b) in &invalid {
+            affected[a as usize] = true;
+            affected[b as usize] = true;
+        }
+        (invalid, affected)
+    }
+
+    /// One application `next = cur + factor · ΔV` over the moving vertices,
+    /// leaving out the edges whose facets are all degenerate at `cur` (doubled
+    /// area below `twice_min_area`). Returns those facets (original indices,
+    /// ascending).
+    pub(crate) fn step(
+        &self,
+        mesh: &Mesh,
+        cur: &[DVec3],
+        next: &mut [DVec3],
+        factor: f64,
+        twice_min_area: f64,
+    ) -> Vec<u32> {
+        let limit = twice_min_area * twice_min_area;
+        let found: Vec<Vec<u32>> = next
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .map(|(k, out)| {
+                let mut degenerate = Vec::new();
+                let mut scratch = Vec::with_capacity(64);
+                for (i, o) in (k * CHUNK..).zip(out.iter_mut()) {
+                    *o = self.vertex(i, cur, factor, limit, &mut scratch, &mut degenerate);
+                }
+                degenerate
+            })
+            .collect();
+        let mut degenerate: Vec<u32> = found
+            .into_iter()
+            .flatten()
+            .map(|at| self.owned_origin[at as usize])
+            .chain(self.collapsed.iter().copied())
+            .collect();
+        if degenerate.is_empty() {
+            return degenerate;
+        }
+        degenerate.sort_unstable();
+        let (invalid, affected) = self.invalid_edges(mesh, &degenerate);
+        for (i, &hit) in affected.iter().enumerate() {
+            if hit && self.moving[i] {
+                next[i] = self.without(i, cur, factor, &invalid);
+            }
+        }
+        degenerate
+    }
+
+    /// Vertex `i`'s new position, testing the facets it owns on the way
+    /// (entries of `owned` whose doubled area squared is below `limit` are
+    /// pushed to `degenerate`). `d` is scratch space for the differences.
+    #[inline]
+    fn vertex(
+        &self,
+        i: usize,
+        cur: &[DVec3],
+        factor: f64,
+        limit: f64,
+        d: &mut Vec<DVec3>,
+        degenerate: &mut Vec<u32>,
+    ) -> DVec3 {
+        let p = cur[i];
+        let row = &self.neighbours[self.offsets[i] as usize..self.offsets[i + 1] as usize];
+        let (from, to) = (self.owned_offsets[i] as usize, self.owned_offsets[i + 1] as usize);
+        d.clear();
+        d.extend(row.iter().map(|&j| cur[j as usize] - p));
+        let sum = d.iter().fold(DVec3::ZERO, |s, &x| s + x);
+        for (at, &[a, b]) in self.owned[from..to].iter().enumerate() {
+            // `!(x >= limit)` also catches a NaN.
+            if !(d[a as usize].cross(d[b as usize]).length_squared() >= limit) {
+                degenerate.push((from + at) as u32);
+            }
+        }
+        if self.moving[i] {
+            p + sum * (factor / row.len() as f64)
+        } else {
+            p
+        }
+    }
+
+    /// Vertex `i`'s new position with the `invalid` edges left out.
+    fn without(&self, i: usize, cur: &[DVec3], factor: f64, invalid: &[(u32, u32)]) -> DVec3 {
+        let p = cur[i];
+        let row = &self.neighbours[self.offsets[i] as usize..self.offsets[i + 1] as usize];
+        let (sum, count) = row.iter().fold((DVec3::ZERO, 0usize), |(s, n), &j| {
+            let key = ((i as u32).min(j), (i as u32).max(j));
+            if invalid.binary_search(&key).is_ok() {
+                (s, n)
+            } else {
+                (s + (cur[j as usize] - p), n + 1)
+            }
+        });
+        if count == 0 {
+            p
+        } else {
+            p + sum * (factor / count as f64)
+        }
+    }
+}

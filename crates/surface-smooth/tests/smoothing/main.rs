@@ -1,0 +1,147 @@
+//! Smoothing against independent references: Taubin's transfer function,
+//! brute-force Laplacians, analytic curvature, Gauss–Bonnet, and the noise and
+//! volume of known shapes.
+
+mod constraints;
+mod operators;
+mod quality;
+mod transfer;
+
+use glam::DVec3;
+use surface_core::Mesh;
+
+/// SplitMix64: a tiny generator whose sequence is fixed forever.
+pub(crate) struct Rng(u64);
+
+impl Rng {
+    pub(crate) fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+
+    pub(crate) fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in (0, 1).
+    pub(crate) fn uniform(&mut self) -> f64 {
+        ((self.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+
+    /// Standard normal (Box–Muller).
+    pub(crate) fn normal(&mut self) -> f64 {
+        let (u, v) = (self.uniform(), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+
+    /// A uniformly random unit vector.
+    pub(crate) fn direction(&mut self) -> DVec3 {
+        DVec3::new(self.normal(), self.normal(), self.normal()).normalize()
+    }
+}
+
+/// The unit icosahedron subdivided `levels` times, projected on the sphere of `radius`.
+pub(crate) fn icosphere(levels: u32, radius: f64) -> Mesh {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut p: Vec<DVec3> = [
+        (-1.0, t, 0.0),
+        (1.0, t, 0.0),
+        (-1.0, -t, 0.0),
+        (1.0, -t, 0.0),
+        (0.0, -1.0, t),
+        (0.0, 1.0, t),
+        (0.0, -1.0, -t),
+        (0.0, 1.0, -t),
+        (t, 0.0, -1.0),
+        (t, 0.0, 1.0),
+        (-t, 0.0, -1.0),
+        (-t, 0.0, 1.0),
+    ]
+    .iter()
+    .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
+    .collect();
+    let mut f: Vec<[u32; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..levels {
+        let mut mid = std::collections::HashMap::new();
+        let mut midpoint = |a: u32, b: u32, p: &mut Vec<DVec3>| {
+            *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                p.push(((p[a as usize] + p[b as usize]) / 2.0).normalize());
+                (p.len() - 1) as u32
+            })
+        };
+        let mut next = Vec::with_capacity(f.len() * 4);
+        for &[a, b, c] in &f {
+            let (ab, bc, ca) = (
+                midpoint(a, b, &mut p),
+                midpoint(b, c, &mut p),
+                midpoint(c, a, &mut p),
+            );
+            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        f = next;
+    }
+    Mesh::from_indexed(p.into_iter().map(|q| q * radius).collect(), f).unwrap()
+}
+
+/// Every vertex moved by N(0, σ) along a random direction, σ = `relative` × box diagonal.
+pub(crate) fn noisy(mesh: &Mesh, relative: f64, seed: u64) -> Mesh {
+    let diagonal = surface_core::Aabb::of_points(mesh.positions())
+        .unwrap()
+        .diagonal();
+    let mut rng = Rng::new(seed);
+    let p = mesh
+        .positions()
+        .iter()
+        .map(|&q| q + rng.direction() * (rng.normal() * relative * diagonal))
+        .collect();
+    Mesh::from_indexed(p, mesh.facets().to_vec()).unwrap()
+}
+
+/// The same facets at other positions.
+pub(crate) fn moved(mesh: &Mesh, positions: Vec<DVec3>) -> Mesh {
+    Mesh::from_indexed(positions, mesh.facets().to_vec()).unwrap()
+}
+
+/// The shared corpus, if present (required when `SURFACE_REQUIRE_CORPUS=1`).
+pub(crate) fn corpus_mesh(name: &str) -> Option<Mesh> {
+    let dir = std::env::var_os("SURFACE_CORPUS").map_or_else(
+        || std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"),
+        std::path::PathBuf::from,
+    );
+    let path = dir.join("meshes").join(name);
+    if !path.is_file() {
+        assert!(
+            std::env::var_os("SURFACE_REQUIRE_CORPUS").is_none_or(|v| v != "1"),
+            "SURFACE_REQUIRE_CORPUS=1 but {} is missing",
+            path.display()
+        );
+        eprintln!("skipping: no corpus at {}", dir.display());
+        return None;
+    }
+    let stl = surface_core::read_stl(&path, surface_core::ReadOptions::STRICT).unwrap();
+    Some(Mesh::from_stl(&stl, &surface_core::WeldOptions::EXACT).unwrap())
+}

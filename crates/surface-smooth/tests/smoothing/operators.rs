@@ -1,0 +1,191 @@
+//! The cotangent operators, curvature, the implicit solve and the Laplacian's
+//! neighbour rule, against brute force, analytic values and Gauss–Bonnet.
+
+use glam::DVec3;
+use surface_core::Mesh;
+use surface_smooth::{
+    Explicit, Implicit, Method, Operators, SmoothOptions, gaussian_curvature, mean_curvature, smooth,
+};
+
+use crate::{corpus_mesh, icosphere, moved, noisy};
+
+fn dense(ops: &Operators) -> Vec<Vec<f64>> {
+    let n = ops.mass.len();
+    let mut m = vec![vec![0.0; n]; n];
+    let l = ops.laplacian.as_ref();
+    for j in 0..n {
+        for (&i, &v) in l.symbolic().row_idx_of_col_raw(j).iter().zip(l.val_of_col(j)) {
+            m[i][j] += v;
+        }
+    }
+    m
+}
+
+#[test]
+fn laplacian_is_symmetric_with_zero_row_sums_and_mass_sums_to_area() {
+    let mesh = noisy(&icosphere(2, 1.0), 0.02, 4);
+    let ops = Operators::new(&mesh, 1e-14);
+    let l = dense(&ops);
+    let scale = l.iter().flatten().fold(0.0f64, |a, &x| a.max(x.abs()));
+    for i in 0..l.len() {
+        let row: f64 = l[i].iter().sum();
+        assert!(row.abs() <= 1e-12 * scale, "row {i} sums to {row}");
+        for j in 0..l.len() {
+            assert!((l[i][j] - l[j][i]).abs() <= 1e-12 * scale);
+        }
+    }
+    let area = mesh.measures().area;
+    assert!((ops.mass.iter().sum::<f64>() - area).abs() <= 1e-12 * area);
+}
+
+#[test]
+fn sphere_mean_curvature_is_one_over_the_radius() {
+    for r in [1.0, 3.5] {
+        let mesh = icosphere(4, r);
+        let mut h: Vec<f64> = mean_curvature(&mesh, 1e-14)
+            .into_iter()
+            .map(Option::unwrap)
+            .collect();
+        h.sort_by(f64::total_cmp);
+        let median = h[h.len() / 2];
+        assert!((median * r - 1.0).abs() < 0.02, "median H = {median} for r = {r}");
+    }
+}
+
+#[test]
+fn gauss_bonnet_holds_on_closed_corpus_meshes() {
+    let names = [
+        "bunny-npm.stl",
+        "trimesh-torus.stl",
+        "igl-fertility.stl",
+        "igl-3holes.stl",
+        "trimesh-unit_cube.stl",
+        "c3d-spot.stl",
+    ];
+    for name in names {
+        let Some(mesh) = corpus_mesh(name) else { return };
+        let c = mesh.connectivity();
+        assert!(c.is_closed(), "{name}");
+        let area = Operators::new(&mesh, 0.0).mass;
+        let k = gaussian_curvature(&mesh, 0.0);
+        let total: f64 = k.iter().zip(&area).map(|(k, a)| k.unwrap_or(0.0) * a).sum();
+        let expected = std::f64::consts::TAU * c.euler_characteristic() as f64;
+        assert!(
+            (total - expected).abs() <= 1e-9 * std::f64::consts::TAU,
+            "{name}: {total} vs {expected}"
+        );
+    }
+}
+
+/// `x · L x` summed over the coordinates: twice minus the Dirichlet energy.
+fn dirichlet(ops: &Operators, p: &[DVec3]) -> f64 {
+    (0..3)
+        .map(|k| {
+            let x: Vec<f64> = p.iter().map(|q| q[k]).collect();
+            let lx = ops.apply(&x);
+            -0.5 * x.iter().zip(&lx).map(|(a, b)| a * b).sum::<f64>()
+        })
+        .sum()
+}
+
+#[test]
+fn implicit_steps_lower_the_energy_and_stay_stable_at_huge_tau() {
+    let mesh = noisy(&icosphere(3, 1.0), 0.01, 8);
+    let ops = Operators::new(&mesh, 1e-14);
+    let e0 = dirichlet(&ops, mesh.positions());
+    let (p, report) = smooth(
+        &mesh,
+        &Method::Implicit(Implicit {
+            tau: 1.0,
+            iterations: 2,
+        }),
+        &SmoothOptions::NONE,
+    )
+    .unwrap();
+    assert_eq!(report.solves, 2);
+    assert!(dirichlet(&ops, &p) < e0, "the frozen-operator energy decreases");
+    let (q, _) = smooth(
+        &mesh,
+        &Method::Implicit(Implicit {
+            tau: 1e6,
+            iterations: 3,
+        }),
+        &SmoothOptions::NONE,
+    )
+    .unwrap();
+    let b = surface_core::Aabb::of_points(mesh.positions()).unwrap();
+    for x in &q {
+        assert!(x.is_finite());
+        assert!(
+            (*x - b.center()).length() <= b.diagonal(),
+            "{x} stays near the mesh"
+        );
+    }
+}
+
+#[test]
+fn the_laplacian_uses_distinct_neighbours() {
+    // Closed manifold: equals the per-triangle accumulation (each edge twice).
+    let closed = noisy(&icosphere(2, 1.0), 0.02, 2);
+    let lambda = 0.37;
+    let (p, _) = smooth(
+        &closed,
+        &Method::Explicit(Explicit {
+            lambda,
+            iterations: 1,
+        }),
+        &SmoothOptions::NONE,
+    )
+    .unwrap();
+    let per_triangle = |mesh: &Mesh| {
+        let n = mesh.positions().len();
+        let (mut sum, mut count) = (vec![DVec3::ZERO; n], vec![0usize; n]);
+        for f in mesh.facets() {
+            for s in 0..3 {
+                let (a, b) = (f[s] as usize, f[(s + 1) % 3] as usize);
+                let (pa, pb) = (mesh.positions()[a], mesh.positions()[b]);
+                sum[a] += pb - pa;
+                sum[b] += pa - pb;
+                count[a] += 1;
+                count[b] += 1;
+            }
+        }
+        (0..n)
+            .map(|i| mesh.positions()[i] + lambda * sum[i] / count[i] as f64)
+            .collect::<Vec<_>>()
+    };
+    for (a, b) in p.iter().zip(per_triangle(&closed)) {
+        assert!((*a - b).length() < 1e-12, "{a} vs {b}");
+    }
+    // An open fan: the per-triangle sum counts inner spokes twice and rim edges
+    // once; the textbook operator weighs every neighbour the same.
+    let fan = Mesh::from_indexed(
+        vec![
+            DVec3::ZERO,
+            DVec3::X,
+            DVec3::new(0.0, 1.0, 0.3),
+            DVec3::new(-1.0, 0.2, 0.0),
+        ],
+        vec![[0, 1, 2], [0, 2, 3]],
+    )
+    .unwrap();
+    let (p, _) = smooth(
+        &fan,
+        &Method::Explicit(Explicit {
+            lambda: 1.0,
+            iterations: 1,
+        }),
+        &SmoothOptions::NONE,
+    )
+    .unwrap();
+    let q = fan.positions();
+    assert!(
+        (p[0] - (q[1] + q[2] + q[3]) / 3.0).length() < 1e-15,
+        "vertex 0 goes to the mean of its 3 neighbours"
+    );
+    assert!(
+        (p[0] - per_triangle(&fan)[0]).length() > 1e-3,
+        "which the per-triangle rule does not give"
+    );
+    let _ = moved(&fan, p);
+}
