@@ -5,6 +5,7 @@
 //! with status 2.
 
 mod info;
+mod smooth;
 
 use std::process::ExitCode;
 
@@ -25,6 +26,11 @@ enum Command {
         after_help = "Examples:\n  surface info part.stl\n  surface info scan.stl --json\n  surface info cad.stl --weld-tolerance 1e-6 --lenient"
     )]
     Info(info::Args),
+    /// Smooth a noisy surface (Taubin by default) and write the result.
+    #[command(
+        after_help = "Examples:\n  surface smooth scan.stl -o smooth.stl\n  surface smooth scan.stl -o out.stl --lambda 0.7 --mu -0.75 --iterations 10 --json\n  surface smooth part.stl -o out.stl --method implicit --tau 2 --feature-angle 40\n  surface smooth shell.stl -o out.stl --method explicit --lambda 0.25 --fix-boundary"
+    )]
+    Smooth(smooth::Args),
 }
 
 fn main() -> ExitCode {
@@ -42,6 +48,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = std::panic::catch_unwind(|| match cli.command {
         Command::Info(args) => info::run(&args),
+        Command::Smooth(args) => smooth::run(&args),
     });
     match result {
         Ok(Ok(())) => ExitCode::SUCCESS,

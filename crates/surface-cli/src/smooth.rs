@@ -1,0 +1,169 @@
+//! `surface smooth IN -o OUT`: denoise a surface and report what changed.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use serde_json::json;
+use surface::core::{Mesh, ReadOptions, StlFormat, WeldOptions, read_stl, write_stl};
+use surface::smooth::{Boundary, Explicit, Implicit, Method, SmoothOptions, Smoother, Taubin};
+
+/// The smoothers, by name.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub(crate) enum MethodName {
+    /// λ|μ band-pass pairs: keeps the volume (the default).
+    Taubin,
+    /// Uniform-Laplacian steps: shrinks; a building block.
+    Explicit,
+    /// (M − τL)V' = MV with the cotangent Laplacian: stable for any τ.
+    Implicit,
+}
+
+/// Arguments of `surface smooth`.
+#[derive(clap::Args)]
+pub(crate) struct Args {
+    /// The STL file to smooth.
+    input: PathBuf,
+    /// Where to write the result (replaced atomically).
+    #[arg(short, long, value_name = "OUT")]
+    output: PathBuf,
+    /// The smoother.
+    #[arg(long, value_enum, default_value = "taubin")]
+    method: MethodName,
+    /// Step size λ in (0, 1] (taubin, explicit).
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    lambda: f64,
+    /// Inflating step μ < −λ (taubin).
+    #[arg(long, default_value_t = -0.53, allow_negative_numbers = true)]
+    mu: f64,
+    /// Pairs (taubin), steps (explicit) or solves (implicit); default 5, 1, 1.
+    #[arg(long)]
+    iterations: Option<u32>,
+    /// Time step in units of the mean edge length squared, > 0 (implicit).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    tau: f64,
+    /// Keep the vertices on boundary edges exactly in place.
+    #[arg(long)]
+    fix_boundary: bool,
+    /// Pin vertices on edges sharper than DEG degrees.
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    feature_angle: Option<f64>,
+    /// Rescale afterwards to the volume before (closed surfaces).
+    #[arg(long)]
+    preserve_volume: bool,
+    /// Write ASCII STL instead of binary.
+    #[arg(long)]
+    ascii: bool,
+    /// Print one JSON object instead of a summary.
+    #[arg(long)]
+    json: bool,
+}
+
+fn method(args: &Args) -> Method {
+    match args.method {
+        MethodName::Taubin => Method::Taubin(Taubin {
+            lambda: args.lambda,
+            mu: args.mu,
+            iterations: args.iterations.unwrap_or(Taubin::DEFAULT.iterations),
+        }),
+        MethodName::Explicit => Method::Explicit(Explicit {
+            lambda: args.lambda,
+            iterations: args.iterations.unwrap_or(Explicit::DEFAULT.iterations),
+        }),
+        MethodName::Implicit => Method::Implicit(Implicit {
+            tau: args.tau,
+            iterations: args.iterations.unwrap_or(Implicit::DEFAULT.iterations),
+        }),
+    }
+}
+
+/// The command-line name of the parameter a library error is about.
+fn flag_for(message: &str) -> &'static str {
+    for (word, flag) in [
+        ("lambda", "--lambda"),
+        ("mu", "--mu"),
+        ("tau", "--tau"),
+        ("iterations", "--iterations"),
+        ("feature_angle", "--feature-angle"),
+        ("preserve_volume", "--preserve-volume"),
+    ] {
+        if message.starts_with(&format!("{word} ")) || message.contains(&format!(" {word} ")) {
+            return flag;
+        }
+    }
+    "input"
+}
+
+pub(crate) fn run(args: &Args) -> Result<(), String> {
+    let method = method(args);
+    // Parameters are checked before any file is read or written.
+    method.validate().map_err(|e| format!("{}: {e}", flag_for(&e.to_string())))?;
+    let options = SmoothOptions {
+        boundary: if args.fix_boundary { Boundary::Fixed } else { Boundary::Free },
+        feature_angle: args.feature_angle,
+        preserve_volume: args.preserve_volume,
+        ..SmoothOptions::NONE
+    };
+    let stl = read_stl(&args.input, ReadOptions::STRICT).map_err(|e| e.to_string())?;
+    let name = stl.solids.first().map(|s| s.name.clone()).unwrap_or_default();
+    let mesh = Mesh::from_stl(&stl, &WeldOptions::EXACT).map_err(|e| format!("{}: {e}", args.input.display()))?;
+    drop(stl);
+    let before = mesh.measures();
+    let t0 = Instant::now();
+    let smoother = Smoother::new(&mesh, &options).map_err(|e| format!("{}: {e}", flag_for(&e.to_string())))?;
+    smoother.prepare(&method);
+    let setup = t0.elapsed().as_secs_f64();
+    let mut positions = mesh.positions().to_vec();
+    let t1 = Instant::now();
+    let report = smoother
+        .smooth(&method, &mut positions)
+        .map_err(|e| format!("{}: {e}", flag_for(&e.to_string())))?;
+    let seconds = t1.elapsed().as_secs_f64();
+    let smoothed = Mesh::from_indexed(positions, mesh.facets().to_vec()).map_err(|e| e.to_string())?;
+    let after = smoothed.measures();
+    let format = if args.ascii { StlFormat::Ascii } else { StlFormat::Binary };
+    write_stl(&args.output, &name, smoothed.pool().iter_facets(), format).map_err(|e| e.to_string())?;
+    let drift = 100.0 * (after.volume - before.volume) / before.volume;
+    let drop = 100.0 * (before.area - after.area) / before.area;
+    if args.json {
+        println!(
+            "{}",
+            json!({
+                "input": args.input.display().to_string(),
+                "output": args.output.display().to_string(),
+                "method": method.name(),
+                "volume_before": before.volume,
+                "volume_after": after.volume,
+                "volume_drift_percent": drift,
+                "area_before": before.area,
+                "area_after": after.area,
+                "area_drop_percent": drop,
+                "status": report.status.as_str(),
+                "degenerate_triangles": report.status.degenerate_triangles(),
+                "laplacian_applications": report.laplacian_applications,
+                "solves": report.solves,
+                "pinned_vertices": report.pinned_vertices,
+                "volume_scale": report.volume_scale,
+                "closed": mesh.connectivity().is_closed(),
+                "setup_seconds": setup,
+                "seconds": seconds,
+            })
+        );
+    } else {
+        println!("{} -> {} ({})", args.input.display(), args.output.display(), method.name());
+        println!("  volume  {} -> {}  ({drift:+.4}%)", before.volume, after.volume);
+        println!("  area    {} -> {}  (-{drop:.4}%)", before.area, after.area);
+        println!(
+            "  status  {} ({} degenerate triangles), {} Laplacian applications, {} solves, {} pinned vertices",
+            report.status.as_str(),
+            report.status.degenerate_triangles(),
+            report.laplacian_applications,
+            report.solves,
+            report.pinned_vertices
+        );
+        println!("  time    set-up {:.2} ms, smoothing {:.2} ms", setup * 1e3, seconds * 1e3);
+        if !mesh.connectivity().is_closed() {
+            println!("  note    the surface is not closed: its volume depends on the reference point");
+        }
+    }
+    Ok(())
+}

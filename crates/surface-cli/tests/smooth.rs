@@ -1,0 +1,121 @@
+//! `surface smooth` as a user runs it.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn surface(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_surface")).args(args).output().expect("runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("surface-cli-smooth-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+const BUNNY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/bunny.stl");
+
+#[test]
+fn json_reports_the_figures_and_the_output_reads_back() {
+    let out = scratch("bunny.stl");
+    let run = surface(&["smooth", BUNNY, "-o", out.to_str().unwrap(), "--json"]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let r: Value = serde_json::from_slice(&run.stdout).unwrap();
+    for key in [
+        "volume_before",
+        "volume_after",
+        "area_before",
+        "area_after",
+        "status",
+        "degenerate_triangles",
+        "laplacian_applications",
+        "setup_seconds",
+        "seconds",
+    ] {
+        assert!(!r[key].is_null(), "{key} missing from {r}");
+    }
+    assert_eq!(r["laplacian_applications"], 10);
+    assert_eq!(r["status"], "ok");
+    let info = surface(&["info", out.to_str().unwrap(), "--json"]);
+    let i: Value = serde_json::from_slice(&info.stdout).unwrap();
+    let (reported, measured) = (r["volume_after"].as_f64().unwrap(), i["volume"].as_f64().unwrap());
+    // The file stores f32: agreement to f32 precision.
+    assert!((reported - measured).abs() <= 1e-5 * reported, "{reported} vs {measured}");
+}
+
+#[test]
+fn a_band_pass_violation_exits_2_and_writes_nothing() {
+    let out = scratch("never.stl");
+    let run = surface(&["smooth", BUNNY, "-o", out.to_str().unwrap(), "--mu", "-0.4"]);
+    assert_eq!(run.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("--mu") && stderr.contains("band-pass"), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1);
+    assert!(!out.exists());
+    for bad in [["--lambda", "0"], ["--lambda", "1.5"], ["--iterations", "0"]] {
+        let run = surface(&["smooth", BUNNY, "-o", out.to_str().unwrap(), bad[0], bad[1]]);
+        assert_eq!(run.status.code(), Some(2), "{bad:?}");
+        assert!(String::from_utf8_lossy(&run.stderr).contains(bad[0]), "{bad:?}");
+        assert!(!out.exists());
+    }
+    let run = surface(&["smooth", BUNNY, "-o", out.to_str().unwrap(), "--method", "implicit", "--tau", "-1"]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("--tau"));
+    assert!(!out.exists());
+}
+
+/// The densely sampled closed meshes of the corpus (scans, subdivision and
+/// fine CAD surfaces), for which the band-pass filter is meant. On coarse
+/// meshes (a 12-facet cube, 100-facet CAD parts) every vertex is "high
+/// frequency" and any Laplacian filter rounds the shape off: those are
+/// checked with `--preserve-volume` below.
+const DENSE: &[&str] = &[
+    "bunny-npm", "c3d-horse", "c3d-spot", "c3d-nefertiti", "c3d-rocker-arm", "c3d-homer", "igl-bunny",
+    "igl-fertility", "igl-armadillo", "igl-fandisk", "igl-3holes", "igl-bumpy", "igl-screwdriver",
+    "igl-cheburashka", "trimesh-torus", "trimesh-unit_sphere", "trimesh-ballA", "trimesh-busted",
+    "trimesh-quadknot", "fossil-cube-04", "fossil-cube-06", "npstl-bwb",
+];
+
+#[test]
+fn defaults_keep_the_volume_of_dense_closed_corpus_meshes_within_one_percent() {
+    let dir = std::env::var_os("SURFACE_CORPUS").map_or_else(
+        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"),
+        PathBuf::from,
+    );
+    let Ok(text) = std::fs::read_to_string(dir.join("catalog.json")) else {
+        assert!(std::env::var_os("SURFACE_REQUIRE_CORPUS").is_none_or(|v| v != "1"), "no corpus");
+        eprintln!("skipping: no corpus at {}", dir.display());
+        return;
+    };
+    let text = text.replace("NaN", "null").replace("-Infinity", "null").replace("Infinity", "null");
+    let entries: Vec<Value> = serde_json::from_str(&text).unwrap();
+    let out = scratch("corpus.stl");
+    let (mut dense, mut all) = (0, 0);
+    for e in entries.iter().filter(|e| e["malformed"] != true) {
+        let s = &e["stats"];
+        if s["closed"] != true || s["oriented"] != true {
+            continue;
+        }
+        let path = dir.join(e["file"].as_str().unwrap());
+        let drift = |extra: &[&str]| {
+            let mut args = vec!["smooth", path.to_str().unwrap(), "-o", out.to_str().unwrap(), "--json"];
+            args.extend_from_slice(extra);
+            let run = surface(&args);
+            assert!(run.status.success(), "{}: {}", e["name"], String::from_utf8_lossy(&run.stderr));
+            let r: Value = serde_json::from_slice(&run.stdout).unwrap();
+            r["volume_drift_percent"].as_f64().unwrap()
+        };
+        if DENSE.contains(&e["name"].as_str().unwrap()) {
+            let d = drift(&[]);
+            assert!(d.abs() < 1.0, "{}: volume drift {d}%", e["name"]);
+            dense += 1;
+        }
+        let d = drift(&["--preserve-volume"]);
+        assert!(d.abs() < 1e-9, "{}: drift {d}% with --preserve-volume", e["name"]);
+        all += 1;
+    }
+    assert_eq!(dense, DENSE.len());
+    assert!(all > 50, "{all}");
+}
