@@ -4,8 +4,11 @@
 //! by the library crates. Every failure prints one line to stderr and exits
 //! with status 2.
 
+mod distance;
 mod info;
+mod points;
 mod smooth;
+mod winding;
 
 use std::process::ExitCode;
 
@@ -26,6 +29,16 @@ enum Command {
         after_help = "Examples:\n  surface info part.stl\n  surface info scan.stl --json\n  surface info cad.stl --weld-tolerance 1e-6 --lenient"
     )]
     Info(info::Args),
+    /// Print the distance from each point to the surface, then the closest point and facet.
+    #[command(
+        after_help = "Output: one line per point, `distance x y z facet`.\n\nExamples:\n  surface distance part.stl --points points.txt\n  surface distance part.stl --points - --signed < cells.xyz\n  surface distance scan.stl --points q.txt --signed --sign-method winding --timings"
+    )]
+    Distance(distance::Args),
+    /// Print the generalized winding number of each point (1 inside, 0 outside).
+    #[command(
+        after_help = "Examples:\n  surface winding part.stl --points points.txt\n  surface winding soup.stl --points q.txt --exact\n  surface winding scan.stl --points - --beta 4 --timings < q.xyz"
+    )]
+    Winding(winding::Args),
     /// Smooth a noisy surface (Taubin by default) and write the result.
     #[command(
         after_help = "Examples:\n  surface smooth scan.stl -o smooth.stl\n  surface smooth scan.stl -o out.stl --lambda 0.7 --mu -0.75 --iterations 10 --json\n  surface smooth part.stl -o out.stl --method implicit --tau 2 --feature-angle 40\n  surface smooth shell.stl -o out.stl --method explicit --lambda 0.25 --fix-boundary"
@@ -48,6 +61,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = std::panic::catch_unwind(|| match cli.command {
         Command::Info(args) => info::run(&args),
+        Command::Distance(args) => distance::run(&args),
+        Command::Winding(args) => winding::run(&args),
         Command::Smooth(args) => smooth::run(&args),
     });
     match result {

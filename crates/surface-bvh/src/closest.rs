@@ -1,0 +1,211 @@
+//! Exact closest points: a nearer-child-first traversal of the [`Bvh`] with
+//! squared box-distance pruning, and the leaf test of Ericson's *Real-Time
+//! Collision Detection* (2005, §5.1.5) in `f64`.
+//!
+//! The result equals brute force over all facets ([`closest_point_brute_force`])
+//! bit for bit: both call [`closest_point_on_triangle`], both keep the lowest
+//! facet index among equal squared distances, and the traversal prunes a box
+//! only when its distance exceeds the best one by more than any rounding error
+//! of the leaf test and of the `f32` box distance can explain (a margin of
+//! `2⁻²⁰` relative to the coordinate magnitude, far below the size of a leaf
+//! box, so it hardly changes which boxes are visited).
+
+use glam::DVec3;
+use rayon::prelude::*;
+use surface_core::Mesh;
+
+use crate::tree::{CHUNK, Stack, box_distance_squared, f32_up};
+use crate::{Bvh, Feature, QueryError, closest_point_on_triangle};
+
+/// The closest point of a surface to a query point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClosestPoint {
+    /// The closest point on the surface.
+    pub point: DVec3,
+    /// The squared distance from the query point to `point`.
+    pub squared_distance: f64,
+    /// The facet that holds `point` (the lowest index among equally close facets).
+    pub facet: usize,
+    /// Where on that facet `point` lies.
+    pub feature: Feature,
+}
+
+impl ClosestPoint {
+    /// The distance, `√squared_distance`.
+    #[must_use]
+    pub fn distance(&self) -> f64 {
+        self.squared_distance.sqrt()
+    }
+}
+
+/// The best candidate so far; `better` decides ties by the lowest facet index.
+#[derive(Clone, Copy)]
+struct Best {
+    squared: f64,
+    facet: u32,
+    point: DVec3,
+    feature: Feature,
+}
+
+impl Best {
+    #[inline(always)]
+    fn offer(&mut self, p: DVec3, corners: [DVec3; 3], facet: u32) -> bool {
+        let c = closest_point_on_triangle(p, corners);
+        if c.squared_distance < self.squared || (c.squared_distance == self.squared && facet < self.facet) {
+            *self = Self {
+                squared: c.squared_distance,
+                facet,
+                point: c.point,
+                feature: c.feature,
+            };
+            true
+        } else {
+            false
+        }
+    }
+
+    fn result(self) -> Option<ClosestPoint> {
+        (self.facet != u32::MAX).then_some(ClosestPoint {
+            point: self.point,
+            squared_distance: self.squared,
+            facet: self.facet as usize,
+            feature: self.feature,
+        })
+    }
+}
+
+const EMPTY: Best = Best {
+    squared: f64::INFINITY,
+    facet: u32::MAX,
+    point: DVec3::ZERO,
+    feature: Feature::Face,
+};
+
+/// `2⁻²⁰`: the pruning margin relative to the coordinate magnitude (`f32`
+/// box distances err by less than `2⁻²²` of it, the `f64` leaf test by less
+/// than `2⁻⁴⁸`).
+const SLACK_RELATIVE: f64 = 1.0 / 1_048_576.0;
+
+/// The pruning bound: boxes farther than this (squared) cannot hold a facet
+/// whose computed squared distance is at most `best`.
+#[inline(always)]
+fn prune_bound(best: f64, slack: f64) -> f32 {
+    let r = (best.sqrt() + slack) * (1.0 + SLACK_RELATIVE);
+    f32_up(r * r)
+}
+
+impl Bvh {
+    /// The closest point of the surface to `p`, `None` when the mesh has no
+    /// facets or `p` is not finite.
+    ///
+    /// ```
+    /// use surface_bvh::{Bvh, Feature};
+    /// use surface_core::{Facet, Mesh, WeldOptions, glam::DVec3};
+    ///
+    /// let mesh = Mesh::adopt_facets(&[Facet::new(DVec3::ZERO, DVec3::X, DVec3::Y)], &WeldOptions::EXACT)?;
+    /// let bvh = Bvh::new(&mesh)?;
+    /// let c = bvh.closest_point(DVec3::new(0.25, 0.25, 2.0)).unwrap();
+    /// assert_eq!((c.distance(), c.facet, c.feature), (2.0, 0, Feature::Face));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn closest_point(&self, p: DVec3) -> Option<ClosestPoint> {
+        let nodes = self.nodes();
+        if nodes.is_empty() || !p.is_finite() {
+            return None;
+        }
+        let facets = self.leaf_facets();
+        let slack = (self.magnitude() + p.abs().max_element()) * SLACK_RELATIVE;
+        let mut best = EMPTY;
+        let mut bound = f32::INFINITY;
+        let q = p.as_vec3a();
+        let mut stack: Stack<(u32, f32)> = Stack::for_depth(self.depth());
+        let mut current = Some(0u32);
+        loop {
+            let Some(index) = current.take() else {
+                match stack.pop() {
+                    Some((i, d2)) if d2 <= bound => current = Some(i),
+                    Some(_) => {}
+                    None => break,
+                }
+                continue;
+            };
+            let node = &nodes[index as usize];
+            if node.is_leaf() {
+                let start = node.first_index as usize;
+                let mut improved = false;
+                for f in &facets[start..start + node.prim_count as usize] {
+                    improved |= best.offer(p, f.corners, f.facet);
+                }
+                if improved {
+                    bound = prune_bound(best.squared, slack);
+                }
+                continue;
+            }
+            let (l, r) = (node.first_index, node.first_index + 1);
+            let dl = box_distance_squared(&nodes[l as usize], q);
+            let dr = box_distance_squared(&nodes[r as usize], q);
+            let (near, dn, far, df) = if dl <= dr { (l, dl, r, dr) } else { (r, dr, l, dl) };
+            if dn <= bound {
+                if df <= bound {
+                    stack.push((far, df));
+                }
+                current = Some(near);
+            }
+        }
+        best.result()
+    }
+
+    /// The closest points of many points, in parallel (fixed chunks, so the
+    /// result is the same for any thread count): `out[i]` receives
+    /// [`closest_point`](Self::closest_point)`(points[i])`.
+    ///
+    /// # Errors
+    /// [`QueryError::LengthMismatch`] when `out` is not as long as `points`.
+    pub fn closest_points(
+        &self,
+        points: &[DVec3],
+        out: &mut [Option<ClosestPoint>],
+    ) -> Result<(), QueryError> {
+        for_each_point(points, out, |p| self.closest_point(p))
+    }
+}
+
+/// Runs `f` on every point in parallel chunks of fixed size, writing `out`.
+pub(crate) fn for_each_point<T: Send>(
+    points: &[DVec3],
+    out: &mut [T],
+    f: impl Fn(DVec3) -> T + Sync,
+) -> Result<(), QueryError> {
+    if points.len() != out.len() {
+        return Err(QueryError::LengthMismatch {
+            points: points.len(),
+            out: out.len(),
+        });
+    }
+    points
+        .par_chunks(CHUNK)
+        .zip(out.par_chunks_mut(CHUNK))
+        .for_each(|(ps, os)| {
+            for (p, o) in ps.iter().zip(os) {
+                *o = f(*p);
+            }
+        });
+    Ok(())
+}
+
+/// The closest point by brute force over all facets of `mesh`, in facet
+/// order: the reference that [`Bvh::closest_point`] equals bit for bit.
+/// `None` when the mesh has no facets or `p` is not finite.
+#[must_use]
+pub fn closest_point_brute_force(mesh: &Mesh, p: DVec3) -> Option<ClosestPoint> {
+    if !p.is_finite() {
+        return None;
+    }
+    let positions = mesh.positions();
+    let mut best = EMPTY;
+    for (i, f) in mesh.facets().iter().enumerate() {
+        best.offer(p, f.map(|v| positions[v as usize]), i as u32);
+    }
+    best.result()
+}

@@ -1,0 +1,234 @@
+//! Signed distance: the exact closest point of the [`Bvh`] with a sign from
+//! the angle-weighted pseudo-normal (Bærentzen & Aanæs 2005) or from the
+//! generalized winding number (Barill et al. 2018), negative inside.
+//!
+//! The pseudo-normal sign is exact and costs nothing beyond the closest
+//! point, but only on a closed, consistently oriented surface: across a hole
+//! or a misoriented edge it flips arbitrarily. The winding number (inside
+//! when `w > 0.5`) degrades gracefully on open, non-manifold and
+//! self-intersecting meshes. [`SignMethod::Auto`] picks the pseudo-normal
+//! when [`Connectivity::is_closed`](surface_core::Connectivity::is_closed)
+//! and [`is_oriented`](surface_core::Connectivity::is_oriented) hold and the
+//! signed volume is positive (facets face outward), the winding number
+//! otherwise; so `Auto` always agrees with the winding number's definition
+//! of inside (`w > 0.5`) except where closed components overlap.
+//!
+//! Both follow the facets' orientation. On a closed surface oriented inward
+//! (negative volume), the pseudo-normal gives the sign of the complement
+//! (negative outside the shape) while the winding number is −1 inside it,
+//! hence "outside" by `w > 0.5`; on overlapping closed components, a point
+//! inside one component but nearest to another one from its outside is
+//! inside by the winding number and outside by the pseudo-normal.
+
+use glam::DVec3;
+use surface_core::measure::signed_volume_about;
+use surface_core::{Aabb, Mesh};
+
+use crate::closest::for_each_point;
+use crate::{BuildError, Bvh, ClosestPoint, PseudoNormals, QueryError, WindingAccuracy, WindingNumbers};
+
+/// Where the sign of a signed distance comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SignMethod {
+    /// The angle-weighted pseudo-normal at the closest point: exact on closed,
+    /// consistently oriented surfaces, unreliable elsewhere.
+    PseudoNormal,
+    /// The generalized winding number: inside when `w > 0.5`.
+    WindingNumber,
+    /// The pseudo-normal when the mesh is closed, oriented and faces
+    /// outward (positive volume), else the winding number.
+    Auto,
+}
+
+/// How [`SignedDistance`] decides signs; use a preset.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SignOptions {
+    /// The sign method.
+    pub method: SignMethod,
+    /// The accuracy of the winding number, when it is used.
+    pub winding: WindingAccuracy,
+}
+
+impl SignOptions {
+    /// [`SignMethod::Auto`], with fast winding numbers (`β = 2`).
+    pub const AUTO: Self = Self {
+        method: SignMethod::Auto,
+        winding: WindingAccuracy::FAST,
+    };
+    /// Always the pseudo-normal.
+    pub const PSEUDO_NORMAL: Self = Self {
+        method: SignMethod::PseudoNormal,
+        winding: WindingAccuracy::FAST,
+    };
+    /// Always the fast winding number (`β = 2`).
+    pub const WINDING_NUMBER: Self = Self {
+        method: SignMethod::WindingNumber,
+        winding: WindingAccuracy::FAST,
+    };
+}
+
+impl Default for SignOptions {
+    fn default() -> Self {
+        Self::AUTO
+    }
+}
+
+/// A signed distance with the closest point it comes from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SignedClosestPoint {
+    /// `±|p − closest.point|`: negative inside, positive outside (and `+0`
+    /// on the surface).
+    pub signed_distance: f64,
+    /// The closest point, its facet and feature.
+    pub closest: ClosestPoint,
+}
+
+/// The sign data: pseudo-normals or winding-number expansions.
+#[derive(Clone, Debug)]
+enum Sign {
+    Pseudo(Bvh, PseudoNormals),
+    Winding(WindingNumbers, WindingAccuracy),
+}
+
+/// Signed distances to a mesh: a [`Bvh`] and what its [`SignMethod`] needs.
+///
+/// ```
+/// use surface_bvh::{SignMethod, SignOptions, SignedDistance};
+/// use surface_core::{Mesh, glam::DVec3};
+///
+/// let positions = vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z];
+/// let mesh = Mesh::from_indexed(positions, vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])?;
+/// let sdf = SignedDistance::new(&mesh, &SignOptions::AUTO)?;
+/// assert_eq!(sdf.method(), SignMethod::PseudoNormal); // closed and oriented
+/// let inside = sdf.signed_distance(DVec3::new(0.1, 0.2, 0.3)).unwrap();
+/// assert!((inside.signed_distance + 0.1).abs() < 1e-15);
+/// assert_eq!(sdf.signed_distance(DVec3::new(-2.0, 0.0, 0.0)).unwrap().signed_distance, 2.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct SignedDistance {
+    /// The tree with the data for the resolved method (never `Auto`).
+    sign: Sign,
+}
+
+impl SignedDistance {
+    /// Builds the tree, then the pseudo-normals or the winding-number
+    /// expansions, as `options.method` resolves on `mesh`.
+    ///
+    /// # Errors
+    /// As [`Bvh::new`].
+    pub fn new(mesh: &Mesh, options: &SignOptions) -> Result<Self, BuildError> {
+        Self::from_bvh(Bvh::new(mesh)?, mesh, options)
+    }
+
+    /// Like [`new`](Self::new) with a tree already built from `mesh`.
+    ///
+    /// # Errors
+    /// [`BuildError::OtherMesh`] when `bvh` has not as many facets as `mesh`.
+    pub fn from_bvh(bvh: Bvh, mesh: &Mesh, options: &SignOptions) -> Result<Self, BuildError> {
+        if bvh.facet_count() != mesh.facets().len() {
+            return Err(BuildError::OtherMesh {
+                tree: bvh.facet_count(),
+                mesh: mesh.facets().len(),
+            });
+        }
+        let topology = mesh.connectivity();
+        let pseudo = match options.method {
+            SignMethod::PseudoNormal => true,
+            SignMethod::WindingNumber => false,
+            SignMethod::Auto => {
+                topology.is_closed() && topology.is_oriented() && {
+                    let pool = mesh.pool();
+                    let centre = Aabb::of_points(pool.positions()).map_or(DVec3::ZERO, |b| b.center());
+                    signed_volume_about(pool, centre) > 0.0
+                }
+            }
+        };
+        let sign = if pseudo {
+            Sign::Pseudo(bvh, PseudoNormals::new(mesh))
+        } else {
+            Sign::Winding(WindingNumbers::from_bvh(bvh), options.winding)
+        };
+        Ok(Self { sign })
+    }
+
+    /// The method in use ([`SignMethod::PseudoNormal`] or
+    /// [`SignMethod::WindingNumber`], never `Auto`).
+    #[must_use]
+    pub fn method(&self) -> SignMethod {
+        match self.sign {
+            Sign::Pseudo(..) => SignMethod::PseudoNormal,
+            Sign::Winding(..) => SignMethod::WindingNumber,
+        }
+    }
+
+    /// The tree.
+    #[must_use]
+    pub fn bvh(&self) -> &Bvh {
+        match &self.sign {
+            Sign::Pseudo(bvh, _) => bvh,
+            Sign::Winding(w, _) => w.bvh(),
+        }
+    }
+
+    /// The winding numbers, when the method is [`SignMethod::WindingNumber`].
+    #[must_use]
+    pub fn winding_numbers(&self) -> Option<&WindingNumbers> {
+        match &self.sign {
+            Sign::Pseudo(..) => None,
+            Sign::Winding(w, _) => Some(w),
+        }
+    }
+
+    /// The signed distance from `p` to the surface with its closest point;
+    /// `None` when the mesh has no facets or `p` is not finite.
+    #[must_use]
+    pub fn signed_distance(&self, p: DVec3) -> Option<SignedClosestPoint> {
+        let closest = self.bvh().closest_point(p)?;
+        let distance = closest.distance();
+        let inside = match &self.sign {
+            Sign::Pseudo(_, normals) => {
+                (p - closest.point).dot(normals.normal(closest.facet, closest.feature)) < 0.0
+            }
+            Sign::Winding(w, accuracy) => w.winding_number(p, *accuracy) > 0.5,
+        };
+        Some(SignedClosestPoint {
+            signed_distance: if inside && distance > 0.0 {
+                -distance
+            } else {
+                distance
+            },
+            closest,
+        })
+    }
+
+    /// Signed distances of many points in parallel (fixed chunks; the same
+    /// for any thread count) into `out`.
+    ///
+    /// # Errors
+    /// [`QueryError::LengthMismatch`] when `out` is not as long as `points`.
+    pub fn signed_distances(
+        &self,
+        points: &[DVec3],
+        out: &mut [Option<SignedClosestPoint>],
+    ) -> Result<(), QueryError> {
+        for_each_point(points, out, |p| self.signed_distance(p))
+    }
+
+    /// Checks the tree and the sign data.
+    ///
+    /// # Errors
+    /// A message naming the first broken invariant.
+    pub fn validate(&self) -> Result<(), String> {
+        match &self.sign {
+            Sign::Pseudo(bvh, normals) => {
+                bvh.validate()?;
+                if normals.facet_count() != bvh.facet_count() {
+                    return Err("pseudo-normals and tree differ in facet count".into());
+                }
+                normals.validate()
+            }
+            Sign::Winding(w, _) => w.validate(),
+        }
+    }
+}

@@ -1,0 +1,141 @@
+//! Shared test helpers: the corpus catalog, meshes made by hand and a
+//! bit-stable random generator.
+
+#![allow(dead_code, reason = "each test binary uses a different subset")]
+
+use std::path::PathBuf;
+
+use serde_json::Value;
+use surface_core::glam::DVec3;
+use surface_core::{Mesh, ReadOptions, WeldOptions, read_stl};
+
+/// The corpus folder and its catalog entries for valid meshes, or `None`
+/// (with a message) when absent; panics when absent and
+/// `SURFACE_REQUIRE_CORPUS=1`.
+pub(crate) fn corpus() -> Option<(PathBuf, Vec<Value>)> {
+    let dir = std::env::var_os("SURFACE_CORPUS").map_or_else(
+        || PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus")),
+        PathBuf::from,
+    );
+    let Ok(text) = std::fs::read_to_string(dir.join("catalog.json")) else {
+        assert!(
+            std::env::var_os("SURFACE_REQUIRE_CORPUS").is_none_or(|v| v != "1"),
+            "SURFACE_REQUIRE_CORPUS=1 but no corpus at {}",
+            dir.display()
+        );
+        eprintln!("skipping: no corpus at {}", dir.display());
+        return None;
+    };
+    let text = text
+        .replace("-Infinity", "null")
+        .replace("Infinity", "null")
+        .replace("NaN", "null");
+    let entries: Vec<Value> = serde_json::from_str(&text).expect("catalog parses");
+    Some((
+        dir,
+        entries.into_iter().filter(|e| e["malformed"] != true).collect(),
+    ))
+}
+
+/// Reads and welds (exactly) one corpus mesh.
+pub(crate) fn load(dir: &std::path::Path, entry: &Value) -> Mesh {
+    let path = dir.join(entry["file"].as_str().expect("file"));
+    let stl = read_stl(&path, ReadOptions::STRICT).expect("reads");
+    Mesh::from_stl(&stl, &WeldOptions::EXACT).expect("welds")
+}
+
+/// Whether the catalog says the mesh is closed and consistently oriented.
+pub(crate) fn closed_oriented(entry: &Value) -> bool {
+    entry["stats"]["closed"] == true && entry["stats"]["oriented"] == true
+}
+
+/// SplitMix64 with its own u64 → f64 map: the same numbers forever.
+pub(crate) struct Rng(pub(crate) u64);
+
+impl Rng {
+    pub(crate) fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1).
+    pub(crate) fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform in [-1, 1)³.
+    pub(crate) fn cube(&mut self) -> DVec3 {
+        DVec3::new(self.unit(), self.unit(), self.unit()) * 2.0 - 1.0
+    }
+}
+
+/// Points uniform in the box enlarged 1.2×, and points near the surface
+/// (facet samples offset by up to 1% of the diagonal).
+pub(crate) fn query_points(mesh: &Mesh, boxed: usize, near: usize, seed: u64) -> Vec<DVec3> {
+    let b = surface_core::Aabb::of_points(mesh.positions()).expect("non-empty");
+    let (c, half, diag) = (b.center(), 0.6 * (b.max - b.min), b.diagonal());
+    let mut rng = Rng(seed);
+    let mut points: Vec<DVec3> = (0..boxed).map(|_| c + half * rng.cube()).collect();
+    let n = mesh.facets().len() as u64;
+    for _ in 0..near {
+        let f = mesh.facet((rng.next_u64() % n) as usize);
+        let (u, v) = (rng.unit(), rng.unit());
+        let (u, v) = if u + v > 1.0 { (1.0 - u, 1.0 - v) } else { (u, v) };
+        let [a, b2, c2] = f.vertices;
+        points.push(a + (b2 - a) * u + (c2 - a) * v + rng.cube() * 0.01 * diag);
+    }
+    points
+}
+
+/// The unit cube [0, 1]³, outward oriented; `without` facets left out.
+pub(crate) fn cube(without: &[usize]) -> Mesh {
+    let positions = (0..8)
+        .map(|i| DVec3::new((i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2) as f64))
+        .collect();
+    let quads = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ];
+    let facets = quads
+        .iter()
+        .flat_map(|&[a, b, c, d]| [[a, b, c], [a, c, d]])
+        .enumerate()
+        .filter(|(i, _)| !without.contains(i))
+        .map(|(_, f)| f)
+        .collect();
+    Mesh::from_indexed(positions, facets).expect("valid")
+}
+
+/// A UV sphere of radius 1 about the origin, outward oriented, welded.
+pub(crate) fn sphere(rings: usize, segments: usize) -> Mesh {
+    let at = |i: usize, j: usize| {
+        if i == 0 || i == rings {
+            return DVec3::new(0.0, 0.0, if i == 0 { 1.0 } else { -1.0 });
+        }
+        let (t, p) = (
+            std::f64::consts::PI * i as f64 / rings as f64,
+            std::f64::consts::TAU * j as f64 / segments as f64,
+        );
+        DVec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos())
+    };
+    let mut facets = Vec::new();
+    for i in 0..rings {
+        for j in 0..segments {
+            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+            if i + 1 < rings {
+                facets.push(surface_core::Facet::new(a, b, c));
+            }
+            if i > 0 {
+                facets.push(surface_core::Facet::new(a, c, d));
+            }
+        }
+    }
+    Mesh::adopt_facets(&facets, &WeldOptions::EXACT).expect("welds")
+}

@@ -1,0 +1,107 @@
+//! `surface distance MESH --points FILE`: the distance from every point to
+//! the surface (signed with `--signed`), then the closest point and facet.
+
+use std::io::{BufWriter, Write};
+use std::path::PathBuf;
+use std::time::Instant;
+
+use surface::bvh::{Bvh, ClosestPoint, SignMethod, SignOptions, SignedClosestPoint, SignedDistance};
+use surface::core::{Mesh, ReadOptions, WeldOptions, read_stl};
+
+use crate::points::{read_points, seconds};
+
+/// Where the sign comes from (with `--signed`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum SignArg {
+    /// The pseudo-normal on closed, oriented, outward meshes, else the winding number.
+    Auto,
+    /// The angle-weighted pseudo-normal at the closest point.
+    Pseudo,
+    /// The generalized winding number (inside when w > 0.5).
+    Winding,
+}
+
+/// Arguments of `surface distance`.
+#[derive(clap::Args)]
+pub(crate) struct Args {
+    /// The STL file (ASCII or binary).
+    mesh: PathBuf,
+    /// The query points: `x y z` or `x,y,z` per line; `-` for standard input.
+    #[arg(long, value_name = "FILE")]
+    points: PathBuf,
+    /// Print signed distances (negative inside).
+    #[arg(long)]
+    signed: bool,
+    /// How the sign is decided (with --signed).
+    #[arg(long, value_enum, default_value_t = SignArg::Auto, requires = "signed")]
+    sign_method: SignArg,
+    /// Print {"build_seconds", "query_seconds", ...} as one JSON object to stderr.
+    #[arg(long)]
+    timings: bool,
+}
+
+pub(crate) fn run(args: &Args) -> Result<(), String> {
+    let stl = read_stl(&args.mesh, ReadOptions::STRICT).map_err(|e| e.to_string())?;
+    let mesh =
+        Mesh::from_stl(&stl, &WeldOptions::EXACT).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
+    let points = read_points(&args.points)?;
+    let build = Instant::now();
+    let rows: Vec<Option<(f64, ClosestPoint)>>;
+    let (build_seconds, query_seconds, method);
+    if args.signed {
+        let method_wanted = match args.sign_method {
+            SignArg::Auto => SignMethod::Auto,
+            SignArg::Pseudo => SignMethod::PseudoNormal,
+            SignArg::Winding => SignMethod::WindingNumber,
+        };
+        let options = SignOptions {
+            method: method_wanted,
+            ..SignOptions::AUTO
+        };
+        let sdf =
+            SignedDistance::new(&mesh, &options).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
+        build_seconds = seconds(build);
+        let query = Instant::now();
+        let mut out: Vec<Option<SignedClosestPoint>> = vec![None; points.len()];
+        sdf.signed_distances(&points, &mut out)
+            .map_err(|e| e.to_string())?;
+        query_seconds = seconds(query);
+        method = Some(sdf.method());
+        rows = out
+            .iter()
+            .map(|r| r.map(|s| (s.signed_distance, s.closest)))
+            .collect();
+    } else {
+        let bvh = Bvh::new(&mesh).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
+        build_seconds = seconds(build);
+        let query = Instant::now();
+        let mut out: Vec<Option<ClosestPoint>> = vec![None; points.len()];
+        bvh.closest_points(&points, &mut out).map_err(|e| e.to_string())?;
+        query_seconds = seconds(query);
+        method = None;
+        rows = out.iter().map(|r| r.map(|c| (c.distance(), c))).collect();
+    }
+    if rows.iter().any(Option::is_none) {
+        return Err(format!("{}: the mesh has no facets", args.mesh.display()));
+    }
+    let stdout = std::io::stdout();
+    let mut w = BufWriter::new(stdout.lock());
+    for (d, c) in rows.into_iter().flatten() {
+        let p = c.point;
+        writeln!(w, "{d:?} {:?} {:?} {:?} {}", p.x, p.y, p.z, c.facet)
+            .map_err(|e| format!("standard output: {e}"))?;
+    }
+    w.flush().map_err(|e| format!("standard output: {e}"))?;
+    if args.timings {
+        let timings = serde_json::json!({
+            "build_seconds": build_seconds,
+            "query_seconds": query_seconds,
+            "points": points.len(),
+            "facets": mesh.facets().len(),
+            "queries_per_second": points.len() as f64 / query_seconds,
+            "sign_method": method.map(|m| format!("{m:?}")),
+        });
+        eprintln!("{timings}");
+    }
+    Ok(())
+}

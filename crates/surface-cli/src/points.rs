@@ -1,0 +1,92 @@
+//! The points files of `surface distance` and `surface winding`: one point
+//! per line as `x y z` or `x,y,z` (spaces, tabs or commas, with optional
+//! spaces around commas), blank lines and `#` comments skipped; `-` reads
+//! standard input.
+
+use std::io::Read;
+use std::path::Path;
+
+use surface::glam::DVec3;
+
+/// Reads the points of `path` (`-` for standard input).
+///
+/// # Errors
+/// A message naming the file and the 1-based line of the first bad line, or
+/// the I/O error.
+pub(crate) fn read_points(path: &Path) -> Result<Vec<DVec3>, String> {
+    let name = path.display();
+    let mut text = String::new();
+    if path.as_os_str() == "-" {
+        std::io::stdin()
+            .read_to_string(&mut text)
+            .map_err(|e| format!("standard input: {e}"))?;
+    } else {
+        text = std::fs::read_to_string(path).map_err(|e| format!("{name}: {e}"))?;
+    }
+    parse_points(&text).map_err(|(line, why)| format!("{name}: line {line}: {why}"))
+}
+
+/// Parses points; the error gives the 1-based line and what is wrong.
+pub(crate) fn parse_points(text: &str) -> Result<Vec<DVec3>, (usize, String)> {
+    let mut points = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let content = line.split('#').next().unwrap_or("").trim();
+        if content.is_empty() {
+            continue;
+        }
+        let fields: Vec<&str> = content
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .filter(|f| !f.is_empty())
+            .collect();
+        if fields.len() != 3 {
+            return Err((
+                i + 1,
+                format!(
+                    "expected 3 numbers `x y z` or `x,y,z`, found {} fields",
+                    fields.len()
+                ),
+            ));
+        }
+        let mut xyz = [0.0; 3];
+        for (v, f) in xyz.iter_mut().zip(&fields) {
+            *v = f
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| (i + 1, format!("`{f}` is not a finite number")))?;
+        }
+        points.push(DVec3::from_array(xyz));
+    }
+    Ok(points)
+}
+
+/// Seconds since `start`.
+pub(crate) fn seconds(start: std::time::Instant) -> f64 {
+    start.elapsed().as_secs_f64()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn both_separators_comments_and_blank_lines_are_read() {
+        let pts = parse_points("1 2 3\n\n4,5,6  # a comment\n 7 ,\t8, 9e-1\r\n# only a comment\n").unwrap();
+        assert_eq!(
+            pts,
+            [
+                DVec3::new(1.0, 2.0, 3.0),
+                DVec3::new(4.0, 5.0, 6.0),
+                DVec3::new(7.0, 8.0, 0.9)
+            ]
+        );
+    }
+
+    #[test]
+    fn bad_lines_are_named() {
+        assert_eq!(parse_points("1 2 3\n1 2\n").unwrap_err().0, 2);
+        assert_eq!(parse_points("1 2 x\n").unwrap_err().0, 1);
+        assert_eq!(parse_points("0 0 0\n\n1 nan 2\n").unwrap_err().0, 3);
+        assert_eq!(parse_points("1 2 3 4\n").unwrap_err().0, 1);
+    }
+}

@@ -1,0 +1,161 @@
+//! `surface distance` and `surface winding` against the catalog's probe
+//! points (brute-force float64 values from the corpus's `stlstats.py`) on
+//! every closed, consistently oriented corpus mesh, as a user runs them.
+//! Skips when the corpus is absent unless `SURFACE_REQUIRE_CORPUS=1`.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::{Command, Output, Stdio};
+
+use serde_json::Value;
+
+fn corpus() -> Option<(PathBuf, Vec<Value>)> {
+    let dir = std::env::var_os("SURFACE_CORPUS").map_or_else(
+        || PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus")),
+        PathBuf::from,
+    );
+    let Ok(text) = std::fs::read_to_string(dir.join("catalog.json")) else {
+        assert!(
+            std::env::var_os("SURFACE_REQUIRE_CORPUS").is_none_or(|v| v != "1"),
+            "SURFACE_REQUIRE_CORPUS=1 but no corpus at {}",
+            dir.display()
+        );
+        eprintln!("skipping: no corpus at {}", dir.display());
+        return None;
+    };
+    let text = text
+        .replace("-Infinity", "null")
+        .replace("Infinity", "null")
+        .replace("NaN", "null");
+    Some((dir, serde_json::from_str(&text).expect("catalog parses")))
+}
+
+fn surface(args: &[&str], stdin: Option<&str>) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_surface"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("runs");
+    let mut input = child.stdin.take().expect("stdin");
+    input.write_all(stdin.unwrap_or("").as_bytes()).expect("writes");
+    drop(input);
+    child.wait_with_output().expect("finishes")
+}
+
+fn numbers(line: &str) -> Vec<f64> {
+    line.split_whitespace()
+        .map(|f| f.parse().expect("a number"))
+        .collect()
+}
+
+#[test]
+fn winding_exact_and_distance_reproduce_the_catalog_probes() {
+    let Some((dir, entries)) = corpus() else { return };
+    let mut checked = 0;
+    for e in entries
+        .iter()
+        .filter(|e| e["malformed"] != true && e["stats"]["closed"] == true && e["stats"]["oriented"] == true)
+    {
+        let name = e["name"].as_str().unwrap();
+        let mesh = dir.join(e["file"].as_str().unwrap());
+        let mesh = mesh.to_str().unwrap();
+        let probes: Vec<&Value> = e["probes"].as_object().expect("probes").values().collect();
+        // Print with `{:?}` (shortest round trip) so the points are the catalog's exactly.
+        let text: String = probes
+            .iter()
+            .map(|p| {
+                let c: Vec<String> = p["point"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|v| format!("{:?}", v.as_f64().unwrap()))
+                    .collect();
+                c.join(" ") + "\n"
+            })
+            .collect();
+        let out = surface(&["winding", mesh, "--points", "-", "--exact"], Some(&text));
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let lines: Vec<&str> = std::str::from_utf8(&out.stdout).unwrap().lines().collect();
+        assert_eq!(lines.len(), probes.len(), "{name}");
+        for (line, p) in lines.iter().zip(&probes) {
+            let (got, want) = (numbers(line)[0], p["winding_number"].as_f64().unwrap());
+            assert!((got - want).abs() <= 1e-6, "{name}: winding {got} vs {want}");
+        }
+        for extra in [
+            &[][..],
+            &["--signed"][..],
+            &["--signed", "--sign-method", "winding"][..],
+        ] {
+            let mut args = vec!["distance", mesh, "--points", "-"];
+            args.extend_from_slice(extra);
+            let out = surface(&args, Some(&text));
+            assert!(
+                out.status.success(),
+                "{name}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let lines: Vec<&str> = std::str::from_utf8(&out.stdout).unwrap().lines().collect();
+            assert_eq!(lines.len(), probes.len(), "{name}");
+            for (line, p) in lines.iter().zip(&probes) {
+                let row = numbers(line);
+                assert_eq!(row.len(), 5, "{name}: `{line}`: distance x y z facet");
+                let (got, want) = (row[0], p["unsigned_distance"].as_f64().unwrap());
+                assert!(
+                    (got.abs() - want).abs() <= 1e-9 * want,
+                    "{name} {extra:?}: distance {got} vs {want}"
+                );
+                let w = p["winding_number"].as_f64().unwrap();
+                if extra.is_empty() {
+                    assert!(got >= 0.0);
+                } else if (w - 0.5).abs() > 0.25 {
+                    assert_eq!(got < 0.0, w > 0.5, "{name} {extra:?}: sign of {got} with w = {w}");
+                }
+                assert!(row[4] >= 0.0 && row[4].fract() == 0.0, "{name}: facet index");
+            }
+        }
+        checked += 1;
+    }
+    assert!(checked >= 50, "{checked}");
+}
+
+#[test]
+fn timings_are_one_json_object_on_stderr() {
+    let mesh = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/bunny.stl");
+    for args in [
+        &["distance", mesh, "--points", "-", "--signed", "--timings"][..],
+        &["winding", mesh, "--points", "-", "--timings"][..],
+    ] {
+        let out = surface(args, Some("0 0 0\n1,2,3\n"));
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert_eq!(std::str::from_utf8(&out.stdout).unwrap().lines().count(), 2);
+        let t: Value = serde_json::from_slice(&out.stderr).expect("one JSON object");
+        assert!(t["build_seconds"].as_f64().is_some_and(|s| s >= 0.0), "{t}");
+        assert!(t["query_seconds"].as_f64().is_some_and(|s| s >= 0.0), "{t}");
+    }
+}
+
+#[test]
+fn a_bad_points_line_is_an_error_naming_it_with_status_2() {
+    let mesh = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/bunny.stl");
+    let file = std::env::temp_dir().join(format!("surface-bad-points-{}.txt", std::process::id()));
+    std::fs::write(&file, "0 0 0\n1 2\n").unwrap();
+    for sub in ["distance", "winding"] {
+        let out = surface(&[sub, mesh, "--points", file.to_str().unwrap()], None);
+        assert_eq!(out.status.code(), Some(2), "{sub}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("line 2") && err.lines().count() == 1, "{sub}: {err}");
+        assert!(out.stdout.is_empty());
+    }
+    let out = surface(
+        &["winding", mesh, "--points", "-", "--beta", "0.5"],
+        Some("0 0 0\n"),
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let _ = std::fs::remove_file(file);
+}
