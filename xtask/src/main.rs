@@ -3,8 +3,18 @@
 //! - `check-deps`: the dependency direction of ARCHITECTURE.md holds
 //!   (core ← bvh, core ← smooth, {core, bvh, smooth} ← surface ← cli), read
 //!   from `cargo tree`, normal dependencies only.
+//! - `make-doc-images [--check]`: writes `fixtures/bunny-noisy.stl` and the
+//!   figures of `docs/images/` (noisy bunny, Taubin, explicit); with `--check`,
+//!   fails when the committed files differ from what would be written.
 
+mod noise;
+mod render;
+
+use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
+
+use surface::core::{Mesh, ReadOptions, StlFormat, WeldOptions, read_stl, read_stl_bytes};
+use surface::smooth::{Explicit, Method, SmoothOptions, Taubin, smooth};
 
 /// For each crate, the packages that must not appear among its normal dependencies.
 const FORBIDDEN: &[(&str, &[&str])] = &[
@@ -34,7 +44,8 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("check-deps") => check_deps(),
-        _ => Err("usage: cargo xtask check-deps".to_string()),
+        Some("make-doc-images") => make_doc_images(args.iter().any(|a| a == "--check")),
+        _ => Err("usage: cargo xtask check-deps | make-doc-images [--check]".to_string()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -90,5 +101,108 @@ fn check_deps() -> Result<(), String> {
         Ok(())
     } else {
         Err(format!("dependency direction broken: {}", broken.join("; ")))
+    }
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask lives in the workspace")
+        .to_path_buf()
+}
+
+/// The seed of the doc figures' noise.
+const SEED: u64 = 2026;
+/// The noise amplitude, relative to the bounding-box diagonal.
+const NOISE: f64 = 0.01;
+
+/// The noisy bunny as its STL bytes (`f32`, as every reader will see it).
+fn noisy_bunny(clean: &Mesh) -> Result<Vec<u8>, String> {
+    let diagonal = surface::core::Aabb::of_points(clean.positions())
+        .ok_or("empty bunny")?
+        .diagonal();
+    let mut noise = noise::Noise::new(SEED);
+    let positions: Vec<_> = clean
+        .positions()
+        .iter()
+        .map(|&p| {
+            let d = noise.direction();
+            p + d * (noise.gaussian() * NOISE * diagonal)
+        })
+        .collect();
+    let noisy = Mesh::from_indexed(positions, clean.facets().to_vec()).map_err(|e| e.to_string())?;
+    let mut bytes = Vec::new();
+    let name = format!("bunny with 1% Gaussian noise, seed {SEED}");
+    surface::core::stl::write_stl_to(&mut bytes, &name, noisy.pool().iter_facets(), StlFormat::Binary)
+        .map_err(|e| e.to_string())?;
+    Ok(bytes)
+}
+
+fn make_doc_images(check: bool) -> Result<(), String> {
+    let root = root();
+    let stl = read_stl(root.join("fixtures/bunny.stl"), ReadOptions::STRICT).map_err(|e| e.to_string())?;
+    let clean = Mesh::from_stl(&stl, &WeldOptions::EXACT).map_err(|e| e.to_string())?;
+    let noisy_bytes = noisy_bunny(&clean)?;
+    let noisy_stl = read_stl_bytes(&noisy_bytes, ReadOptions::STRICT).map_err(|e| e.to_string())?;
+    let noisy = Mesh::from_stl(&noisy_stl, &WeldOptions::EXACT).map_err(|e| e.to_string())?;
+    let taubin = Method::Taubin(Taubin::DEFAULT);
+    let explicit = Method::Explicit(Explicit {
+        lambda: 0.5,
+        iterations: taubin.laplacian_applications() as u32,
+    });
+    let mut figures = vec![("fixtures/bunny-noisy.stl".to_string(), noisy_bytes)];
+    let view = render::View::framing(&noisy, 0.45, 420, 420);
+    let colour = [0.86, 0.72, 0.55];
+    figures.push((
+        "docs/images/bunny-noisy.png".into(),
+        render::png(view.width, view.height, &view.render(&noisy, colour)),
+    ));
+    println!(
+        "noisy:    volume {:.6}, area {:.6}",
+        noisy.measures().volume,
+        noisy.measures().area
+    );
+    for (name, method) in [("taubin", taubin), ("explicit", explicit)] {
+        let (p, report) = smooth(&noisy, &method, &SmoothOptions::NONE).map_err(|e| e.to_string())?;
+        let m = Mesh::from_indexed(p, noisy.facets().to_vec()).map_err(|e| e.to_string())?;
+        let (v0, a0) = (noisy.measures().volume, noisy.measures().area);
+        let (v, a) = (m.measures().volume, m.measures().area);
+        println!(
+            "{name:9} volume {v:.6} ({:+.3}%), area {a:.6} ({:+.3}%), {} applications, {}",
+            100.0 * (v - v0) / v0,
+            100.0 * (a - a0) / a0,
+            report.laplacian_applications,
+            report.status.as_str()
+        );
+        figures.push((
+            format!("docs/images/bunny-{name}.png"),
+            render::png(view.width, view.height, &view.render(&m, colour)),
+        ));
+    }
+    let mut stale = Vec::new();
+    for (path, bytes) in &figures {
+        let full = root.join(path);
+        if check {
+            if std::fs::read(&full).ok().as_deref() != Some(bytes.as_slice()) {
+                stale.push(path.clone());
+            }
+        } else {
+            if let Some(dir) = full.parent() {
+                std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            }
+            std::fs::write(&full, bytes).map_err(|e| format!("{}: {e}", full.display()))?;
+            println!("wrote {path} ({} bytes)", bytes.len());
+        }
+    }
+    if stale.is_empty() {
+        if check {
+            println!("make-doc-images --check: {} files up to date", figures.len());
+        }
+        Ok(())
+    } else {
+        Err(format!(
+            "stale (run `cargo xtask make-doc-images`): {}",
+            stale.join(", ")
+        ))
     }
 }

@@ -96,20 +96,28 @@ fn flag_for(message: &str) -> &'static str {
 pub(crate) fn run(args: &Args) -> Result<(), String> {
     let method = method(args);
     // Parameters are checked before any file is read or written.
-    method.validate().map_err(|e| format!("{}: {e}", flag_for(&e.to_string())))?;
+    method
+        .validate()
+        .map_err(|e| format!("{}: {e}", flag_for(&e.to_string())))?;
     let options = SmoothOptions {
-        boundary: if args.fix_boundary { Boundary::Fixed } else { Boundary::Free },
+        boundary: if args.fix_boundary {
+            Boundary::Fixed
+        } else {
+            Boundary::Free
+        },
         feature_angle: args.feature_angle,
         preserve_volume: args.preserve_volume,
         ..SmoothOptions::NONE
     };
     let stl = read_stl(&args.input, ReadOptions::STRICT).map_err(|e| e.to_string())?;
     let name = stl.solids.first().map(|s| s.name.clone()).unwrap_or_default();
-    let mesh = Mesh::from_stl(&stl, &WeldOptions::EXACT).map_err(|e| format!("{}: {e}", args.input.display()))?;
+    let mesh =
+        Mesh::from_stl(&stl, &WeldOptions::EXACT).map_err(|e| format!("{}: {e}", args.input.display()))?;
     drop(stl);
     let before = mesh.measures();
     let t0 = Instant::now();
-    let smoother = Smoother::new(&mesh, &options).map_err(|e| format!("{}: {e}", flag_for(&e.to_string())))?;
+    let smoother =
+        Smoother::new(&mesh, &options).map_err(|e| format!("{}: {e}", flag_for(&e.to_string())))?;
     smoother.prepare(&method);
     let setup = t0.elapsed().as_secs_f64();
     let mut positions = mesh.positions().to_vec();
@@ -120,7 +128,11 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     let seconds = t1.elapsed().as_secs_f64();
     let smoothed = Mesh::from_indexed(positions, mesh.facets().to_vec()).map_err(|e| e.to_string())?;
     let after = smoothed.measures();
-    let format = if args.ascii { StlFormat::Ascii } else { StlFormat::Binary };
+    let format = if args.ascii {
+        StlFormat::Ascii
+    } else {
+        StlFormat::Binary
+    };
     write_stl(&args.output, &name, smoothed.pool().iter_facets(), format).map_err(|e| e.to_string())?;
     let drift = 100.0 * (after.volume - before.volume) / before.volume;
     let drop = 100.0 * (before.area - after.area) / before.area;
@@ -149,7 +161,12 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             })
         );
     } else {
-        println!("{} -> {} ({})", args.input.display(), args.output.display(), method.name());
+        println!(
+            "{} -> {} ({})",
+            args.input.display(),
+            args.output.display(),
+            method.name()
+        );
         println!("  volume  {} -> {}  ({drift:+.4}%)", before.volume, after.volume);
         println!("  area    {} -> {}  (-{drop:.4}%)", before.area, after.area);
         println!(
@@ -160,7 +177,11 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             report.solves,
             report.pinned_vertices
         );
-        println!("  time    set-up {:.2} ms, smoothing {:.2} ms", setup * 1e3, seconds * 1e3);
+        println!(
+            "  time    set-up {:.2} ms, smoothing {:.2} ms",
+            setup * 1e3,
+            seconds * 1e3
+        );
         if !mesh.connectivity().is_closed() {
             println!("  note    the surface is not closed: its volume depends on the reference point");
         }

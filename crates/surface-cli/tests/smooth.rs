@@ -6,7 +6,10 @@ use std::process::{Command, Output};
 use serde_json::Value;
 
 fn surface(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_surface")).args(args).output().expect("runs")
+    Command::new(env!("CARGO_BIN_EXE_surface"))
+        .args(args)
+        .output()
+        .expect("runs")
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -42,7 +45,10 @@ fn json_reports_the_figures_and_the_output_reads_back() {
     let i: Value = serde_json::from_slice(&info.stdout).unwrap();
     let (reported, measured) = (r["volume_after"].as_f64().unwrap(), i["volume"].as_f64().unwrap());
     // The file stores f32: agreement to f32 precision.
-    assert!((reported - measured).abs() <= 1e-5 * reported, "{reported} vs {measured}");
+    assert!(
+        (reported - measured).abs() <= 1e-5 * reported,
+        "{reported} vs {measured}"
+    );
 }
 
 #[test]
@@ -51,7 +57,10 @@ fn a_band_pass_violation_exits_2_and_writes_nothing() {
     let run = surface(&["smooth", BUNNY, "-o", out.to_str().unwrap(), "--mu", "-0.4"]);
     assert_eq!(run.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&run.stderr);
-    assert!(stderr.contains("--mu") && stderr.contains("band-pass"), "{stderr}");
+    assert!(
+        stderr.contains("--mu") && stderr.contains("band-pass"),
+        "{stderr}"
+    );
     assert_eq!(stderr.lines().count(), 1);
     assert!(!out.exists());
     for bad in [["--lambda", "0"], ["--lambda", "1.5"], ["--iterations", "0"]] {
@@ -60,7 +69,16 @@ fn a_band_pass_violation_exits_2_and_writes_nothing() {
         assert!(String::from_utf8_lossy(&run.stderr).contains(bad[0]), "{bad:?}");
         assert!(!out.exists());
     }
-    let run = surface(&["smooth", BUNNY, "-o", out.to_str().unwrap(), "--method", "implicit", "--tau", "-1"]);
+    let run = surface(&[
+        "smooth",
+        BUNNY,
+        "-o",
+        out.to_str().unwrap(),
+        "--method",
+        "implicit",
+        "--tau",
+        "-1",
+    ]);
     assert_eq!(run.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&run.stderr).contains("--tau"));
     assert!(!out.exists());
@@ -72,10 +90,28 @@ fn a_band_pass_violation_exits_2_and_writes_nothing() {
 /// frequency" and any Laplacian filter rounds the shape off: those are
 /// checked with `--preserve-volume` below.
 const DENSE: &[&str] = &[
-    "bunny-npm", "c3d-horse", "c3d-spot", "c3d-nefertiti", "c3d-rocker-arm", "c3d-homer", "igl-bunny",
-    "igl-fertility", "igl-armadillo", "igl-fandisk", "igl-3holes", "igl-bumpy", "igl-screwdriver",
-    "igl-cheburashka", "trimesh-torus", "trimesh-unit_sphere", "trimesh-ballA", "trimesh-busted",
-    "trimesh-quadknot", "fossil-cube-04", "fossil-cube-06", "npstl-bwb",
+    "bunny-npm",
+    "c3d-horse",
+    "c3d-spot",
+    "c3d-nefertiti",
+    "c3d-rocker-arm",
+    "c3d-homer",
+    "igl-bunny",
+    "igl-fertility",
+    "igl-armadillo",
+    "igl-fandisk",
+    "igl-3holes",
+    "igl-bumpy",
+    "igl-screwdriver",
+    "igl-cheburashka",
+    "trimesh-torus",
+    "trimesh-unit_sphere",
+    "trimesh-ballA",
+    "trimesh-busted",
+    "trimesh-quadknot",
+    "fossil-cube-04",
+    "fossil-cube-06",
+    "npstl-bwb",
 ];
 
 #[test]
@@ -85,11 +121,17 @@ fn defaults_keep_the_volume_of_dense_closed_corpus_meshes_within_one_percent() {
         PathBuf::from,
     );
     let Ok(text) = std::fs::read_to_string(dir.join("catalog.json")) else {
-        assert!(std::env::var_os("SURFACE_REQUIRE_CORPUS").is_none_or(|v| v != "1"), "no corpus");
+        assert!(
+            std::env::var_os("SURFACE_REQUIRE_CORPUS").is_none_or(|v| v != "1"),
+            "no corpus"
+        );
         eprintln!("skipping: no corpus at {}", dir.display());
         return;
     };
-    let text = text.replace("NaN", "null").replace("-Infinity", "null").replace("Infinity", "null");
+    let text = text
+        .replace("NaN", "null")
+        .replace("-Infinity", "null")
+        .replace("Infinity", "null");
     let entries: Vec<Value> = serde_json::from_str(&text).unwrap();
     let out = scratch("corpus.stl");
     let (mut dense, mut all) = (0, 0);
@@ -100,10 +142,21 @@ fn defaults_keep_the_volume_of_dense_closed_corpus_meshes_within_one_percent() {
         }
         let path = dir.join(e["file"].as_str().unwrap());
         let drift = |extra: &[&str]| {
-            let mut args = vec!["smooth", path.to_str().unwrap(), "-o", out.to_str().unwrap(), "--json"];
+            let mut args = vec![
+                "smooth",
+                path.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+                "--json",
+            ];
             args.extend_from_slice(extra);
             let run = surface(&args);
-            assert!(run.status.success(), "{}: {}", e["name"], String::from_utf8_lossy(&run.stderr));
+            assert!(
+                run.status.success(),
+                "{}: {}",
+                e["name"],
+                String::from_utf8_lossy(&run.stderr)
+            );
             let r: Value = serde_json::from_slice(&run.stdout).unwrap();
             r["volume_drift_percent"].as_f64().unwrap()
         };

@@ -30,7 +30,8 @@ pub struct Operators {
 pub(crate) fn facet_cotangents(p: [DVec3; 3], min_area: f64) -> Option<([f64; 3], f64)> {
     let [a, b, c] = p;
     let twice = (b - a).cross(c - a).length();
-    if !(twice > 2.0 * min_area) {
+    // A NaN area is degenerate too.
+    if twice.is_nan() || twice <= 2.0 * min_area {
         return None;
     }
     // cot of the angle at a corner = dot / |cross| of its two edges.

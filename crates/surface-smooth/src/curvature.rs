@@ -57,7 +57,7 @@ pub fn gaussian_curvature(mesh: &Mesh, relative_min_area: f64) -> Vec<Option<f64
     for f in mesh.facets() {
         let q = f.map(|v| p[v as usize]);
         let twice = (q[1] - q[0]).cross(q[2] - q[0]).length();
-        if !(twice > 2.0 * tol) {
+        if twice.is_nan() || twice <= 2.0 * tol {
             continue;
         }
         for k in 0..3 {

@@ -293,8 +293,8 @@ impl Uniform {
         d.extend(row.iter().map(|&j| cur[j as usize] - p));
         let sum = d.iter().fold(DVec3::ZERO, |s, &x| s + x);
         for (at, &[a, b]) in self.owned[from..to].iter().enumerate() {
-            // `!(x >= limit)` also catches a NaN.
-            if !(d[a as usize].cross(d[b as usize]).length_squared() >= limit) {
+            let area2 = d[a as usize].cross(d[b as usize]).length_squared();
+            if area2 < limit || area2.is_nan() {
                 degenerate.push((from + at) as u32);
             }
         }

@@ -1,0 +1,87 @@
+//! Smoothing benchmarks: set-up, Taubin (5 pairs), explicit (10 steps) and one
+//! implicit step (assembly, factorisation and solve).
+//!
+//! Inputs: the `icoL_noisy.stl` files of the peers' harness when
+//! `SURFACE_BENCH_MESHES` names their folder, else the bundled bunny.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use surface_core::{Mesh, ReadOptions, WeldOptions, read_stl};
+use surface_smooth::{Explicit, Implicit, Method, SmoothOptions, Smoother, Taubin};
+
+fn inputs() -> Vec<(String, PathBuf)> {
+    if let Some(dir) = std::env::var_os("SURFACE_BENCH_MESHES").map(PathBuf::from) {
+        let found: Vec<_> = (5..=8)
+            .map(|l| (format!("ico{l}_noisy"), dir.join(format!("ico{l}_noisy.stl"))))
+            .filter(|(_, p)| p.is_file())
+            .collect();
+        if !found.is_empty() {
+            return found;
+        }
+    }
+    vec![(
+        "bunny".into(),
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/bunny.stl"),
+    )]
+}
+
+fn smooth(c: &mut Criterion) {
+    let mut group = c.benchmark_group("smooth");
+    group.sample_size(10).measurement_time(Duration::from_secs(5));
+    for (name, path) in inputs() {
+        let mesh = Mesh::from_stl(
+            &read_stl(&path, ReadOptions::STRICT).unwrap(),
+            &WeldOptions::EXACT,
+        )
+        .unwrap();
+        let facets = mesh.facets().len() as u64;
+        let taubin = Method::Taubin(Taubin::DEFAULT);
+        group.throughput(Throughput::Elements(facets));
+        group.bench_with_input(BenchmarkId::new("setup", &name), &mesh, |b, m| {
+            b.iter(|| {
+                let s = Smoother::new(m, &SmoothOptions::NONE).unwrap();
+                s.prepare(&taubin);
+                s
+            });
+        });
+        let smoother = Smoother::new(&mesh, &SmoothOptions::NONE).unwrap();
+        smoother.prepare(&taubin);
+        group.throughput(Throughput::Elements(facets * 10));
+        for (label, method) in [
+            ("taubin_5_pairs", taubin),
+            (
+                "explicit_10_steps",
+                Method::Explicit(Explicit {
+                    lambda: 0.5,
+                    iterations: 10,
+                }),
+            ),
+        ] {
+            group.bench_with_input(BenchmarkId::new(label, &name), &mesh, |b, m| {
+                let mut p = m.positions().to_vec();
+                b.iter(|| {
+                    p.copy_from_slice(m.positions());
+                    smoother.smooth(&method, &mut p).unwrap()
+                });
+            });
+        }
+        if facets <= 400_000 {
+            group.throughput(Throughput::Elements(facets));
+            group.bench_with_input(BenchmarkId::new("implicit_one_step", &name), &mesh, |b, m| {
+                let mut p = m.positions().to_vec();
+                b.iter(|| {
+                    p.copy_from_slice(m.positions());
+                    smoother
+                        .smooth(&Method::Implicit(Implicit::DEFAULT), &mut p)
+                        .unwrap()
+                });
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, smooth);
+criterion_main!(benches);
