@@ -153,7 +153,10 @@ pub(crate) fn run(
 }
 
 #[cfg(test)]
-#[allow(clippy::needless_range_loop, reason = "solver loops read best with explicit indices")]
+#[allow(
+    clippy::needless_range_loop,
+    reason = "solver loops read best with explicit indices"
+)]
 mod tests {
     use super::*;
 

@@ -1,22 +1,50 @@
-//! The facade of the `surface` workspace: one dependency for solver codebases.
+//! `surface`: triangle surfaces made fit for a solver, behind one type.
 //!
-//! It re-exports the crates of the workspace under short names:
-//! [`core`] (STL I/O, vertex pool, connectivity, measures), [`bvh`] (spatial
-//! queries) and [`smooth`] (smoothing), and [`glam`] for the vector types.
+//! [`Surface`] owns a welded mesh and everything derived from it: the
+//! connectivity, the AABB tree, the pseudo-normals and the winding-number
+//! expansions. Load it ([`Surface::load_from_file`]), query it (volume, area,
+//! [`Surface::signed_distance`], [`Surface::winding_number`], curvature), change
+//! it ([`Surface::smooth`], transforms, [`Surface::sanitize`],
+//! [`Surface::weld`]) and save it ([`Surface::save_into_file`]). Every
+//! mutation ends in [`Surface::adopt_facets`], which rebuilds the vertex pool
+//! and the connectivity and drops the spatial structures, rebuilt on first use:
+//! no query can see stale data.
+//!
+//! The crates underneath are re-exported for direct use: [`core`] (STL I/O,
+//! pool, connectivity, measures), [`bvh`] (the tree and its queries),
+//! [`smooth`] (the smoothers and operators), and [`glam`] for the vectors.
 //!
 //! ```
-//! use surface::core::{Mesh, WeldOptions, Facet};
-//! use surface::glam::DVec3;
+//! use surface::prelude::*;
 //!
-//! let facets = [Facet::new(DVec3::ZERO, DVec3::X, DVec3::Y)];
-//! let mesh = Mesh::adopt_facets(&facets, &WeldOptions::EXACT)?;
-//! assert_eq!(mesh.connectivity().boundary_edge_count(), 3);
-//! # Ok::<(), surface::core::PoolError>(())
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/bunny-noisy.stl");
+//! let mut bunny = Surface::load_from_file(path)?;
+//! let before = bunny.volume();
+//! let report = bunny.smooth(&Method::default(), &SmoothOptions::NONE)?;
+//! assert_eq!(report.laplacian_applications, 10);
+//! assert!((bunny.volume() - before).abs() < 0.01 * before);
+//! assert!(bunny.is_inside(bunny.centroid()));
+//! # Ok::<(), surface::SurfaceError>(())
 //! ```
 
 #![deny(missing_docs)]
+
+mod error;
+mod surface;
+
+pub use error::SurfaceError;
+pub use surface::Surface;
 
 pub use surface_bvh as bvh;
 pub use surface_core as core;
 pub use surface_core::glam;
 pub use surface_smooth as smooth;
+
+/// The names most programs need.
+pub mod prelude {
+    pub use crate::bvh::{SignMethod, WindingAccuracy};
+    pub use crate::core::{Facet, SanitizeOptions, StlFormat, WeldOptions};
+    pub use crate::glam::{DMat3, DQuat, DVec3};
+    pub use crate::smooth::{Boundary, Explicit, Implicit, Method, SmoothOptions, Taubin};
+    pub use crate::{Surface, SurfaceError};
+}

@@ -2,7 +2,10 @@
 //! brute-force Laplacians, analytic curvature, Gauss–Bonnet, and the noise and
 //! volume of known shapes.
 
-#![allow(clippy::needless_range_loop, reason = "dense matrix code reads best with explicit indices")]
+#![allow(
+    clippy::needless_range_loop,
+    reason = "dense matrix code reads best with explicit indices"
+)]
 
 mod constraints;
 mod operators;
