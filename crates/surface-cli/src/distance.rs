@@ -41,10 +41,12 @@ pub(crate) struct Args {
 }
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
+    let phase = crate::progress::Phase::start("reading");
     let stl = read_stl(&args.mesh, ReadOptions::STRICT).map_err(|e| e.to_string())?;
     let mesh =
         Mesh::from_stl(&stl, &WeldOptions::EXACT).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
     let points = read_points(&args.points)?;
+    drop(phase);
     let build = Instant::now();
     let rows: Vec<Option<(f64, ClosestPoint)>>;
     let (build_seconds, query_seconds, method);
@@ -63,8 +65,10 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         build_seconds = seconds(build);
         let query = Instant::now();
         let mut out: Vec<Option<SignedClosestPoint>> = vec![None; points.len()];
-        sdf.signed_distances(&points, &mut out)
-            .map_err(|e| e.to_string())?;
+        crate::progress::batched(points.len(), "signed distances", |r| {
+            sdf.signed_distances(&points[r.clone()], &mut out[r])
+        })
+        .map_err(|e| e.to_string())?;
         query_seconds = seconds(query);
         method = Some(sdf.method());
         rows = out
@@ -76,7 +80,10 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         build_seconds = seconds(build);
         let query = Instant::now();
         let mut out: Vec<Option<ClosestPoint>> = vec![None; points.len()];
-        bvh.closest_points(&points, &mut out).map_err(|e| e.to_string())?;
+        crate::progress::batched(points.len(), "distances", |r| {
+            bvh.closest_points(&points[r.clone()], &mut out[r])
+        })
+        .map_err(|e| e.to_string())?;
         query_seconds = seconds(query);
         method = None;
         rows = out.iter().map(|r| r.map(|c| (c.distance(), c))).collect();

@@ -4,9 +4,12 @@
 //! by the library crates. Every failure prints one line to stderr and exits
 //! with status 2.
 
+mod convert;
+mod curvature;
 mod distance;
 mod info;
 mod points;
+mod progress;
 mod smooth;
 mod winding;
 
@@ -44,6 +47,16 @@ enum Command {
         after_help = "Examples:\n  surface smooth scan.stl -o smooth.stl\n  surface smooth scan.stl -o out.stl --lambda 0.7 --mu -0.75 --iterations 10 --json\n  surface smooth part.stl -o out.stl --method implicit --tau 2 --feature-angle 40\n  surface smooth shell.stl -o out.stl --method explicit --lambda 0.25 --fix-boundary"
     )]
     Smooth(smooth::Args),
+    /// Write per-vertex mean and Gaussian curvature as CSV, or as a coloured PLY.
+    #[command(
+        after_help = "Examples:\n  surface curvature scan.stl -o curvature.csv\n  surface curvature part.stl -o curvature.ply"
+    )]
+    Curvature(curvature::Args),
+    /// Convert between ASCII and binary STL (facets kept bit for bit).
+    #[command(
+        after_help = "Examples:\n  surface convert part.stl -o part-ascii.stl\n  surface convert export.stl -o clean.stl --to binary --lenient"
+    )]
+    Convert(convert::Args),
 }
 
 fn main() -> ExitCode {
@@ -64,6 +77,8 @@ fn main() -> ExitCode {
         Command::Distance(args) => distance::run(&args),
         Command::Winding(args) => winding::run(&args),
         Command::Smooth(args) => smooth::run(&args),
+        Command::Curvature(args) => curvature::run(&args),
+        Command::Convert(args) => convert::run(&args),
     });
     match result {
         Ok(Ok(())) => ExitCode::SUCCESS,

@@ -109,12 +109,15 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         preserve_volume: args.preserve_volume,
         ..SmoothOptions::NONE
     };
+    let phase = crate::progress::Phase::start("reading");
     let stl = read_stl(&args.input, ReadOptions::STRICT).map_err(|e| e.to_string())?;
     let name = stl.solids.first().map(|s| s.name.clone()).unwrap_or_default();
     let mesh =
         Mesh::from_stl(&stl, &WeldOptions::EXACT).map_err(|e| format!("{}: {e}", args.input.display()))?;
     drop(stl);
+    drop(phase);
     let before = mesh.measures();
+    let phase = crate::progress::Phase::start(method.name());
     let t0 = Instant::now();
     let smoother =
         Smoother::new(&mesh, &options).map_err(|e| format!("{}: {e}", flag_for(&e.to_string())))?;
@@ -128,6 +131,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     let seconds = t1.elapsed().as_secs_f64();
     let smoothed = Mesh::from_indexed(positions, mesh.facets().to_vec()).map_err(|e| e.to_string())?;
     let after = smoothed.measures();
+    drop(phase);
     let format = if args.ascii {
         StlFormat::Ascii
     } else {

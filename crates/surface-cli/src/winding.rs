@@ -44,9 +44,10 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     let build_seconds = seconds(build);
     let query = Instant::now();
     let mut out = vec![0.0; points.len()];
-    winding
-        .winding_numbers(&points, accuracy, &mut out)
-        .map_err(|e| e.to_string())?;
+    crate::progress::batched(points.len(), "winding numbers", |r| {
+        winding.winding_numbers(&points[r.clone()], accuracy, &mut out[r])
+    })
+    .map_err(|e| e.to_string())?;
     let query_seconds = seconds(query);
     let stdout = std::io::stdout();
     let mut w = BufWriter::new(stdout.lock());

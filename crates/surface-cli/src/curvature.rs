@@ -1,0 +1,146 @@
+//! `surface curvature MESH -o OUT`: per-vertex mean and Gaussian curvature,
+//! as CSV or as a PLY whose vertex colours map the mean curvature.
+
+use std::io::{BufWriter, Write};
+use std::path::PathBuf;
+
+use surface::core::{Mesh, ReadOptions, WeldOptions, read_stl};
+use surface::smooth::{SmoothOptions, gaussian_curvature, mean_curvature};
+
+/// Arguments of `surface curvature`.
+#[derive(clap::Args)]
+pub(crate) struct Args {
+    /// The STL file.
+    mesh: PathBuf,
+    /// Where to write: `.csv` (vertex, x, y, z, mean, gaussian) or `.ply`
+    /// (ASCII PLY, vertices coloured by mean curvature, blue low to red high).
+    #[arg(short, long, value_name = "OUT")]
+    output: PathBuf,
+}
+
+pub(crate) fn run(args: &Args) -> Result<(), String> {
+    let ply = match args.output.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("ply") => true,
+        Some(e) if e.eq_ignore_ascii_case("csv") => false,
+        _ => {
+            return Err(format!(
+                "{}: the output must end in .csv or .ply",
+                args.output.display()
+            ));
+        }
+    };
+    let phase = crate::progress::Phase::start("curvature");
+    let stl = read_stl(&args.mesh, ReadOptions::STRICT).map_err(|e| e.to_string())?;
+    let mesh =
+        Mesh::from_stl(&stl, &WeldOptions::EXACT).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
+    let tol = SmoothOptions::NONE.degenerate_area;
+    let (h, k) = (mean_curvature(&mesh, tol), gaussian_curvature(&mesh, tol));
+    // Written next to the destination, then renamed over it.
+    let tmp = args.output.with_extension(format!("tmp-{}", std::process::id()));
+    let written = (|| -> std::io::Result<()> {
+        let mut w = BufWriter::new(std::fs::File::create(&tmp)?);
+        if ply {
+            write_ply(&mut w, &mesh, &h)?
+        } else {
+            write_csv(&mut w, &mesh, &h, &k)?
+        }
+        w.into_inner()
+            .map_err(std::io::IntoInnerError::into_error)?
+            .sync_all()?;
+        std::fs::rename(&tmp, &args.output)
+    })();
+    drop(phase);
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(format!("{}: cannot write: {e}", args.output.display()));
+    }
+    let known: Vec<f64> = h.iter().flatten().copied().collect();
+    println!(
+        "{} vertices; mean curvature median {:?}; {} vertices without area",
+        h.len(),
+        median(&known).unwrap_or(f64::NAN),
+        h.len() - known.len()
+    );
+    Ok(())
+}
+
+fn median(values: &[f64]) -> Option<f64> {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied()
+}
+
+fn cell(x: Option<f64>) -> String {
+    x.map(|v| format!("{v:?}")).unwrap_or_default()
+}
+
+fn write_csv(w: &mut impl Write, mesh: &Mesh, h: &[Option<f64>], k: &[Option<f64>]) -> std::io::Result<()> {
+    writeln!(w, "vertex,x,y,z,mean_curvature,gaussian_curvature")?;
+    for (i, p) in mesh.positions().iter().enumerate() {
+        writeln!(
+            w,
+            "{i},{:?},{:?},{:?},{},{}",
+            p.x,
+            p.y,
+            p.z,
+            cell(h[i]),
+            cell(k[i])
+        )?;
+    }
+    Ok(())
+}
+
+/// Blue → white → red over the 5th..95th percentiles of the mean curvature.
+fn write_ply(w: &mut impl Write, mesh: &Mesh, h: &[Option<f64>]) -> std::io::Result<()> {
+    let mut known: Vec<f64> = h.iter().flatten().copied().collect();
+    known.sort_by(f64::total_cmp);
+    let at = |q: f64| {
+        known
+            .get(((known.len() as f64 - 1.0) * q) as usize)
+            .copied()
+            .unwrap_or(0.0)
+    };
+    let (lo, hi) = (at(0.05), at(0.95));
+    writeln!(
+        w,
+        "ply\nformat ascii 1.0\ncomment mean curvature, blue {lo:?} to red {hi:?}"
+    )?;
+    writeln!(w, "element vertex {}", mesh.positions().len())?;
+    writeln!(w, "property double x\nproperty double y\nproperty double z")?;
+    writeln!(
+        w,
+        "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty double mean_curvature"
+    )?;
+    writeln!(
+        w,
+        "element face {}\nproperty list uchar int vertex_indices\nend_header",
+        mesh.facets().len()
+    )?;
+    for (p, c) in mesh.positions().iter().zip(h) {
+        let t = c.map_or(0.5, |v| {
+            if hi > lo {
+                ((v - lo) / (hi - lo)).clamp(0.0, 1.0)
+            } else {
+                0.5
+            }
+        });
+        let byte = |x: f64| (x.clamp(0.0, 1.0) * 255.0).round() as u8;
+        let (r, g, b) = if t < 0.5 {
+            (byte(2.0 * t), byte(2.0 * t), 255)
+        } else {
+            (255, byte(2.0 - 2.0 * t), byte(2.0 - 2.0 * t))
+        };
+        writeln!(
+            w,
+            "{:?} {:?} {:?} {r} {g} {b} {}",
+            p.x,
+            p.y,
+            p.z,
+            c.map_or("nan".to_string(), |v| format!("{v:?}"))
+        )?;
+    }
+    for f in mesh.facets() {
+        writeln!(w, "3 {} {} {}", f[0], f[1], f[2])?;
+    }
+    Ok(())
+}

@@ -1,0 +1,70 @@
+//! Progress on stderr for work that takes more than about a second, drawn
+//! only when stderr is a terminal (never in pipes, logs or tests).
+
+use std::io::IsTerminal;
+use std::ops::Range;
+use std::time::Duration;
+
+use indicatif::{ProgressBar, ProgressStyle};
+
+/// Pieces a batch is cut into, so that the bar can move.
+const PIECES: usize = 64;
+
+fn visible() -> bool {
+    std::io::stderr().is_terminal()
+}
+
+/// A spinner with a message, shown after a short delay; `None` when hidden.
+pub(crate) struct Phase(Option<ProgressBar>);
+
+impl Phase {
+    pub(crate) fn start(message: &str) -> Self {
+        if !visible() {
+            return Self(None);
+        }
+        let bar = ProgressBar::new_spinner();
+        bar.set_style(ProgressStyle::with_template("{spinner} {msg} {elapsed}").expect("a valid template"));
+        bar.set_message(message.to_string());
+        bar.enable_steady_tick(Duration::from_millis(120));
+        Self(Some(bar))
+    }
+}
+
+impl Drop for Phase {
+    fn drop(&mut self) {
+        if let Some(bar) = &self.0 {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+/// Runs `f` over `0..n` in consecutive ranges, with a bar over the whole.
+/// The ranges do not depend on the terminal, so neither do the results.
+pub(crate) fn batched<E>(
+    n: usize,
+    message: &str,
+    mut f: impl FnMut(Range<usize>) -> Result<(), E>,
+) -> Result<(), E> {
+    let bar = visible().then(|| {
+        let bar = ProgressBar::new(n as u64);
+        bar.set_style(
+            ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({per_sec}, {eta})")
+                .expect("a valid template")
+                .progress_chars("=> "),
+        );
+        bar.set_message(message.to_string());
+        bar
+    });
+    let step = n.div_ceil(PIECES).max(1);
+    for start in (0..n).step_by(step) {
+        let range = start..(start + step).min(n);
+        f(range.clone())?;
+        if let Some(bar) = &bar {
+            bar.inc(range.len() as u64);
+        }
+    }
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    Ok(())
+}
