@@ -9,6 +9,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 /// Pieces a batch is cut into, so that the bar can move.
 const PIECES: usize = 64;
+/// The smallest piece: enough points for every thread to get many chunks.
+const MIN_PIECE: usize = 32_768;
 
 fn visible() -> bool {
     std::io::stderr().is_terminal()
@@ -38,8 +40,10 @@ impl Drop for Phase {
     }
 }
 
-/// Runs `f` over `0..n` in consecutive ranges, with a bar over the whole.
-/// The ranges do not depend on the terminal, so neither do the results.
+/// Runs `f` over `0..n` in consecutive ranges, with a bar over the whole
+/// when stderr is a terminal (in one range otherwise, so that the parallel
+/// batch inside `f` keeps both cores busy). Each query is independent, so
+/// the results do not depend on the ranges.
 pub(crate) fn batched<E>(
     n: usize,
     message: &str,
@@ -55,7 +59,11 @@ pub(crate) fn batched<E>(
         bar.set_message(message.to_string());
         bar
     });
-    let step = n.div_ceil(PIECES).max(1);
+    let step = if bar.is_some() {
+        n.div_ceil(PIECES).max(MIN_PIECE)
+    } else {
+        n.max(1)
+    };
     for start in (0..n).step_by(step) {
         let range = start..(start + step).min(n);
         f(range.clone())?;

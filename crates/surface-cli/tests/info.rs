@@ -7,26 +7,7 @@ use std::process::{Command, Output};
 use serde_json::Value;
 
 fn corpus() -> Option<(PathBuf, Vec<Value>)> {
-    let dir = std::env::var_os("SURFACE_CORPUS").map_or_else(
-        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"),
-        PathBuf::from,
-    );
-    let Ok(text) = std::fs::read_to_string(dir.join("catalog.json")) else {
-        assert!(
-            std::env::var_os("SURFACE_REQUIRE_CORPUS").is_none_or(|v| v != "1"),
-            "SURFACE_REQUIRE_CORPUS=1 but no corpus at {}",
-            dir.display()
-        );
-        eprintln!("skipping: no corpus at {}", dir.display());
-        return None;
-    };
-    // The catalog writes NaN/Infinity for files with non-finite coordinates;
-    // those figures are not compared here.
-    let text = text
-        .replace("NaN", "null")
-        .replace("-Infinity", "null")
-        .replace("Infinity", "null");
-    Some((dir, serde_json::from_str(&text).expect("catalog parses")))
+    surface_testkit::Corpus::open().map(|c| (c.dir, c.entries))
 }
 
 fn surface(args: &[&str]) -> Output {

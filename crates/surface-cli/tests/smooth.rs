@@ -116,23 +116,10 @@ const DENSE: &[&str] = &[
 
 #[test]
 fn defaults_keep_the_volume_of_dense_closed_corpus_meshes_within_one_percent() {
-    let dir = std::env::var_os("SURFACE_CORPUS").map_or_else(
-        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"),
-        PathBuf::from,
-    );
-    let Ok(text) = std::fs::read_to_string(dir.join("catalog.json")) else {
-        assert!(
-            std::env::var_os("SURFACE_REQUIRE_CORPUS").is_none_or(|v| v != "1"),
-            "no corpus"
-        );
-        eprintln!("skipping: no corpus at {}", dir.display());
+    let Some(corpus) = surface_testkit::Corpus::open() else {
         return;
     };
-    let text = text
-        .replace("NaN", "null")
-        .replace("-Infinity", "null")
-        .replace("Infinity", "null");
-    let entries: Vec<Value> = serde_json::from_str(&text).unwrap();
+    let (dir, entries) = (corpus.dir.clone(), corpus.entries.clone());
     let out = scratch("corpus.stl");
     let (mut dense, mut all) = (0, 0);
     for e in entries.iter().filter(|e| e["malformed"] != true) {

@@ -313,22 +313,13 @@ impl VertexPool {
                 }
             });
         }
-        // Corners that repeat an earlier one take its number.
-        let numbered = vertex_of.clone();
-        vertex_of
-            .par_iter_mut()
-            .enumerate()
+        // Corners that repeat an earlier one take its number (`vertex_of` is
+        // set for first corners only).
+        let number = |c: usize| vertex_of[first[c] as usize];
+        let facets = (0..n / 3)
+            .into_par_iter()
             .with_min_len(CHUNK)
-            .for_each(|(c, v)| {
-                let f = first[c] as usize;
-                if f != c {
-                    *v = numbered[f];
-                }
-            });
-        let facets = vertex_of
-            .par_chunks_exact(3)
-            .with_min_len(CHUNK)
-            .map(|t| [t[0], t[1], t[2]])
+            .map(|k| [number(3 * k), number(3 * k + 1), number(3 * k + 2)])
             .collect();
         let pool = Self { positions, facets };
         debug_assert_eq!(pool.validate(), Ok(()));

@@ -13,28 +13,7 @@ use surface_core::{Mesh, ReadOptions, WeldOptions, read_stl};
 /// (with a message) when absent; panics when absent and
 /// `SURFACE_REQUIRE_CORPUS=1`.
 pub(crate) fn corpus() -> Option<(PathBuf, Vec<Value>)> {
-    let dir = std::env::var_os("SURFACE_CORPUS").map_or_else(
-        || PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus")),
-        PathBuf::from,
-    );
-    let Ok(text) = std::fs::read_to_string(dir.join("catalog.json")) else {
-        assert!(
-            std::env::var_os("SURFACE_REQUIRE_CORPUS").is_none_or(|v| v != "1"),
-            "SURFACE_REQUIRE_CORPUS=1 but no corpus at {}",
-            dir.display()
-        );
-        eprintln!("skipping: no corpus at {}", dir.display());
-        return None;
-    };
-    let text = text
-        .replace("-Infinity", "null")
-        .replace("Infinity", "null")
-        .replace("NaN", "null");
-    let entries: Vec<Value> = serde_json::from_str(&text).expect("catalog parses");
-    Some((
-        dir,
-        entries.into_iter().filter(|e| e["malformed"] != true).collect(),
-    ))
+    surface_testkit::Corpus::open().map(|c| (c.dir.clone(), c.meshes().cloned().collect()))
 }
 
 /// Reads and welds (exactly) one corpus mesh.

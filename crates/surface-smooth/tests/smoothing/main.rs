@@ -131,22 +131,8 @@ pub(crate) fn moved(mesh: &Mesh, positions: Vec<DVec3>) -> Mesh {
     Mesh::from_indexed(positions, mesh.facets().to_vec()).unwrap()
 }
 
-/// The shared corpus, if present (required when `SURFACE_REQUIRE_CORPUS=1`).
+/// A mesh of the shared corpus, if present (required when `SURFACE_REQUIRE_CORPUS=1`).
 pub(crate) fn corpus_mesh(name: &str) -> Option<Mesh> {
-    let dir = std::env::var_os("SURFACE_CORPUS").map_or_else(
-        || std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"),
-        std::path::PathBuf::from,
-    );
-    let path = dir.join("meshes").join(name);
-    if !path.is_file() {
-        assert!(
-            std::env::var_os("SURFACE_REQUIRE_CORPUS").is_none_or(|v| v != "1"),
-            "SURFACE_REQUIRE_CORPUS=1 but {} is missing",
-            path.display()
-        );
-        eprintln!("skipping: no corpus at {}", dir.display());
-        return None;
-    }
-    let stl = surface_core::read_stl(&path, surface_core::ReadOptions::STRICT).unwrap();
-    Some(Mesh::from_stl(&stl, &surface_core::WeldOptions::EXACT).unwrap())
+    let corpus = surface_testkit::Corpus::open()?;
+    Some(corpus.load(corpus.entry(name.trim_end_matches(".stl"))))
 }

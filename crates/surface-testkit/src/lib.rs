@@ -1,0 +1,161 @@
+//! Test support shared by the crates of the workspace: where the shared
+//! corpus lives, its catalog of reference figures, and the bundled fixtures.
+//!
+//! The corpus is optional on a user's machine: [`Corpus::open`] returns
+//! `None` (and says so on stderr) when it is absent, unless the environment
+//! sets `SURFACE_REQUIRE_CORPUS=1`, as `.ci/run` does, which makes absence a
+//! failure. `SURFACE_CORPUS` overrides its location (default:
+//! `../shared/corpus` beside the workspace).
+//!
+//! ```
+//! if let Some(corpus) = surface_testkit::Corpus::open() {
+//!     assert_eq!(corpus.meshes().count(), 110);
+//! }
+//! ```
+
+#![deny(missing_docs)]
+
+use std::path::{Path, PathBuf};
+
+use serde_json::Value;
+use surface_core::{Mesh, ReadOptions, WeldOptions, read_stl};
+
+/// The workspace root.
+#[must_use]
+pub fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A file of `fixtures/`.
+#[must_use]
+pub fn fixture(name: &str) -> PathBuf {
+    workspace().join("fixtures").join(name)
+}
+
+/// The shared corpus and its parsed catalog.
+#[derive(Debug)]
+pub struct Corpus {
+    /// The corpus folder.
+    pub dir: PathBuf,
+    /// Every catalog entry (valid meshes and malformed files).
+    pub entries: Vec<Value>,
+}
+
+impl Corpus {
+    /// Opens the corpus; see the crate docs for absence.
+    ///
+    /// # Panics
+    /// When the corpus is absent and `SURFACE_REQUIRE_CORPUS=1`, or when the
+    /// catalog does not parse.
+    #[must_use]
+    pub fn open() -> Option<Self> {
+        let dir = std::env::var_os("SURFACE_CORPUS")
+            .map_or_else(|| workspace().join("../shared/corpus"), PathBuf::from);
+        let Ok(text) = std::fs::read_to_string(dir.join("catalog.json")) else {
+            assert!(
+                std::env::var_os("SURFACE_REQUIRE_CORPUS").is_none_or(|v| v != "1"),
+                "SURFACE_REQUIRE_CORPUS=1 but no corpus at {}",
+                dir.display()
+            );
+            eprintln!("skipping: no corpus at {} (set SURFACE_CORPUS)", dir.display());
+            return None;
+        };
+        let entries = serde_json::from_str(&non_finite_to_null(&text)).expect("catalog.json parses");
+        Some(Self { dir, entries })
+    }
+
+    /// The entries of valid meshes.
+    pub fn meshes(&self) -> impl Iterator<Item = &Value> {
+        self.entries.iter().filter(|e| e["malformed"] != true)
+    }
+
+    /// The entries of malformed files.
+    pub fn malformed(&self) -> impl Iterator<Item = &Value> {
+        self.entries.iter().filter(|e| e["malformed"] == true)
+    }
+
+    /// The entry named `name` (without extension).
+    ///
+    /// # Panics
+    /// When there is none.
+    #[must_use]
+    pub fn entry(&self, name: &str) -> &Value {
+        self.entries
+            .iter()
+            .find(|e| e["name"] == name)
+            .unwrap_or_else(|| panic!("no corpus entry {name}"))
+    }
+
+    /// The file of an entry.
+    #[must_use]
+    pub fn path(&self, entry: &Value) -> PathBuf {
+        self.dir
+            .join(entry["file"].as_str().expect("entries name their file"))
+    }
+
+    /// Reads an entry strictly and welds it exactly.
+    ///
+    /// # Panics
+    /// When the file does not read (valid meshes always do).
+    #[must_use]
+    pub fn load(&self, entry: &Value) -> Mesh {
+        let stl = read_stl(self.path(entry), ReadOptions::STRICT).expect("a corpus mesh reads");
+        Mesh::from_stl(&stl, &WeldOptions::EXACT).expect("a corpus mesh welds")
+    }
+}
+
+/// Whether the catalog says the mesh is closed and consistently oriented.
+#[must_use]
+pub fn closed_oriented(entry: &Value) -> bool {
+    entry["stats"]["closed"] == true && entry["stats"]["oriented"] == true
+}
+
+/// Replaces the bare tokens `NaN`, `Infinity` and `-Infinity` (outside
+/// strings) by `null`: Python's json writes them for the figures of files
+/// with non-finite coordinates, and JSON has no such tokens.
+#[must_use]
+pub fn non_finite_to_null(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let (mut in_string, mut escaped) = (false, false);
+    let mut rest = text;
+    while let Some(c) = rest.chars().next() {
+        if !in_string {
+            if let Some(token) = ["-Infinity", "Infinity", "NaN"]
+                .into_iter()
+                .find(|t| rest.starts_with(t))
+            {
+                out.push_str("null");
+                rest = &rest[token.len()..];
+                continue;
+            }
+        }
+        if in_string {
+            if escaped {
+                escaped = false;
+            } else if c == '\\' {
+                escaped = true;
+            } else if c == '"' {
+                in_string = false;
+            }
+        } else if c == '"' {
+            in_string = true;
+        }
+        out.push(c);
+        rest = &rest[c.len_utf8()..];
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_bare_tokens_become_null() {
+        let text = r#"{"a": NaN, "b": [-Infinity, Infinity], "note": "x = NaN"}"#;
+        assert_eq!(
+            non_finite_to_null(text),
+            r#"{"a": null, "b": [null, null], "note": "x = NaN"}"#
+        );
+    }
+}
