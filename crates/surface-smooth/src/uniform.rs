@@ -48,8 +48,7 @@ pub(crate) struct Uniform {
     /// Row starts of `owned`, `order.len() + 1` entries.
     owned_offsets: Vec<u32>,
     /// For each vertex, the non-collapsed facets it owns (it is their lowest
-    /// corner), as the positions of their two other corners in the vertex's
-    /// row of `neighbours`, in winding order.
+    /// corner), as their two other corners (new indices), in winding order.
     owned: Vec<[u32; 2]>,
     /// Original facet index of each entry of `owned`.
     owned_origin: Vec<u32>,
@@ -155,10 +154,8 @@ impl Uniform {
             let Some(r) = r else { continue };
             let o = owner(r);
             let at = r.iter().position(|&v| v == o).expect("the owner is a corner");
-            let row = &neighbours[offsets[o as usize] as usize..offsets[o as usize + 1] as usize];
-            let local = |v: u32| row.binary_search(&v).expect("corners of a facet are neighbours") as u32;
             let slot = &mut cursor[o as usize];
-            owned[*slot as usize] = [local(r[(at + 1) % 3]), local(r[(at + 2) % 3])];
+            owned[*slot as usize] = [r[(at + 1) % 3], r[(at + 2) % 3]];
             owned_origin[*slot as usize] = k as u32;
             *slot += 1;
         }
@@ -247,9 +244,8 @@ impl Uniform {
             .enumerate()
             .map(|(k, out)| {
                 let mut degenerate = Vec::new();
-                let mut scratch = Vec::with_capacity(64);
                 for (i, o) in (k * CHUNK..).zip(out.iter_mut()) {
-                    *o = self.vertex(i, cur, factor, limit, &mut scratch, &mut degenerate);
+                    *o = self.vertex(i, cur, factor, limit, &mut degenerate);
                 }
                 degenerate
             })
@@ -275,34 +271,34 @@ impl Uniform {
 
     /// Vertex `i`'s new position, testing the facets it owns on the way
     /// (entries of `owned` whose doubled area squared is below `limit` are
-    /// pushed to `degenerate`). `d` is scratch space for the differences.
+    /// pushed to `degenerate`). The owned facets' corners are neighbours of
+    /// `i`, so their positions are in cache.
     #[inline]
-    fn vertex(
-        &self,
-        i: usize,
-        cur: &[DVec3],
-        factor: f64,
-        limit: f64,
-        d: &mut Vec<DVec3>,
-        degenerate: &mut Vec<u32>,
-    ) -> DVec3 {
+    fn vertex(&self, i: usize, cur: &[DVec3], factor: f64, limit: f64, degenerate: &mut Vec<u32>) -> DVec3 {
         let p = cur[i];
         let row = &self.neighbours[self.offsets[i] as usize..self.offsets[i + 1] as usize];
         let (from, to) = (self.owned_offsets[i] as usize, self.owned_offsets[i + 1] as usize);
-        d.clear();
-        d.extend(row.iter().map(|&j| cur[j as usize] - p));
-        let sum = d.iter().fold(DVec3::ZERO, |s, &x| s + x);
         for (at, &[a, b]) in self.owned[from..to].iter().enumerate() {
-            let area2 = d[a as usize].cross(d[b as usize]).length_squared();
+            let area2 = (cur[a as usize] - p).cross(cur[b as usize] - p).length_squared();
             if area2 < limit || area2.is_nan() {
                 degenerate.push((from + at) as u32);
             }
         }
-        if self.moving[i] {
-            p + sum * (factor / row.len() as f64)
-        } else {
-            p
+        if !self.moving[i] {
+            return p;
         }
+        // Two accumulators halve the chain of dependent additions; the order
+        // is fixed, so the result is the same on every run.
+        let (mut even, mut odd) = (DVec3::ZERO, DVec3::ZERO);
+        let mut pairs = row.chunks_exact(2);
+        for pair in &mut pairs {
+            even += cur[pair[0] as usize] - p;
+            odd += cur[pair[1] as usize] - p;
+        }
+        if let [last] = pairs.remainder() {
+            even += cur[*last as usize] - p;
+        }
+        p + (even + odd) * (factor / row.len() as f64)
     }
 
     /// Vertex `i`'s new position with the `invalid` edges left out.
