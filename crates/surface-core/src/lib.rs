@@ -53,7 +53,7 @@ pub use mesh::Mesh;
 pub use sanitize::{SanitizeError, SanitizeOptions, SanitizeReport, sanitize};
 pub use stl::{
     ReadOptions, ReadWarning, Recovery, Solid, StlError, StlErrorKind, StlFile, StlFormat, WriteError,
-    read_stl, read_stl_bytes, read_stl_from, write_stl,
+    read_stl, read_stl_as, read_stl_bytes, read_stl_bytes_as, read_stl_from, write_stl,
 };
 pub use weld::{PoolError, VertexPool, WeldOptions};
 

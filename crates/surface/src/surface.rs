@@ -62,6 +62,18 @@ impl Surface {
         Self::from_mesh(name, mesh)
     }
 
+    /// Loads an STL file as the given format (no detection), strictly, with
+    /// exact welding.
+    ///
+    /// # Errors
+    /// [`SurfaceError::Read`] naming the file and the problem.
+    pub fn load_from_file_as(path: impl AsRef<Path>, format: StlFormat) -> Result<Self, SurfaceError> {
+        let stl = surface_core::read_stl_as(path, format, ReadOptions::STRICT)?;
+        let name = stl.solids.first().map(|s| s.name.clone()).unwrap_or_default();
+        let mesh = Mesh::from_stl(&stl, &WeldOptions::EXACT)?;
+        Self::from_mesh(name, mesh)
+    }
+
     /// A surface from facets (welded exactly): FOSSIL's `adopt_facets`.
     ///
     /// # Errors

@@ -204,3 +204,12 @@ fn rejected_mutations_change_nothing() {
     let after = answers(&s);
     assert_eq!(format!("{before:?}"), format!("{after:?}"));
 }
+
+#[test]
+fn an_explicit_format_reads_what_detection_reads() {
+    let detected = Surface::load_from_file(NOISY).unwrap();
+    let binary = Surface::load_from_file_as(NOISY, StlFormat::Binary).unwrap();
+    assert_eq!(detected.positions(), binary.positions());
+    let err = Surface::load_from_file_as(NOISY, StlFormat::Ascii).unwrap_err();
+    assert!(err.to_string().contains("bunny-noisy.stl"), "{err}");
+}

@@ -358,6 +358,44 @@ pub fn read_stl_bytes(bytes: &[u8], options: ReadOptions) -> Result<StlFile, Stl
     }
 }
 
+/// Reads an STL file as the given format, skipping detection (for a file
+/// whose extension or origin says what it is, or to see why detection
+/// disagrees).
+///
+/// # Errors
+/// [`StlError`] naming the file and the problem.
+pub fn read_stl_as(
+    path: impl AsRef<Path>,
+    format: StlFormat,
+    options: ReadOptions,
+) -> Result<StlFile, StlError> {
+    let path = path.as_ref();
+    let bytes = std::fs::read(path).map_err(|e| StlError::from(StlErrorKind::Io(e)).with_path(path))?;
+    read_stl_bytes_as(&bytes, format, options).map_err(|e| e.with_path(path))
+}
+
+/// Reads STL bytes as the given format, skipping detection.
+///
+/// # Errors
+/// [`StlError`] naming the problem.
+pub fn read_stl_bytes_as(bytes: &[u8], format: StlFormat, options: ReadOptions) -> Result<StlFile, StlError> {
+    match format {
+        StlFormat::Ascii => ascii::read(bytes, options),
+        StlFormat::Binary if bytes.len() < 84 => Err(StlErrorKind::UnknownFormat {
+            bytes: bytes.len() as u64,
+        }
+        .into()),
+        StlFormat::Binary => {
+            let count = binary::declared_count(bytes);
+            if binary::exact_binary_len(count) == Some(bytes.len() as u64) {
+                binary::read_exact(bytes, count, options)
+            } else {
+                binary::read_mismatched(bytes, count, options)
+            }
+        }
+    }
+}
+
 /// What the detection rules of the module docs make of some bytes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Detected {
@@ -414,6 +452,25 @@ mod tests {
     fn solid_text_with_nul_bytes_is_a_mismatched_binary() {
         let b = binary_with_header(b"solid test.stl", 35, 0);
         assert_eq!(detect(&b), Detected::BinaryMismatch { count: 35 });
+    }
+
+    #[test]
+    fn an_explicit_format_skips_detection() {
+        // Text that detection takes for ASCII, read as binary on request.
+        let mut b = b"solid x\n".to_vec();
+        b.resize(84 + 50, b' ');
+        b[80..84].copy_from_slice(&1u32.to_le_bytes());
+        assert_eq!(
+            read_stl_bytes_as(&b, StlFormat::Binary, ReadOptions::STRICT)
+                .unwrap()
+                .facets
+                .len(),
+            1
+        );
+        assert!(read_stl_bytes_as(b"solid x\nendsolid x\n", StlFormat::Binary, ReadOptions::STRICT).is_err());
+        let ascii =
+            read_stl_bytes_as(b"solid x\nendsolid x\n", StlFormat::Ascii, ReadOptions::STRICT).unwrap();
+        assert_eq!(ascii.solids[0].name, "x");
     }
 
     #[test]
