@@ -76,8 +76,8 @@ fn method(args: &Args) -> Method {
     }
 }
 
-/// The command-line name of the parameter a library error is about.
-fn flag_for(message: &str) -> &'static str {
+/// The command-line name of the parameter a library error is about, if any.
+fn flag_for(message: &str) -> Option<&'static str> {
     for (word, flag) in [
         ("lambda", "--lambda"),
         ("mu", "--mu"),
@@ -87,18 +87,25 @@ fn flag_for(message: &str) -> &'static str {
         ("preserve_volume", "--preserve-volume"),
     ] {
         if message.starts_with(&format!("{word} ")) || message.contains(&format!(" {word} ")) {
-            return flag;
+            return Some(flag);
         }
     }
-    "input"
+    None
+}
+
+/// A library error as one line: prefixed by the flag it is about, or by the input file.
+fn explain(args: &Args, e: &impl std::fmt::Display) -> String {
+    let message = e.to_string();
+    match flag_for(&message) {
+        Some(flag) => format!("{flag}: {message}"),
+        None => format!("{}: {message}", args.input.display()),
+    }
 }
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
     let method = method(args);
     // Parameters are checked before any file is read or written.
-    method
-        .validate()
-        .map_err(|e| format!("{}: {e}", flag_for(&e.to_string())))?;
+    method.validate().map_err(|e| explain(args, &e))?;
     let options = SmoothOptions {
         boundary: if args.fix_boundary {
             Boundary::Fixed
@@ -119,15 +126,14 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     let before = mesh.measures();
     let phase = crate::progress::Phase::start(method.name());
     let t0 = Instant::now();
-    let smoother =
-        Smoother::new(&mesh, &options).map_err(|e| format!("{}: {e}", flag_for(&e.to_string())))?;
+    let smoother = Smoother::new(&mesh, &options).map_err(|e| explain(args, &e))?;
     smoother.prepare(&method);
     let setup = t0.elapsed().as_secs_f64();
     let mut positions = mesh.positions().to_vec();
     let t1 = Instant::now();
     let report = smoother
         .smooth(&method, &mut positions)
-        .map_err(|e| format!("{}: {e}", flag_for(&e.to_string())))?;
+        .map_err(|e| explain(args, &e))?;
     let seconds = t1.elapsed().as_secs_f64();
     let smoothed = Mesh::from_indexed(positions, mesh.facets().to_vec()).map_err(|e| e.to_string())?;
     let after = smoothed.measures();
