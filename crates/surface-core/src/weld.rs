@@ -346,7 +346,15 @@ impl VertexPool {
         }
         let n = self.positions.len();
         let (lo, _) = bounds(&self.positions);
-        let cell = |p: DVec3| ((p - lo) / distance).floor().as_i64vec3();
+        // Cell coordinates are clamped far inside i64 so that the ±1
+        // neighbour offsets cannot overflow, even for a tiny distance.
+        let limit = (1i64 << 60) as f64;
+        let cell = |p: DVec3| {
+            ((p - lo) / distance)
+                .floor()
+                .clamp(DVec3::splat(-limit), DVec3::splat(limit))
+                .as_i64vec3()
+        };
         let mut order: Vec<u32> = (0..n as u32).collect();
         let cells: Vec<glam::I64Vec3> = self.positions.par_iter().map(|&p| cell(p)).collect();
         order.par_sort_unstable_by_key(|&v| {
@@ -486,9 +494,9 @@ impl VertexPool {
 }
 
 fn check_count(what: &'static str, count: usize) -> Result<(), PoolError> {
-    // Three corners per facet are indexed by u32 while welding.
+    // Half-edges (three per facet) are indexed by 31 bits in the connectivity.
     let limit = if what == "facets" {
-        u32::MAX as usize / 3
+        i32::MAX as usize / 3
     } else {
         u32::MAX as usize - 1
     };
@@ -555,6 +563,13 @@ mod tests {
             DVec3::ZERO,
             "the first-seen position is kept"
         );
+    }
+
+    #[test]
+    fn a_tiny_tolerance_merges_nothing_and_does_not_overflow() {
+        let t = [Facet::new(DVec3::ZERO, DVec3::X, DVec3::Y)];
+        let pool = VertexPool::weld(&t, &WeldOptions::tolerance(1e-300)).unwrap();
+        assert_eq!(pool.vertex_count(), 3);
     }
 
     #[test]

@@ -22,7 +22,9 @@ pub struct SmoothOptions {
     /// corners stop blurring. In `[0, 180]`.
     pub feature_angle: Option<f64>,
     /// Rescale about the centroid afterwards so that the volume is the one
-    /// before smoothing. Needs a closed, consistently oriented surface.
+    /// before smoothing. Needs a closed, consistently oriented surface. The
+    /// rescaling moves every vertex, pinned ones included (pins hold during
+    /// the smoothing steps).
     pub preserve_volume: bool,
     /// A triangle whose area is below this factor times the squared
     /// bounding-box diagonal is degenerate: it contributes no edges (uniform

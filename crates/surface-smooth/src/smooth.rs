@@ -122,17 +122,22 @@ impl<'m> Smoother<'m> {
     }
 
     fn run_uniform(&self, method: &Method, positions: &mut [DVec3], tol: f64) -> SmoothReport {
-        let factors: Vec<f64> = match *method {
-            Method::Explicit(e) => vec![e.lambda; e.iterations as usize],
-            Method::Taubin(t) => (0..t.iterations).flat_map(|_| [t.lambda, t.mu]).collect(),
+        // The step factors, one per application, without a list: `iterations`
+        // may be large.
+        let (applications, factor): (usize, Box<dyn Fn(usize) -> f64>) = match *method {
+            Method::Explicit(e) => (e.iterations as usize, Box::new(move |_| e.lambda)),
+            Method::Taubin(t) => (
+                2 * t.iterations as usize,
+                Box::new(move |k| if k % 2 == 0 { t.lambda } else { t.mu }),
+            ),
             Method::Implicit(_) => unreachable!("handled by the caller"),
         };
         let u = self.uniform();
         let mut cur = u.gather(positions);
         let mut next = vec![DVec3::ZERO; cur.len()];
         let (mut worst, mut steps) = (0usize, 0usize);
-        for &factor in &factors {
-            let degenerate = u.step(self.mesh, &cur, &mut next, factor, 2.0 * tol);
+        for k in 0..applications {
+            let degenerate = u.step(self.mesh, &cur, &mut next, factor(k), 2.0 * tol);
             if !degenerate.is_empty() {
                 worst = worst.max(degenerate.len());
                 steps += 1;
@@ -149,7 +154,7 @@ impl<'m> Smoother<'m> {
                     steps,
                 }
             },
-            laplacian_applications: factors.len(),
+            laplacian_applications: applications,
             solves: 0,
             pinned_vertices: u.pinned_count(),
             volume_scale: None,

@@ -120,7 +120,11 @@ impl Surface {
     }
 
     /// Replaces the facets, welding them exactly, and rebuilds everything
-    /// derived (the spatial structures lazily). Every mutation ends here.
+    /// derived (the spatial structures lazily). Every mutation ends here, so
+    /// after a mutation vertices are numbered afresh in order of first use
+    /// by the facets: isolated vertices are dropped and vertices that came to
+    /// share a position are merged. Per-vertex data kept by the caller must be
+    /// recomputed after a mutation.
     ///
     /// # Errors
     /// [`SurfaceError::Mesh`] or [`SurfaceError::OutOfRange`]; the surface

@@ -94,14 +94,23 @@ impl Parser {
             return Err(syntax(line, message));
         }
         match self.state {
-            State::InFacet | State::InLoop(_) | State::LoopDone | State::Skipping => {
-                if self.state != State::Skipping {
-                    self.warnings.push(ReadWarning::SkippedFacet {
-                        line: Some(line),
-                        reason: message,
-                    });
-                }
+            State::InFacet | State::InLoop(_) => {
+                // The abandoned facet keeps its place in the numbering.
+                self.facet_index += 1;
+                self.warnings.push(ReadWarning::SkippedFacet {
+                    line: Some(line),
+                    reason: message,
+                });
                 self.state = State::Skipping;
+            }
+            State::Skipping => {}
+            // The facet is complete (and kept); only its ending is off.
+            State::LoopDone => {
+                self.warnings.push(ReadWarning::IgnoredLine {
+                    line,
+                    reason: message,
+                });
+                self.state = State::InSolid;
             }
             State::Outside | State::InSolid => self.warnings.push(ReadWarning::IgnoredLine {
                 line,
@@ -229,7 +238,9 @@ impl Parser {
                 };
             }
             if self.in_facet() && self.state != State::Skipping {
-                return self.problem(line, "'facet' before the previous facet's 'endfacet'".into());
+                // Lenient: the previous facet is dropped (or kept, if complete)
+                // and this one is read.
+                self.problem(line, "'facet' before the previous facet's 'endfacet'".into())?;
             }
             self.state = State::InFacet;
             return Ok(());
@@ -239,10 +250,12 @@ impl Parser {
                 return Ok(());
             }
             return match self.state {
-                State::InFacet | State::InSolid | State::Skipping => {
+                State::InFacet | State::InSolid => {
                     self.state = State::InLoop(0);
                     Ok(())
                 }
+                // The rest of a skipped facet stays skipped.
+                State::Skipping => Ok(()),
                 _ => self.problem(line, "'outer loop' inside a loop".into()),
             };
         }
@@ -425,6 +438,26 @@ mod tests {
             }) => {}
             other => panic!("{other:?}"),
         }
+    }
+
+    #[test]
+    fn lenient_numbering_counts_skipped_facets_and_skipped_stays_skipped() {
+        let broken = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n";
+        let nan = "facet normal 0 0 1\nouter loop\nvertex 0 0 nan\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
+        let f = read(format!("{broken}{nan}").as_bytes(), ReadOptions::LENIENT).unwrap();
+        assert!(
+            f.warnings.contains(&ReadWarning::NonFiniteFacet { facet: 1 }),
+            "{:?}",
+            f.warnings
+        );
+        // An error inside a facet skips the whole facet, even if a loop follows.
+        let t = "solid t\nfacet normal 0 0 1\nendloop\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
+        let f = read(t.as_bytes(), ReadOptions::LENIENT).unwrap();
+        assert_eq!(f.facets.len(), 0);
+        // A missing endfacet keeps the complete facet and reads the next one.
+        let two = ONE.replace("endfacet\nendsolid t\n", "") + &ONE[8..];
+        let f = read(two.as_bytes(), ReadOptions::LENIENT).unwrap();
+        assert_eq!(f.facets.len(), 2, "{:?}", f.warnings);
     }
 
     #[test]

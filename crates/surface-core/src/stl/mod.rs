@@ -289,7 +289,7 @@ pub enum StlErrorKind {
     NonFinite {
         /// 0-based facet index in file order.
         facet: usize,
-        /// The line of the offending vertex (ASCII).
+        /// The line of the facet's `endloop` (ASCII).
         line: Option<usize>,
     },
     /// More facets than 32-bit indices can address.
