@@ -18,6 +18,7 @@
 use std::path::{Path, PathBuf};
 
 use serde_json::Value;
+use surface_core::glam::DVec3;
 use surface_core::{Mesh, ReadOptions, WeldOptions, read_stl};
 
 /// The workspace root.
@@ -101,6 +102,55 @@ impl Corpus {
     pub fn load(&self, entry: &Value) -> Mesh {
         let stl = read_stl(self.path(entry), ReadOptions::STRICT).expect("a corpus mesh reads");
         Mesh::from_stl(&stl, &WeldOptions::EXACT).expect("a corpus mesh welds")
+    }
+}
+
+/// SplitMix64 with our own `u64 → f64` maps: test inputs that are the same
+/// forever, on every platform (its `normal` uses `ln` and `cos`, so it is
+/// for tests, not for the byte-stable doc figures).
+#[derive(Clone, Debug)]
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// A generator from a seed.
+    #[must_use]
+    pub const fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform in (0, 1): never 0, so its logarithm is finite.
+    pub fn open_unit(&mut self) -> f64 {
+        ((self.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+
+    /// Uniform in [−1, 1)³.
+    pub fn cube(&mut self) -> DVec3 {
+        DVec3::new(self.unit(), self.unit(), self.unit()) * 2.0 - 1.0
+    }
+
+    /// Standard normal (Box–Muller).
+    pub fn normal(&mut self) -> f64 {
+        let (u, v) = (self.open_unit(), self.open_unit());
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+
+    /// A uniformly random unit vector.
+    pub fn direction(&mut self) -> DVec3 {
+        DVec3::new(self.normal(), self.normal(), self.normal()).normalize()
     }
 }
 

@@ -28,28 +28,7 @@ pub(crate) fn closed_oriented(entry: &Value) -> bool {
     entry["stats"]["closed"] == true && entry["stats"]["oriented"] == true
 }
 
-/// SplitMix64 with its own u64 → f64 map: the same numbers forever.
-pub(crate) struct Rng(pub(crate) u64);
-
-impl Rng {
-    pub(crate) fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1).
-    pub(crate) fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    /// Uniform in [-1, 1)³.
-    pub(crate) fn cube(&mut self) -> DVec3 {
-        DVec3::new(self.unit(), self.unit(), self.unit()) * 2.0 - 1.0
-    }
-}
+pub(crate) use surface_testkit::Rng;
 
 /// Points uniform in the box enlarged 1.2×, and points near the surface
 /// (facet samples offset by up to 1% of the diagonal).

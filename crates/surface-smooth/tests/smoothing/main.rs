@@ -15,38 +15,7 @@ mod transfer;
 use glam::DVec3;
 use surface_core::Mesh;
 
-/// SplitMix64: a tiny generator whose sequence is fixed forever.
-pub(crate) struct Rng(u64);
-
-impl Rng {
-    pub(crate) fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-
-    pub(crate) fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in (0, 1).
-    pub(crate) fn uniform(&mut self) -> f64 {
-        ((self.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-
-    /// Standard normal (Box–Muller).
-    pub(crate) fn normal(&mut self) -> f64 {
-        let (u, v) = (self.uniform(), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-    }
-
-    /// A uniformly random unit vector.
-    pub(crate) fn direction(&mut self) -> DVec3 {
-        DVec3::new(self.normal(), self.normal(), self.normal()).normalize()
-    }
-}
+pub(crate) use surface_testkit::Rng;
 
 /// The unit icosahedron subdivided `levels` times, projected on the sphere of `radius`.
 pub(crate) fn icosphere(levels: u32, radius: f64) -> Mesh {
