@@ -14,7 +14,7 @@ use surface_bvh::{
     Bvh, ClosestPoint, PseudoNormals, SignOptions, SignedDistance, WindingAccuracy, WindingNumbers,
 };
 use surface_core::glam::DVec3;
-use surface_core::{Facet, Mesh, ReadOptions, WeldOptions, read_stl};
+use surface_core::{Mesh, ReadOptions, WeldOptions, read_stl};
 
 struct Input {
     name: String,
@@ -37,31 +37,7 @@ fn read_points(path: &Path) -> Vec<DVec3> {
         .collect()
 }
 
-fn sphere(rings: usize, segments: usize) -> Mesh {
-    let at = |i: usize, j: usize| {
-        if i == 0 || i == rings {
-            return DVec3::new(0.0, 0.0, if i == 0 { 1.0 } else { -1.0 });
-        }
-        let (t, p) = (
-            std::f64::consts::PI * i as f64 / rings as f64,
-            std::f64::consts::TAU * j as f64 / segments as f64,
-        );
-        DVec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos())
-    };
-    let mut facets = Vec::new();
-    for i in 0..rings {
-        for j in 0..segments {
-            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
-            if i + 1 < rings {
-                facets.push(Facet::new(a, b, c));
-            }
-            if i > 0 {
-                facets.push(Facet::new(a, c, d));
-            }
-        }
-    }
-    Mesh::adopt_facets(&facets, &WeldOptions::EXACT).expect("welds")
-}
+use surface_testkit::uv_sphere as sphere;
 
 /// 100k points uniform in the 1.2× box, and 100k near the unit sphere.
 fn generated_queries() -> Vec<(&'static str, Vec<DVec3>)> {

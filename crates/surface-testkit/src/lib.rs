@@ -154,6 +154,38 @@ impl Rng {
     }
 }
 
+/// The unit sphere as a closed, outward UV mesh: `rings` bands of
+/// `segments` quads, the polar bands as triangle fans, welded exactly.
+///
+/// # Panics
+/// Never for `rings ≥ 2` and `segments ≥ 3`.
+#[must_use]
+pub fn uv_sphere(rings: usize, segments: usize) -> Mesh {
+    let at = |i: usize, j: usize| {
+        if i == 0 || i == rings {
+            return DVec3::new(0.0, 0.0, if i == 0 { 1.0 } else { -1.0 });
+        }
+        let (t, p) = (
+            std::f64::consts::PI * i as f64 / rings as f64,
+            std::f64::consts::TAU * j as f64 / segments as f64,
+        );
+        DVec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos())
+    };
+    let mut facets = Vec::new();
+    for i in 0..rings {
+        for j in 0..segments {
+            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+            if i + 1 < rings {
+                facets.push(surface_core::Facet::new(a, b, c));
+            }
+            if i > 0 {
+                facets.push(surface_core::Facet::new(a, c, d));
+            }
+        }
+    }
+    Mesh::adopt_facets(&facets, &WeldOptions::EXACT).expect("finite facets weld")
+}
+
 /// Whether the catalog says the mesh is closed and consistently oriented.
 #[must_use]
 pub fn closed_oriented(entry: &Value) -> bool {
