@@ -1,13 +1,13 @@
 //! [`Smoother`]: validation, pins, and the run of a [`Method`].
 
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
 
 use glam::DVec3;
 use rayon::prelude::*;
 use surface_core::{Aabb, Mesh};
 
 use crate::cotangent::min_area;
-use crate::uniform::Uniform;
+use crate::uniform::{P4, Uniform};
 use crate::{Boundary, Method, SmoothError, SmoothOptions, SmoothReport, Status, implicit};
 
 /// A smoother for one mesh and one set of options.
@@ -21,7 +21,12 @@ pub struct Smoother<'m> {
     options: SmoothOptions,
     /// Original vertex index → whether it must stay in place.
     pinned: Vec<bool>,
+    /// The doubled degenerate-area threshold, from the mesh's box.
+    twice_min_area: f64,
     uniform: OnceLock<Uniform>,
+    /// Working buffers of the uniform methods, kept between runs (a run that
+    /// finds them taken by another thread allocates its own).
+    buffers: Mutex<Option<[Vec<P4>; 2]>>,
 }
 
 impl<'m> Smoother<'m> {
@@ -39,16 +44,22 @@ impl<'m> Smoother<'m> {
             mesh,
             options: options.clone(),
             pinned,
+            twice_min_area: 2.0 * min_area(mesh, options.degenerate_area),
             uniform: OnceLock::new(),
+            buffers: Mutex::new(None),
         })
     }
 
     /// Builds what `method` needs before the first run (the neighbour arrays
-    /// in locality order for the uniform methods), so that a run measures
-    /// the smoothing alone.
+    /// in locality order and the working buffers for the uniform methods), so
+    /// that a run measures the smoothing alone.
     pub fn prepare(&self, method: &Method) {
         if !matches!(method, Method::Implicit(_)) {
-            self.uniform();
+            let buffers = self.uniform().buffers();
+            *self
+                .buffers
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner) = Some(buffers);
         }
     }
 
@@ -69,11 +80,26 @@ impl<'m> Smoother<'m> {
                 vertices: n,
             });
         }
-        if let Some(bad) = positions.iter().find(|p| !p.is_finite()) {
-            return Err(SmoothError::NotFinite {
+        let not_finite = |positions: &[DVec3]| {
+            let bad = positions
+                .iter()
+                .find(|p| !p.is_finite())
+                .copied()
+                .unwrap_or_default();
+            // The component that is not finite.
+            let value = bad
+                .to_array()
+                .into_iter()
+                .find(|c| !c.is_finite())
+                .unwrap_or(f64::NAN);
+            SmoothError::NotFinite {
                 parameter: "positions",
-                value: bad.max_element(),
-            });
+                value,
+            }
+        };
+        let implicit = matches!(method, Method::Implicit(_));
+        if implicit && !positions.par_iter().all(|p| p.is_finite()) {
+            return Err(not_finite(positions));
         }
         let volume_before = if self.options.preserve_volume {
             let c = self.mesh.connectivity();
@@ -85,7 +111,6 @@ impl<'m> Smoother<'m> {
         } else {
             None
         };
-        let tol = min_area(self.mesh, self.options.degenerate_area);
         let mut report = match method {
             Method::Implicit(imp) => {
                 let moving: Vec<bool> = self.pinned.iter().map(|&p| !p).collect();
@@ -106,7 +131,9 @@ impl<'m> Smoother<'m> {
                     volume_scale: None,
                 }
             }
-            _ => self.run_uniform(method, positions, tol),
+            _ => self
+                .run_uniform(method, positions)
+                .ok_or_else(|| not_finite(positions))?,
         };
         if let Some(v0) = volume_before {
             let (v1, centre) = volume_and_centroid(self.mesh.facets(), positions);
@@ -121,7 +148,9 @@ impl<'m> Smoother<'m> {
         Ok(report)
     }
 
-    fn run_uniform(&self, method: &Method, positions: &mut [DVec3], tol: f64) -> SmoothReport {
+    /// Runs an explicit or Taubin method; `None` (and `positions` untouched)
+    /// when a position is not finite.
+    fn run_uniform(&self, method: &Method, positions: &mut [DVec3]) -> Option<SmoothReport> {
         // The step factors, one per application, without a list: `iterations`
         // may be large.
         let (applications, factor): (usize, Box<dyn Fn(usize) -> f64>) = match *method {
@@ -133,18 +162,61 @@ impl<'m> Smoother<'m> {
             Method::Implicit(_) => unreachable!("handled by the caller"),
         };
         let u = self.uniform();
-        let mut cur = u.gather(positions);
-        let mut next = vec![DVec3::ZERO; cur.len()];
-        let (mut worst, mut steps) = (0usize, 0usize);
-        for k in 0..applications {
-            let degenerate = u.step(self.mesh, &cur, &mut next, factor(k), 2.0 * tol);
-            if !degenerate.is_empty() {
-                worst = worst.max(degenerate.len());
-                steps += 1;
-            }
-            std::mem::swap(&mut cur, &mut next);
+        let kept = self.buffers.try_lock().ok().and_then(|mut b| b.take());
+        let [mut cur, mut next] = kept.unwrap_or_else(|| u.buffers());
+        let finite = u.gather(positions, &mut cur);
+        let report = finite.then(|| self.apply(u, applications, &factor, &mut cur, &mut next));
+        if report.is_some() {
+            u.scatter(&cur, positions);
         }
-        u.scatter(&cur, positions);
+        if let Ok(mut b) = self.buffers.try_lock() {
+            *b = Some([cur, next]);
+        }
+        report
+    }
+
+    /// Makes the applications on `cur` (engine order), `next` being scratch.
+    fn apply(
+        &self,
+        u: &Uniform,
+        applications: usize,
+        factor: &dyn Fn(usize) -> f64,
+        cur: &mut Vec<P4>,
+        next: &mut Vec<P4>,
+    ) -> SmoothReport {
+        let twice_min_area = self.twice_min_area;
+        let (mut worst, mut steps) = (0usize, 0usize);
+        let plan = u.plan(applications, rayon::current_num_threads());
+        // Blocks of equal length; after a sweep meets a degenerate facet, the
+        // rest goes one plain application at a time (such facets tend to stay).
+        let blocks = applications.div_ceil(plan.block);
+        let mut block = applications.div_ceil(blocks.max(1));
+        let mut k = 0;
+        while k < applications {
+            let len = block.min(applications - k);
+            if len >= 2 {
+                let factors: Vec<f64> = (k..k + len).map(factor).collect();
+                if u.sweep(&plan, cur, next, &factors, twice_min_area) {
+                    std::mem::swap(cur, next);
+                    if !u.collapsed().is_empty() {
+                        worst = worst.max(u.collapsed().len());
+                        steps += len;
+                    }
+                    k += len;
+                    continue;
+                }
+                block = 1;
+            }
+            for k in k..k + len {
+                let degenerate = u.step(self.mesh, cur, next, factor(k), twice_min_area);
+                if !degenerate.is_empty() {
+                    worst = worst.max(degenerate.len());
+                    steps += 1;
+                }
+                std::mem::swap(cur, next);
+            }
+            k += len;
+        }
         SmoothReport {
             status: if steps == 0 {
                 Status::Ok

@@ -23,11 +23,20 @@
 //! computed. The pass assumes no facet is degenerate; when some are, the few
 //! vertices on the edges they invalidate are recomputed from the same input
 //! buffer, which gives exactly the result of a pass that knew beforehand.
-//! Collapsed facets (a repeated vertex) are degenerate in every step.
+//! Collapsed facets (a repeated vertex) are degenerate in every step; the
+//! edges that only they hold are left out of the neighbour arrays once.
+//!
+//! Long runs go through [`wavefront`], which makes several applications in one
+//! sweep over memory with the same arithmetic.
 
 use glam::DVec3;
 use rayon::prelude::*;
 use surface_core::Mesh;
+
+mod lanes;
+mod wavefront;
+
+pub(crate) use lanes::P4;
 
 /// Vertices per parallel task.
 const CHUNK: usize = 8192;
@@ -41,7 +50,8 @@ pub(crate) struct Uniform {
     rank: Vec<u32>,
     /// Row starts of `neighbours`, `order.len() + 1` entries.
     offsets: Vec<u32>,
-    /// Distinct neighbours of each vertex, in new indices, ascending.
+    /// Distinct neighbours of each vertex, in new indices, ascending, except
+    /// across edges held by collapsed facets alone.
     neighbours: Vec<u32>,
     /// Whether each vertex (new index) moves.
     moving: Vec<bool>,
@@ -54,6 +64,8 @@ pub(crate) struct Uniform {
     owned_origin: Vec<u32>,
     /// Collapsed facets (original indices, ascending): degenerate in every step.
     collapsed: Vec<u32>,
+    /// The tiles of the neighbour rows, for sweeps.
+    tiles: wavefront::Tiles,
 }
 
 /// Breadth-first order over the neighbour graph, each component from its
@@ -94,8 +106,8 @@ impl Uniform {
             rank[old as usize] = new as u32;
         }
         let graph = mesh.connectivity().vertex_neighbours();
-        let mut offsets = Vec::with_capacity(n + 1);
-        offsets.push(0u32);
+        let mut offsets: Vec<u32> = Vec::with_capacity(n + 1);
+        offsets.push(0);
         for &old in &order {
             let last = *offsets.last().expect("starts with 0");
             offsets.push(last + graph.row_len(old as usize) as u32);
@@ -122,11 +134,6 @@ impl Uniform {
                 }
             });
         }
-        let moving: Vec<bool> = (0..n)
-            .map(|i| !pinned[order[i] as usize] && offsets[i + 1] > offsets[i])
-            .collect();
-        // Each facet goes to its lowest new corner (a stable counting sort),
-        // with its other two corners as positions in that corner's row.
         let mut collapsed = Vec::new();
         let mut owner_of = Vec::with_capacity(mesh.facets().len());
         for (k, f) in mesh.facets().iter().enumerate() {
@@ -138,6 +145,27 @@ impl Uniform {
                 owner_of.push(Some(r));
             }
         }
+        let lone = Self::collapsed_edges(mesh, &collapsed, &rank);
+        if !lone.is_empty() {
+            let mut kept = Vec::with_capacity(neighbours.len());
+            let mut starts = Vec::with_capacity(n + 1);
+            starts.push(0u32);
+            for i in 0..n {
+                for &j in &neighbours[offsets[i] as usize..offsets[i + 1] as usize] {
+                    let key = ((i as u32).min(j), (i as u32).max(j));
+                    if lone.binary_search(&key).is_err() {
+                        kept.push(j);
+                    }
+                }
+                starts.push(kept.len() as u32);
+            }
+            (offsets, neighbours) = (starts, kept);
+        }
+        let moving: Vec<bool> = (0..n)
+            .map(|i| !pinned[order[i] as usize] && offsets[i + 1] > offsets[i])
+            .collect();
+        // Each facet goes to its lowest new corner (a stable counting sort),
+        // with its other two corners, which are in that corner's row.
         let owner = |r: &[u32; 3]| r[0].min(r[1]).min(r[2]);
         let mut owned_offsets = vec![0u32; n + 1];
         for r in owner_of.iter().flatten() {
@@ -159,6 +187,7 @@ impl Uniform {
             owned_origin[*slot as usize] = k as u32;
             *slot += 1;
         }
+        let tiles = wavefront::Tiles::new(&offsets, &neighbours);
         Self {
             order,
             rank,
@@ -169,7 +198,34 @@ impl Uniform {
             owned,
             owned_origin,
             collapsed,
+            tiles,
         }
+    }
+
+    /// The edges (new indices, `lo < hi`, sorted) whose facets are all
+    /// `collapsed`: left out of every application.
+    fn collapsed_edges(mesh: &Mesh, collapsed: &[u32], rank: &[u32]) -> Vec<(u32, u32)> {
+        let c = mesh.connectivity();
+        let mut lone = Vec::new();
+        for &f in collapsed {
+            for s in 0..3 {
+                let Some(e) = c.halfedge_edge(3 * f as usize + s) else {
+                    continue;
+                };
+                let only = c
+                    .edge_halfedges()
+                    .row(e as usize)
+                    .iter()
+                    .all(|&h| collapsed.binary_search(&(h / 3)).is_ok());
+                if only {
+                    let [a, b] = c.edges()[e as usize].map(|v| rank[v as usize]);
+                    lone.push((a.min(b), a.max(b)));
+                }
+            }
+        }
+        lone.sort_unstable();
+        lone.dedup();
+        lone
     }
 
     /// Vertices that do not move (pinned or without neighbours).
@@ -177,22 +233,42 @@ impl Uniform {
         self.moving.iter().filter(|&&m| !m).count()
     }
 
-    /// Positions in the engine's order.
-    pub(crate) fn gather(&self, positions: &[DVec3]) -> Vec<DVec3> {
-        self.order
-            .par_iter()
-            .with_min_len(CHUNK)
-            .map(|&o| positions[o as usize])
-            .collect()
+    /// Copies `positions` into `ordered` in the engine's order; returns
+    /// whether they are all finite.
+    pub(crate) fn gather(&self, positions: &[DVec3], ordered: &mut [P4]) -> bool {
+        ordered
+            .par_chunks_mut(CHUNK)
+            .zip(self.order.par_chunks(CHUNK))
+            .map(|(out, order)| {
+                let mut finite = true;
+                for (o, &v) in out.iter_mut().zip(order) {
+                    let p = positions[v as usize];
+                    finite &= p.is_finite();
+                    *o = P4::from(p);
+                }
+                finite
+            })
+            .reduce(|| true, |a, b| a && b)
+    }
+
+    /// Two buffers of engine-order positions, written once so that their
+    /// pages are mapped.
+    pub(crate) fn buffers(&self) -> [Vec<P4>; 2] {
+        let n = self.order.len();
+        [(); 2].map(|()| {
+            let mut b = Vec::with_capacity(n);
+            b.par_extend((0..n).into_par_iter().map(|_| P4::ZERO));
+            b
+        })
     }
 
     /// Writes engine-order positions back in the original order.
-    pub(crate) fn scatter(&self, ordered: &[DVec3], positions: &mut [DVec3]) {
+    pub(crate) fn scatter(&self, ordered: &[P4], positions: &mut [DVec3]) {
         positions
             .par_iter_mut()
             .with_min_len(CHUNK)
             .zip(self.rank.par_iter())
-            .for_each(|(p, &r)| *p = ordered[r as usize]);
+            .for_each(|(p, &r)| *p = ordered[r as usize].into());
     }
 
     /// The edges (new indices, `lo < hi`) all of whose facets are degenerate,
@@ -233,8 +309,8 @@ impl Uniform {
     pub(crate) fn step(
         &self,
         mesh: &Mesh,
-        cur: &[DVec3],
-        next: &mut [DVec3],
+        cur: &[P4],
+        next: &mut [P4],
         factor: f64,
         twice_min_area: f64,
     ) -> Vec<u32> {
@@ -245,7 +321,11 @@ impl Uniform {
             .map(|(k, out)| {
                 let mut degenerate = Vec::new();
                 for (i, o) in (k * CHUNK..).zip(out.iter_mut()) {
-                    *o = self.vertex(i, cur, factor, limit, &mut degenerate);
+                    let (p, bad) = self.update(i, cur, usize::MAX, factor, limit, true);
+                    *o = p;
+                    if bad {
+                        self.owned_degenerate(i, cur, usize::MAX, limit, |at| degenerate.push(at as u32));
+                    }
                 }
                 degenerate
             })
@@ -254,11 +334,12 @@ impl Uniform {
             .into_iter()
             .flatten()
             .map(|at| self.owned_origin[at as usize])
-            .chain(self.collapsed.iter().copied())
             .collect();
         if degenerate.is_empty() {
-            return degenerate;
+            // The edges of collapsed facets alone are out of the rows already.
+            return self.collapsed.clone();
         }
+        degenerate.extend_from_slice(&self.collapsed);
         degenerate.sort_unstable();
         let (invalid, affected) = self.invalid_edges(mesh, &degenerate);
         for (i, &hit) in affected.iter().enumerate() {
@@ -269,43 +350,61 @@ impl Uniform {
         degenerate
     }
 
-    /// Vertex `i`'s new position, testing the facets it owns on the way
-    /// (entries of `owned` whose doubled area squared is below `limit` are
-    /// pushed to `degenerate`). The owned facets' corners are neighbours of
-    /// `i`, so their positions are in cache.
-    #[inline]
-    fn vertex(&self, i: usize, cur: &[DVec3], factor: f64, limit: f64, degenerate: &mut Vec<u32>) -> DVec3 {
-        let p = cur[i];
-        let row = &self.neighbours[self.offsets[i] as usize..self.offsets[i + 1] as usize];
+    /// The facets collapsed to an edge or a point: degenerate in every step.
+    pub(crate) fn collapsed(&self) -> &[u32] {
+        &self.collapsed
+    }
+
+    /// Calls `found` with the index (into `owned`) of each facet owned by
+    /// vertex `i` whose doubled area squared is below `limit` at `src`
+    /// (vertex `j` at `src[j & mask]`). Its corners are neighbours of `i`, so
+    /// their positions are in cache.
+    #[inline(always)]
+    fn owned_degenerate(&self, i: usize, src: &[P4], mask: usize, limit: f64, mut found: impl FnMut(usize)) {
+        let p = src[i & mask];
         let (from, to) = (self.owned_offsets[i] as usize, self.owned_offsets[i + 1] as usize);
         for (at, &[a, b]) in self.owned[from..to].iter().enumerate() {
-            let area2 = (cur[a as usize] - p).cross(cur[b as usize] - p).length_squared();
+            let area2 = (src[a as usize & mask] - p)
+                .cross(src[b as usize & mask] - p)
+                .length_squared();
             if area2 < limit || area2.is_nan() {
-                degenerate.push((from + at) as u32);
+                found(from + at);
             }
         }
-        if !self.moving[i] {
-            return p;
+    }
+
+    /// Vertex `i`'s new position at `src` (vertex `j` at `src[j & mask]`),
+    /// and, when `test`, whether a facet it owns is degenerate there.
+    #[inline(always)]
+    fn update(&self, i: usize, src: &[P4], mask: usize, factor: f64, limit: f64, test: bool) -> (P4, bool) {
+        let mut bad = false;
+        if test {
+            self.owned_degenerate(i, src, mask, limit, |_| bad = true);
         }
+        let p = src[i & mask];
+        if !self.moving[i] {
+            return (p, bad);
+        }
+        let row = &self.neighbours[self.offsets[i] as usize..self.offsets[i + 1] as usize];
         // Two accumulators halve the chain of dependent additions; the order
         // is fixed, so the result is the same on every run.
-        let (mut even, mut odd) = (DVec3::ZERO, DVec3::ZERO);
+        let (mut even, mut odd) = (P4::ZERO, P4::ZERO);
         let mut pairs = row.chunks_exact(2);
         for pair in &mut pairs {
-            even += cur[pair[0] as usize] - p;
-            odd += cur[pair[1] as usize] - p;
+            even += src[pair[0] as usize & mask] - p;
+            odd += src[pair[1] as usize & mask] - p;
         }
         if let [last] = pairs.remainder() {
-            even += cur[*last as usize] - p;
+            even += src[*last as usize & mask] - p;
         }
-        p + (even + odd) * (factor / row.len() as f64)
+        (p + (even + odd) * (factor / row.len() as f64), bad)
     }
 
     /// Vertex `i`'s new position with the `invalid` edges left out.
-    fn without(&self, i: usize, cur: &[DVec3], factor: f64, invalid: &[(u32, u32)]) -> DVec3 {
+    fn without(&self, i: usize, cur: &[P4], factor: f64, invalid: &[(u32, u32)]) -> P4 {
         let p = cur[i];
         let row = &self.neighbours[self.offsets[i] as usize..self.offsets[i + 1] as usize];
-        let (sum, count) = row.iter().fold((DVec3::ZERO, 0usize), |(s, n), &j| {
+        let (sum, count) = row.iter().fold((P4::ZERO, 0usize), |(s, n), &j| {
             let key = ((i as u32).min(j), (i as u32).max(j));
             if invalid.binary_search(&key).is_ok() {
                 (s, n)

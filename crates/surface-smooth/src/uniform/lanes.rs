@@ -1,0 +1,118 @@
+//! [`P4`]: a position padded to four `f64` lanes, so that one vector
+//! instruction moves or combines a whole point.
+//!
+//! Every operation works lane by lane in a fixed order, as the `f64` operations
+//! of [`DVec3`] do, so a result is the same bits whether the compiler emits
+//! vector or scalar instructions: the engine compiles its hot loop twice
+//! (for AVX2 and for the baseline) and picks one at run time without changing
+//! any result.
+
+use std::ops::{Add, AddAssign, Mul, Sub};
+
+use glam::DVec3;
+
+/// A point or vector as `[x, y, z, 0]`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(32))]
+pub(crate) struct P4(pub(crate) [f64; 4]);
+
+impl P4 {
+    /// The origin.
+    pub(crate) const ZERO: Self = Self([0.0; 4]);
+
+    #[inline(always)]
+    fn map2(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        let (a, b) = (self.0, other.0);
+        Self([f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])])
+    }
+
+    /// The lanes rotated one step: `[y, z, x, w]`.
+    #[inline(always)]
+    fn yzx(self) -> Self {
+        let a = self.0;
+        Self([a[1], a[2], a[0], a[3]])
+    }
+
+    /// The lanes rotated two steps: `[z, x, y, w]`.
+    #[inline(always)]
+    fn zxy(self) -> Self {
+        let a = self.0;
+        Self([a[2], a[0], a[1], a[3]])
+    }
+
+    /// The cross product, with [`DVec3::cross`]'s operations.
+    #[inline(always)]
+    pub(crate) fn cross(self, other: Self) -> Self {
+        self.yzx().map2(other.zxy(), |a, b| a * b) - self.zxy().map2(other.yzx(), |a, b| a * b)
+    }
+
+    /// The squared length of `[x, y, z]`, summed as [`DVec3::length_squared`] does.
+    #[inline(always)]
+    pub(crate) fn length_squared(self) -> f64 {
+        let s = self.map2(self, |a, b| a * b).0;
+        s[0] + s[1] + s[2]
+    }
+}
+
+impl From<DVec3> for P4 {
+    #[inline(always)]
+    fn from(v: DVec3) -> Self {
+        Self([v.x, v.y, v.z, 0.0])
+    }
+}
+
+impl From<P4> for DVec3 {
+    #[inline(always)]
+    fn from(p: P4) -> Self {
+        DVec3::new(p.0[0], p.0[1], p.0[2])
+    }
+}
+
+impl Add for P4 {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, other: Self) -> Self {
+        self.map2(other, |a, b| a + b)
+    }
+}
+
+impl AddAssign for P4 {
+    #[inline(always)]
+    fn add_assign(&mut self, other: Self) {
+        *self = *self + other;
+    }
+}
+
+impl Sub for P4 {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, other: Self) -> Self {
+        self.map2(other, |a, b| a - b)
+    }
+}
+
+impl Mul<f64> for P4 {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, s: f64) -> Self {
+        self.map2(Self([s; 4]), |a, b| a * b)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn operations_match_dvec3_bit_for_bit() {
+        let a = DVec3::new(0.1, -2.7, 1e-9);
+        let b = DVec3::new(3.3, 0.7, -1.1);
+        let (pa, pb) = (P4::from(a), P4::from(b));
+        assert_eq!(DVec3::from(pa.cross(pb)), a.cross(b));
+        assert_eq!(pa.cross(pb).0[3], 0.0);
+        assert_eq!(pa.length_squared(), a.length_squared());
+        assert_eq!(DVec3::from(pa + pb), a + b);
+        assert_eq!(DVec3::from(pa - pb), a - b);
+        assert_eq!(DVec3::from(pa * 0.3), a * 0.3);
+    }
+}

@@ -1,0 +1,382 @@
+//! Several uniform-Laplacian applications in one sweep over memory: time
+//! skewing (Wonnacott, "Using time skewing to eliminate idle time due to
+//! memory bandwidth and network limitations", IPDPS 2000) over the vertices in
+//! breadth-first order, with overlapped tiles for the threads (Krishnamoorthy
+//! et al., "Effective automatic parallelization of stencil computations",
+//! PLDI 2007).
+//!
+//! The vertices are cut into tiles of [`TILE`] consecutive indices. In the
+//! breadth-first order a vertex's neighbours lie within [`Tiles::lag`] tiles
+//! of its own, so application `k` of a block can process tile `u` as soon as
+//! application `k − 1` has processed tile `u + lag`. A sweep therefore runs
+//! all `K` applications of a block together, application `k` trailing `k · lag`
+//! tiles behind the first, and the values in flight (a window of about
+//! `K · lag` tiles) stay in the core's cache: memory sees one read of the
+//! block's input and one write of its output instead of `K` of each.
+//!
+//! Each thread owns a contiguous run of tiles and, to stay independent of the
+//! others, also computes the early applications on the tiles around it that
+//! its later applications read (its halo). Every value is computed by the
+//! same expression from the same inputs as in a plain application, so the
+//! result is bit-identical to `K` plain applications, for any thread count.
+//!
+//! The sweep assumes that no facet is degenerate. Each facet is tested, by the
+//! thread that owns its owner vertex, at every application; if one is found,
+//! the sweep gives up and the caller redoes the block one plain application
+//! at a time, which handles degenerate facets exactly.
+
+use std::ops::Range;
+
+use rayon::prelude::*;
+
+use super::{P4, Uniform};
+
+/// Vertices per tile.
+pub(super) const TILE: usize = 128;
+
+/// When sweeps pay off.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Limits {
+    /// Bytes allowed for a thread's two ring buffers of values in flight.
+    pub(super) ring_bytes: usize,
+    /// Meshes whose values and neighbour arrays fit in this many bytes are
+    /// cached anyway: plain applications are as fast and parallelise better.
+    pub(super) cached_bytes: usize,
+    /// The largest share of halo work accepted, as extra tiles per owned tile.
+    pub(super) max_halo: f64,
+}
+
+impl Limits {
+    /// For caches of 2–4 MiB per core: half of it for the values in flight,
+    /// the rest for the neighbour arrays.
+    pub(super) const DEFAULT: Self = Self {
+        ring_bytes: 1 << 20,
+        cached_bytes: 2 << 20,
+        max_halo: 0.25,
+    };
+}
+
+/// The tile structure of a [`Uniform`].
+#[derive(Clone, Debug)]
+pub(super) struct Tiles {
+    /// For each tile, the lowest tile holding a neighbour of one of its
+    /// vertices, or the tile itself.
+    lo: Vec<u32>,
+    /// For each tile, the highest tile holding a neighbour of one of its
+    /// vertices, or the tile itself.
+    hi: Vec<u32>,
+    /// The largest distance, in tiles, from a tile to a neighbour's tile
+    /// (at least 1).
+    lag: usize,
+}
+
+impl Tiles {
+    /// Reads the tile bounds off ascending neighbour rows.
+    pub(super) fn new(offsets: &[u32], neighbours: &[u32]) -> Self {
+        let n = offsets.len() - 1;
+        let (lo, hi): (Vec<u32>, Vec<u32>) = (0..n.div_ceil(TILE))
+            .into_par_iter()
+            .map(|t| {
+                let (mut lo, mut hi) = (t as u32, t as u32);
+                for i in t * TILE..((t + 1) * TILE).min(n) {
+                    let row = &neighbours[offsets[i] as usize..offsets[i + 1] as usize];
+                    if let (Some(&first), Some(&last)) = (row.first(), row.last()) {
+                        lo = lo.min(first / TILE as u32);
+                        hi = hi.max(last / TILE as u32);
+                    }
+                }
+                (lo, hi)
+            })
+            .unzip();
+        let lag = lo
+            .iter()
+            .zip(&hi)
+            .enumerate()
+            .map(|(t, (&l, &h))| (t - l as usize).max(h as usize - t))
+            .max()
+            .unwrap_or(0)
+            .max(1);
+        Self { lo, hi, lag }
+    }
+
+    fn count(&self) -> usize {
+        self.lo.len()
+    }
+
+    /// Tiles written by each application of a block of `k` for a thread
+    /// owning `own`: the last application writes `own`, each earlier one the
+    /// tiles the next one reads.
+    fn ranges(&self, own: Range<usize>, k: usize) -> Vec<Range<usize>> {
+        let mut ranges = vec![own; k];
+        for a in (0..k.saturating_sub(1)).rev() {
+            let next = ranges[a + 1].clone();
+            let lo = self.lo[next.clone()]
+                .iter()
+                .min()
+                .map_or(next.start, |&l| l as usize);
+            let hi = self.hi[next.clone()]
+                .iter()
+                .max()
+                .map_or(next.end, |&h| h as usize + 1);
+            ranges[a] = lo.min(next.start)..hi.max(next.end);
+        }
+        ranges
+    }
+
+    /// Ring-buffer length (vertices, a power of two) for blocks of `k`.
+    fn ring_len(&self, k: usize) -> usize {
+        ((k + 3) * self.lag + 2).next_power_of_two() * TILE
+    }
+}
+
+/// How the applications of a run are grouped.
+#[derive(Clone, Debug)]
+pub(crate) struct Plan {
+    /// Applications per block (1: plain applications, no sweep).
+    pub(crate) block: usize,
+    /// The tiles each thread owns (contiguous, in order, covering all).
+    parts: Vec<Range<usize>>,
+}
+
+impl Uniform {
+    /// The grouping for `applications` applications on `threads` threads.
+    pub(crate) fn plan(&self, applications: usize, threads: usize) -> Plan {
+        self.plan_within(applications, threads, Limits::DEFAULT)
+    }
+
+    /// [`Uniform::plan`] under the given limits.
+    pub(super) fn plan_within(&self, applications: usize, threads: usize, limits: Limits) -> Plan {
+        let tiles = &self.tiles;
+        let n = self.order.len();
+        let bytes = n * 2 * size_of::<P4>() + self.neighbours.len() * 4 + self.owned.len() * 8;
+        let plain = Plan {
+            block: 1,
+            parts: Vec::new(),
+        };
+        if bytes <= limits.cached_bytes || applications < 2 {
+            return plain;
+        }
+        let t = tiles.count();
+        let threads = threads.clamp(1, t);
+        let parts: Vec<Range<usize>> = (0..threads)
+            .map(|p| t * p / threads..t * (p + 1) / threads)
+            .collect();
+        let fits = |k: usize| {
+            let ring = tiles.ring_len(k) * size_of::<P4>() * 2 <= limits.ring_bytes;
+            let work: usize = parts
+                .iter()
+                .map(|own| tiles.ranges(own.clone(), k)[0].len())
+                .sum();
+            ring && (work - t) as f64 <= limits.max_halo * t as f64
+        };
+        let mut block = 1;
+        while block < applications && fits(block + 1) {
+            block += 1;
+        }
+        if block < 2 { plain } else { Plan { block, parts } }
+    }
+
+    /// Applies `factors` (one per application) to `input`, writing the result
+    /// to `output`, when no facet is degenerate on the way. Returns `false`
+    /// (and `output` holds nothing useful) when some facet is.
+    pub(crate) fn sweep(
+        &self,
+        plan: &Plan,
+        input: &[P4],
+        output: &mut [P4],
+        factors: &[f64],
+        twice_min_area: f64,
+    ) -> bool {
+        let n = self.order.len();
+        let limit = twice_min_area * twice_min_area;
+        let mut pieces = Vec::with_capacity(plan.parts.len());
+        let mut rest = output;
+        for own in &plan.parts {
+            let len = (own.end * TILE).min(n) - own.start * TILE;
+            let (head, tail) = rest.split_at_mut(len);
+            pieces.push((own.clone(), head));
+            rest = tail;
+        }
+        pieces
+            .into_par_iter()
+            .map(|(own, out)| {
+                #[cfg(target_arch = "x86_64")]
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    // SAFETY: the CPU has AVX2, just checked.
+                    return unsafe { self.sweep_part_avx2(input, out, own, factors, limit) };
+                }
+                self.sweep_part(input, out, own, factors, limit)
+            })
+            .collect::<Vec<bool>>()
+            .into_iter()
+            .all(|ok| ok)
+    }
+
+    /// [`Uniform::sweep_part`] compiled for AVX2 (no FMA: the same operations,
+    /// four lanes at a time, so the same bits).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn sweep_part_avx2(
+        &self,
+        input: &[P4],
+        out: &mut [P4],
+        own: Range<usize>,
+        factors: &[f64],
+        limit: f64,
+    ) -> bool {
+        self.sweep_part(input, out, own, factors, limit)
+    }
+
+    /// One thread's share of [`Uniform::sweep`]: `out` holds the owned tiles.
+    #[inline(always)]
+    fn sweep_part(
+        &self,
+        input: &[P4],
+        out: &mut [P4],
+        own: Range<usize>,
+        factors: &[f64],
+        limit: f64,
+    ) -> bool {
+        let n = self.order.len();
+        let k = factors.len();
+        let lag = self.tiles.lag;
+        let ranges = self.tiles.ranges(own.clone(), k);
+        let ring = self.tiles.ring_len(k);
+        let mask = ring - 1;
+        let mut rings = [vec![P4::ZERO; ring], vec![P4::ZERO; ring]];
+        let base = own.start * TILE;
+        let (first, last) = (ranges[0].start, ranges[0].end + (k - 1) * lag);
+        for time in first..last {
+            for (a, range) in ranges.iter().enumerate() {
+                let Some(tile) = time.checked_sub(a * lag) else {
+                    break;
+                };
+                if !range.contains(&tile) {
+                    continue;
+                }
+                let vertices = tile * TILE..((tile + 1) * TILE).min(n);
+                let test = own.contains(&tile);
+                let factor = factors[a];
+                let [even, odd] = &mut rings;
+                let (src, src_mask, dst): (&[P4], usize, &mut [P4]) = match (a % 2, a == 0) {
+                    (_, true) => (input, usize::MAX, even),
+                    (1, false) => (even, mask, odd),
+                    _ => (odd, mask, even),
+                };
+                let mut degenerate = false;
+                if a + 1 == k {
+                    for i in vertices {
+                        let (p, bad) = self.update(i, src, src_mask, factor, limit, test);
+                        out[i - base] = p;
+                        degenerate |= bad;
+                    }
+                } else {
+                    for i in vertices {
+                        let (p, bad) = self.update(i, src, src_mask, factor, limit, test);
+                        dst[i & mask] = p;
+                        degenerate |= bad;
+                    }
+                }
+                if degenerate {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec3;
+    use surface_core::Mesh;
+    use surface_testkit::{Rng, uv_sphere};
+
+    use super::*;
+
+    /// A noisy UV sphere of about 19k vertices (150 tiles) and its positions
+    /// in engine order.
+    fn sphere(pinned_every: usize) -> (Mesh, Uniform, Vec<P4>) {
+        let mesh = uv_sphere(120, 160);
+        let n = mesh.positions().len();
+        let pinned: Vec<bool> = (0..n)
+            .map(|v| pinned_every > 0 && v % pinned_every == 0)
+            .collect();
+        let u = Uniform::new(&mesh, &pinned);
+        let mut rng = Rng::new(7);
+        let noisy: Vec<DVec3> = mesh
+            .positions()
+            .iter()
+            .map(|&p| p + 0.01 * rng.direction())
+            .collect();
+        let mut cur = vec![P4::ZERO; n];
+        assert!(u.gather(&noisy, &mut cur));
+        (mesh, u, cur)
+    }
+
+    fn plain(mesh: &Mesh, u: &Uniform, start: &[P4], factors: &[f64]) -> Vec<P4> {
+        let (mut cur, mut next) = (start.to_vec(), vec![P4::ZERO; start.len()]);
+        for &f in factors {
+            assert!(u.step(mesh, &cur, &mut next, f, 1e-20).is_empty());
+            std::mem::swap(&mut cur, &mut next);
+        }
+        cur
+    }
+
+    const EVERYWHERE: Limits = Limits {
+        ring_bytes: usize::MAX,
+        cached_bytes: 0,
+        max_halo: f64::INFINITY,
+    };
+
+    #[test]
+    fn a_sweep_equals_plain_applications_bit_for_bit() {
+        for pinned_every in [0, 5] {
+            let (mesh, u, start) = sphere(pinned_every);
+            assert!(u.tiles.lag >= 2, "the test needs neighbours beyond the next tile");
+            for threads in [1, 2, 3, 8] {
+                for k in [2, 3, 7] {
+                    let factors: Vec<f64> = (0..k).map(|a| if a % 2 == 0 { 0.5 } else { -0.53 }).collect();
+                    let plan = u.plan_within(k, threads, EVERYWHERE);
+                    assert_eq!(plan.block, k);
+                    let mut out = vec![P4::ZERO; start.len()];
+                    assert!(u.sweep(&plan, &start, &mut out, &factors, 1e-20));
+                    assert!(
+                        out == plain(&mesh, &u, &start, &factors),
+                        "{threads} threads, {k} applications"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_sweep_gives_up_on_a_degenerate_facet() {
+        let (_, u, mut start) = sphere(0);
+        // Flatten one facet: its owner moves onto the midpoint of the others.
+        let [a, b] = u.owned[u.owned.len() / 2];
+        let owner = (0..start.len())
+            .find(|&i| {
+                (u.owned_offsets[i] as usize..u.owned_offsets[i + 1] as usize).contains(&(u.owned.len() / 2))
+            })
+            .expect("every facet has an owner");
+        start[owner] = (start[a as usize] + start[b as usize]) * 0.5;
+        let plan = u.plan_within(4, 2, EVERYWHERE);
+        let mut out = vec![P4::ZERO; start.len()];
+        assert!(!u.sweep(&plan, &start, &mut out, &[0.5, -0.53, 0.5, -0.53], 1e-12));
+    }
+
+    #[test]
+    fn plans_respect_the_limits() {
+        let (_, u, _) = sphere(0);
+        assert_eq!(u.plan(10, 2).block, 1, "a mesh this small is cached: no sweep");
+        assert_eq!(u.plan_within(1, 2, EVERYWHERE).block, 1);
+        let bytes = |k: usize| u.tiles.ring_len(k) * size_of::<P4>() * 2;
+        let tight = Limits {
+            ring_bytes: bytes(3),
+            ..EVERYWHERE
+        };
+        let block = u.plan_within(20, 2, tight).block;
+        assert!(block >= 3 && bytes(block) <= bytes(3) && bytes(block + 1) > bytes(3));
+    }
+}
