@@ -37,6 +37,7 @@ mod lanes;
 mod wavefront;
 
 pub(crate) use lanes::P4;
+use lanes::Values;
 
 /// Vertices per parallel task.
 const CHUNK: usize = 8192;
@@ -188,7 +189,7 @@ impl Uniform {
             *slot += 1;
         }
         let tiles = wavefront::Tiles::new(&offsets, &neighbours);
-        Self {
+        let built = Self {
             order,
             rank,
             offsets,
@@ -199,7 +200,9 @@ impl Uniform {
             owned_origin,
             collapsed,
             tiles,
-        }
+        };
+        debug_assert_eq!(built.validate(), Ok(()));
+        built
     }
 
     /// The edges (new indices, `lo < hi`, sorted) whose facets are all
@@ -315,16 +318,24 @@ impl Uniform {
         twice_min_area: f64,
     ) -> Vec<u32> {
         let limit = twice_min_area * twice_min_area;
+        let n = self.order.len();
+        assert!(
+            cur.len() == n && next.len() == n,
+            "buffers of one position per vertex"
+        );
+        let src = Values::whole(cur);
         let found: Vec<Vec<u32>> = next
             .par_chunks_mut(CHUNK)
             .enumerate()
             .map(|(k, out)| {
                 let mut degenerate = Vec::new();
                 for (i, o) in (k * CHUNK..).zip(out.iter_mut()) {
-                    let (p, bad) = self.update(i, cur, usize::MAX, factor, limit, true);
+                    // SAFETY: `i` is a vertex; `cur` covers them all (checked above).
+                    let (p, bad) = unsafe { self.update(i, src, factor, limit, true) };
                     *o = p;
                     if bad {
-                        self.owned_degenerate(i, cur, usize::MAX, limit, |at| degenerate.push(at as u32));
+                        // SAFETY: as above.
+                        unsafe { self.owned_degenerate(i, src, limit, |at| degenerate.push(at as u32)) };
                     }
                 }
                 degenerate
@@ -356,48 +367,119 @@ impl Uniform {
     }
 
     /// Calls `found` with the index (into `owned`) of each facet owned by
-    /// vertex `i` whose doubled area squared is below `limit` at `src`
-    /// (vertex `j` at `src[j & mask]`). Its corners are neighbours of `i`, so
-    /// their positions are in cache.
+    /// vertex `i` whose doubled area squared is below `limit` (or NaN) at
+    /// `src`. Its corners are neighbours of `i`, so their positions are in
+    /// cache.
+    ///
+    /// # Safety
+    /// `i` is a vertex and `src.covers()` is at least the vertex count.
     #[inline(always)]
-    fn owned_degenerate(&self, i: usize, src: &[P4], mask: usize, limit: f64, mut found: impl FnMut(usize)) {
-        let p = src[i & mask];
-        let (from, to) = (self.owned_offsets[i] as usize, self.owned_offsets[i + 1] as usize);
-        for (at, &[a, b]) in self.owned[from..to].iter().enumerate() {
-            let area2 = (src[a as usize & mask] - p)
-                .cross(src[b as usize & mask] - p)
-                .length_squared();
-            if area2 < limit || area2.is_nan() {
-                found(from + at);
+    unsafe fn owned_degenerate(&self, i: usize, src: Values<'_>, limit: f64, mut found: impl FnMut(usize)) {
+        // SAFETY: `i + 1 < owned_offsets.len()`, the offsets delimit `owned`
+        // and its corners are vertices (`validate`), which `src` covers.
+        unsafe {
+            let p = src.at(i as u32);
+            let (from, to) = (
+                *self.owned_offsets.get_unchecked(i) as usize,
+                *self.owned_offsets.get_unchecked(i + 1) as usize,
+            );
+            for k in from..to {
+                let [a, b] = *self.owned.get_unchecked(k);
+                let area2 = (src.at(a) - p).cross(src.at(b) - p).length_squared();
+                // Below the limit, or NaN: one comparison for both.
+                #[expect(clippy::neg_cmp_op_on_partial_ord, reason = "NaN must count as degenerate")]
+                if !(area2 >= limit) {
+                    found(k);
+                }
             }
         }
     }
 
-    /// Vertex `i`'s new position at `src` (vertex `j` at `src[j & mask]`),
-    /// and, when `test`, whether a facet it owns is degenerate there.
+    /// Vertex `i`'s new position at `src`, and, when `test`, whether a facet
+    /// it owns is degenerate there.
+    ///
+    /// # Safety
+    /// `i` is a vertex and `src.covers()` is at least the vertex count.
     #[inline(always)]
-    fn update(&self, i: usize, src: &[P4], mask: usize, factor: f64, limit: f64, test: bool) -> (P4, bool) {
+    unsafe fn update(&self, i: usize, src: Values<'_>, factor: f64, limit: f64, test: bool) -> (P4, bool) {
+        debug_assert!(i < self.order.len() && src.covers() >= self.order.len());
         let mut bad = false;
-        if test {
-            self.owned_degenerate(i, src, mask, limit, |_| bad = true);
+        // SAFETY: `i + 1 < offsets.len()`, the offsets delimit `neighbours`,
+        // which holds vertices (`validate`), and `src` covers them.
+        unsafe {
+            if test {
+                self.owned_degenerate(i, src, limit, |_| bad = true);
+            }
+            let p = src.at(i as u32);
+            if !*self.moving.get_unchecked(i) {
+                return (p, bad);
+            }
+            let (from, to) = (
+                *self.offsets.get_unchecked(i) as usize,
+                *self.offsets.get_unchecked(i + 1) as usize,
+            );
+            let at = |k: usize| src.at(*self.neighbours.get_unchecked(k)) - p;
+            // Two accumulators halve the chain of dependent additions; the
+            // order is fixed, so the result is the same on every run.
+            let (mut even, mut odd) = (P4::ZERO, P4::ZERO);
+            let mut k = from;
+            while k + 1 < to {
+                even += at(k);
+                odd += at(k + 1);
+                k += 2;
+            }
+            if k < to {
+                even += at(k);
+            }
+            (p + (even + odd) * (factor / (to - from) as f64), bad)
         }
-        let p = src[i & mask];
-        if !self.moving[i] {
-            return (p, bad);
+    }
+
+    /// Checks the invariants of the arrays that the unchecked reads of
+    /// [`Uniform::update`] rely on, and the others documented on the fields.
+    pub(crate) fn validate(&self) -> Result<(), String> {
+        let n = self.order.len();
+        let rows_ok = |offsets: &[u32], len: usize| {
+            offsets.len() == n + 1
+                && offsets[0] == 0
+                && offsets.windows(2).all(|w| w[0] <= w[1])
+                && offsets[n] as usize == len
+        };
+        if !rows_ok(&self.offsets, self.neighbours.len()) || !rows_ok(&self.owned_offsets, self.owned.len()) {
+            return Err("row offsets do not delimit their arrays".into());
         }
-        let row = &self.neighbours[self.offsets[i] as usize..self.offsets[i + 1] as usize];
-        // Two accumulators halve the chain of dependent additions; the order
-        // is fixed, so the result is the same on every run.
-        let (mut even, mut odd) = (P4::ZERO, P4::ZERO);
-        let mut pairs = row.chunks_exact(2);
-        for pair in &mut pairs {
-            even += src[pair[0] as usize & mask] - p;
-            odd += src[pair[1] as usize & mask] - p;
+        if self.rank.len() != n
+            || self
+                .order
+                .iter()
+                .enumerate()
+                .any(|(i, &o)| self.rank[o as usize] as usize != i)
+        {
+            return Err("order and rank are not inverse permutations".into());
         }
-        if let [last] = pairs.remainder() {
-            even += src[*last as usize & mask] - p;
+        for i in 0..n {
+            let row = &self.neighbours[self.offsets[i] as usize..self.offsets[i + 1] as usize];
+            if row.windows(2).any(|w| w[0] >= w[1]) || row.iter().any(|&j| j as usize >= n || j as usize == i)
+            {
+                return Err(format!(
+                    "vertex {i}: its neighbours are not distinct vertices in ascending order"
+                ));
+            }
+            let owned = &self.owned[self.owned_offsets[i] as usize..self.owned_offsets[i + 1] as usize];
+            if owned
+                .iter()
+                .flatten()
+                .any(|&c| c as usize <= i || row.binary_search(&c).is_err())
+            {
+                return Err(format!(
+                    "vertex {i}: a facet it owns has a corner that is not a higher neighbour"
+                ));
+            }
         }
-        (p + (even + odd) * (factor / row.len() as f64), bad)
+        if self.moving.len() != n || self.owned_origin.len() != self.owned.len() {
+            return Err("per-vertex or per-facet arrays have the wrong length".into());
+        }
+        self.tiles.validate(&self.offsets, &self.neighbours)
     }
 
     /// Vertex `i`'s new position with the `invalid` edges left out.

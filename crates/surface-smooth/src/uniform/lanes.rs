@@ -99,6 +99,61 @@ impl Mul<f64> for P4 {
     }
 }
 
+/// The positions an application reads: vertex `j` at `data[j & mask]`,
+/// either a whole buffer (`mask` all ones) or a ring of a power-of-two length
+/// (`mask = len − 1`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Values<'a> {
+    /// The buffer; for a ring, its length is `mask + 1`.
+    data: &'a [P4],
+    /// All ones for a whole buffer.
+    mask: usize,
+}
+
+impl<'a> Values<'a> {
+    /// A whole buffer: vertex `j` at `data[j]`.
+    pub(crate) fn whole(data: &'a [P4]) -> Self {
+        Self {
+            data,
+            mask: usize::MAX,
+        }
+    }
+
+    /// A ring: vertex `j` at `data[j % data.len()]`.
+    ///
+    /// # Panics
+    /// If the length is not a power of two.
+    pub(crate) fn ring(data: &'a [P4]) -> Self {
+        assert!(data.len().is_power_of_two(), "a ring's length is a power of two");
+        Self {
+            data,
+            mask: data.len() - 1,
+        }
+    }
+
+    /// The number of vertices a whole buffer holds (a ring: `usize::MAX`).
+    pub(crate) fn covers(&self) -> usize {
+        if self.mask == usize::MAX {
+            self.data.len()
+        } else {
+            usize::MAX
+        }
+    }
+
+    /// Vertex `j`, unchecked.
+    ///
+    /// # Safety
+    /// `j < self.covers()`.
+    #[inline(always)]
+    pub(crate) unsafe fn at(&self, j: u32) -> P4 {
+        let k = j as usize & self.mask;
+        debug_assert!(k < self.data.len());
+        // SAFETY: for a ring `k ≤ mask < len`; for a whole buffer `k = j`,
+        // below `covers() = len` by the caller's promise.
+        unsafe { *self.data.get_unchecked(k) }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

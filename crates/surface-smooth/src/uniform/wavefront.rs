@@ -29,7 +29,7 @@ use std::ops::Range;
 
 use rayon::prelude::*;
 
-use super::{P4, Uniform};
+use super::{P4, Uniform, Values};
 
 /// Vertices per tile.
 pub(super) const TILE: usize = 128;
@@ -101,6 +101,16 @@ impl Tiles {
 
     fn count(&self) -> usize {
         self.lo.len()
+    }
+
+    /// Checks the bounds against the rows they were read from.
+    pub(super) fn validate(&self, offsets: &[u32], neighbours: &[u32]) -> Result<(), String> {
+        let again = Self::new(offsets, neighbours);
+        if (&again.lo, &again.hi, again.lag) == (&self.lo, &self.hi, self.lag) {
+            Ok(())
+        } else {
+            Err("tile bounds do not match the neighbour rows".into())
+        }
     }
 
     /// Tiles written by each application of a block of `k` for a thread
@@ -243,6 +253,7 @@ impl Uniform {
         let ranges = self.tiles.ranges(own.clone(), k);
         let ring = self.tiles.ring_len(k);
         let mask = ring - 1;
+        assert_eq!(input.len(), n, "one position per vertex");
         let mut rings = [vec![P4::ZERO; ring], vec![P4::ZERO; ring]];
         let base = own.start * TILE;
         let (first, last) = (ranges[0].start, ranges[0].end + (k - 1) * lag);
@@ -258,21 +269,23 @@ impl Uniform {
                 let test = own.contains(&tile);
                 let factor = factors[a];
                 let [even, odd] = &mut rings;
-                let (src, src_mask, dst): (&[P4], usize, &mut [P4]) = match (a % 2, a == 0) {
-                    (_, true) => (input, usize::MAX, even),
-                    (1, false) => (even, mask, odd),
-                    _ => (odd, mask, even),
+                let (src, dst) = match (a % 2, a == 0) {
+                    (_, true) => (Values::whole(input), even),
+                    (1, false) => (Values::ring(even), odd),
+                    _ => (Values::ring(odd), even),
                 };
                 let mut degenerate = false;
                 if a + 1 == k {
                     for i in vertices {
-                        let (p, bad) = self.update(i, src, src_mask, factor, limit, test);
+                        // SAFETY: `src` covers every vertex (checked above).
+                        let (p, bad) = unsafe { self.update(i, src, factor, limit, test) };
                         out[i - base] = p;
                         degenerate |= bad;
                     }
                 } else {
                     for i in vertices {
-                        let (p, bad) = self.update(i, src, src_mask, factor, limit, test);
+                        // SAFETY: as above.
+                        let (p, bad) = unsafe { self.update(i, src, factor, limit, test) };
                         dst[i & mask] = p;
                         degenerate |= bad;
                     }
@@ -303,6 +316,7 @@ mod tests {
             .map(|v| pinned_every > 0 && v % pinned_every == 0)
             .collect();
         let u = Uniform::new(&mesh, &pinned);
+        assert_eq!(u.validate(), Ok(()));
         let mut rng = Rng::new(7);
         let noisy: Vec<DVec3> = mesh
             .positions()
