@@ -29,6 +29,8 @@
 //! Long runs go through [`wavefront`], which makes several applications in one
 //! sweep over memory with the same arithmetic.
 
+use std::ops::Range;
+
 use glam::DVec3;
 use rayon::prelude::*;
 use surface_core::Mesh;
@@ -41,6 +43,36 @@ use lanes::Values;
 
 /// Vertices per parallel task.
 const CHUNK: usize = 8192;
+
+/// Degrees below which [`Factor`] holds the quotient.
+const SMALL_DEGREE: usize = 16;
+
+/// A step factor with its quotients by the small degrees worked out once per
+/// application: the kernel looks them up instead of dividing, same bits.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Factor {
+    value: f64,
+    /// `value / d` at index `d`.
+    by_degree: [f64; SMALL_DEGREE],
+}
+
+impl Factor {
+    pub(crate) fn new(value: f64) -> Self {
+        Self {
+            value,
+            by_degree: std::array::from_fn(|d| value / d as f64),
+        }
+    }
+
+    /// `value / degree`.
+    #[inline(always)]
+    fn over(&self, degree: usize) -> f64 {
+        match self.by_degree.get(degree) {
+            Some(&q) => q,
+            None => self.value / degree as f64,
+        }
+    }
+}
 
 /// The uniform-Laplacian arrays of a mesh in locality order, with the pins.
 #[derive(Clone, Debug)]
@@ -60,7 +92,7 @@ pub(crate) struct Uniform {
     owned_offsets: Vec<u32>,
     /// For each vertex, the non-collapsed facets it owns (it is their lowest
     /// corner), as their two other corners (new indices), in winding order.
-    owned: Vec<[u32; 2]>,
+    owned: Vec<[u32; 3]>,
     /// Original facet index of each entry of `owned`.
     owned_origin: Vec<u32>,
     /// Collapsed facets (original indices, ascending): degenerate in every step.
@@ -177,14 +209,14 @@ impl Uniform {
         }
         let total = owned_offsets[n] as usize;
         let mut cursor = owned_offsets[..n].to_vec();
-        let mut owned = vec![[0u32; 2]; total];
+        let mut owned = vec![[0u32; 3]; total];
         let mut owned_origin = vec![0u32; total];
         for (k, r) in owner_of.iter().enumerate() {
             let Some(r) = r else { continue };
             let o = owner(r);
             let at = r.iter().position(|&v| v == o).expect("the owner is a corner");
             let slot = &mut cursor[o as usize];
-            owned[*slot as usize] = [r[(at + 1) % 3], r[(at + 2) % 3]];
+            owned[*slot as usize] = [o, r[(at + 1) % 3], r[(at + 2) % 3]];
             owned_origin[*slot as usize] = k as u32;
             *slot += 1;
         }
@@ -324,6 +356,7 @@ impl Uniform {
             "buffers of one position per vertex"
         );
         let src = Values::whole(cur);
+        let scale = Factor::new(factor);
         let found: Vec<Vec<u32>> = next
             .par_chunks_mut(CHUNK)
             .enumerate()
@@ -331,7 +364,7 @@ impl Uniform {
                 let mut degenerate = Vec::new();
                 for (i, o) in (k * CHUNK..).zip(out.iter_mut()) {
                     // SAFETY: `i` is a vertex; `cur` covers them all (checked above).
-                    let (p, bad) = unsafe { self.update(i, src, factor, limit, true) };
+                    let (p, bad) = unsafe { self.update(i, src, &scale, limit, true) };
                     *o = p;
                     if bad {
                         // SAFETY: as above.
@@ -384,7 +417,7 @@ impl Uniform {
                 *self.owned_offsets.get_unchecked(i + 1) as usize,
             );
             for k in from..to {
-                let [a, b] = *self.owned.get_unchecked(k);
+                let [_, a, b] = *self.owned.get_unchecked(k);
                 let area2 = (src.at(a) - p).cross(src.at(b) - p).length_squared();
                 // Below the limit, or NaN: one comparison for both.
                 #[expect(clippy::neg_cmp_op_on_partial_ord, reason = "NaN must count as degenerate")]
@@ -395,13 +428,44 @@ impl Uniform {
         }
     }
 
+    /// Whether a facet owned by one of `vertices` is degenerate at `src`:
+    /// [`Uniform::owned_degenerate`] over a run of vertices, as one flat loop.
+    ///
+    /// # Safety
+    /// `vertices.end` is at most the vertex count and `src.covers()` at least.
+    #[inline(always)]
+    unsafe fn run_degenerate(&self, vertices: Range<usize>, src: Values<'_>, limit: f64) -> bool {
+        // SAFETY: as in `owned_degenerate`, for every vertex of the run.
+        unsafe {
+            let from = *self.owned_offsets.get_unchecked(vertices.start) as usize;
+            let to = *self.owned_offsets.get_unchecked(vertices.end) as usize;
+            let mut bad = false;
+            for k in from..to {
+                let [o, a, b] = *self.owned.get_unchecked(k);
+                let p = src.at(o);
+                let area2 = (src.at(a) - p).cross(src.at(b) - p).length_squared();
+                #[expect(clippy::neg_cmp_op_on_partial_ord, reason = "NaN must count as degenerate")]
+                let below = !(area2 >= limit);
+                bad |= below;
+            }
+            bad
+        }
+    }
+
     /// Vertex `i`'s new position at `src`, and, when `test`, whether a facet
     /// it owns is degenerate there.
     ///
     /// # Safety
     /// `i` is a vertex and `src.covers()` is at least the vertex count.
     #[inline(always)]
-    unsafe fn update(&self, i: usize, src: Values<'_>, factor: f64, limit: f64, test: bool) -> (P4, bool) {
+    unsafe fn update(
+        &self,
+        i: usize,
+        src: Values<'_>,
+        factor: &Factor,
+        limit: f64,
+        test: bool,
+    ) -> (P4, bool) {
         debug_assert!(i < self.order.len() && src.covers() >= self.order.len());
         let mut bad = false;
         // SAFETY: `i + 1 < offsets.len()`, the offsets delimit `neighbours`,
@@ -431,7 +495,7 @@ impl Uniform {
             if k < to {
                 even += at(k);
             }
-            (p + (even + odd) * (factor / (to - from) as f64), bad)
+            (p + (even + odd) * factor.over(to - from), bad)
         }
     }
 
@@ -466,11 +530,12 @@ impl Uniform {
                 ));
             }
             let owned = &self.owned[self.owned_offsets[i] as usize..self.owned_offsets[i + 1] as usize];
-            if owned
-                .iter()
-                .flatten()
-                .any(|&c| c as usize <= i || row.binary_search(&c).is_err())
-            {
+            if owned.iter().any(|&[o, a, b]| {
+                o as usize != i
+                    || [a, b]
+                        .iter()
+                        .any(|&c| c as usize <= i || row.binary_search(&c).is_err())
+            }) {
                 return Err(format!(
                     "vertex {i}: a facet it owns has a corner that is not a higher neighbour"
                 ));

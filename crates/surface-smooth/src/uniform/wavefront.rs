@@ -29,7 +29,7 @@ use std::ops::Range;
 
 use rayon::prelude::*;
 
-use super::{P4, Uniform, Values};
+use super::{Factor, P4, Uniform, Values};
 
 /// Vertices per tile.
 pub(super) const TILE: usize = 128;
@@ -158,7 +158,7 @@ impl Uniform {
     pub(super) fn plan_within(&self, applications: usize, threads: usize, limits: Limits) -> Plan {
         let tiles = &self.tiles;
         let n = self.order.len();
-        let bytes = n * 2 * size_of::<P4>() + self.neighbours.len() * 4 + self.owned.len() * 8;
+        let bytes = n * 2 * size_of::<P4>() + self.neighbours.len() * 4 + self.owned.len() * 12;
         let plain = Plan {
             block: 1,
             parts: Vec::new(),
@@ -249,6 +249,7 @@ impl Uniform {
     ) -> bool {
         let n = self.order.len();
         let k = factors.len();
+        let scales: Vec<Factor> = factors.iter().map(|&f| Factor::new(f)).collect();
         let lag = self.tiles.lag;
         let ranges = self.tiles.ranges(own.clone(), k);
         let ring = self.tiles.ring_len(k);
@@ -267,31 +268,26 @@ impl Uniform {
                 }
                 let vertices = tile * TILE..((tile + 1) * TILE).min(n);
                 let test = own.contains(&tile);
-                let factor = factors[a];
+                let factor = &scales[a];
                 let [even, odd] = &mut rings;
                 let (src, dst) = match (a % 2, a == 0) {
                     (_, true) => (Values::whole(input), even),
                     (1, false) => (Values::ring(even), odd),
                     _ => (Values::ring(odd), even),
                 };
-                let mut degenerate = false;
+                // SAFETY (all three): the tile's vertices are vertices and
+                // `src` covers every vertex (checked above).
+                if test && unsafe { self.run_degenerate(vertices.clone(), src, limit) } {
+                    return false;
+                }
                 if a + 1 == k {
                     for i in vertices {
-                        // SAFETY: `src` covers every vertex (checked above).
-                        let (p, bad) = unsafe { self.update(i, src, factor, limit, test) };
-                        out[i - base] = p;
-                        degenerate |= bad;
+                        out[i - base] = unsafe { self.update(i, src, factor, limit, false) }.0;
                     }
                 } else {
                     for i in vertices {
-                        // SAFETY: as above.
-                        let (p, bad) = unsafe { self.update(i, src, factor, limit, test) };
-                        dst[i & mask] = p;
-                        degenerate |= bad;
+                        dst[i & mask] = unsafe { self.update(i, src, factor, limit, false) }.0;
                     }
-                }
-                if degenerate {
-                    return false;
                 }
             }
         }
@@ -368,7 +364,7 @@ mod tests {
     fn a_sweep_gives_up_on_a_degenerate_facet() {
         let (_, u, mut start) = sphere(0);
         // Flatten one facet: its owner moves onto the midpoint of the others.
-        let [a, b] = u.owned[u.owned.len() / 2];
+        let [_, a, b] = u.owned[u.owned.len() / 2];
         let owner = (0..start.len())
             .find(|&i| {
                 (u.owned_offsets[i] as usize..u.owned_offsets[i + 1] as usize).contains(&(u.owned.len() / 2))
@@ -383,7 +379,11 @@ mod tests {
     #[test]
     fn plans_respect_the_limits() {
         let (_, u, _) = sphere(0);
-        assert_eq!(u.plan(10, 2).block, 1, "a mesh this small is cached: no sweep");
+        let cached = Limits {
+            cached_bytes: usize::MAX,
+            ..EVERYWHERE
+        };
+        assert_eq!(u.plan_within(10, 2, cached).block, 1, "a cached mesh: no sweep");
         assert_eq!(u.plan_within(1, 2, EVERYWHERE).block, 1);
         let bytes = |k: usize| u.tiles.ring_len(k) * size_of::<P4>() * 2;
         let tight = Limits {
