@@ -18,11 +18,12 @@
 //! result is bit-identical for any number of threads.
 //!
 //! Degenerate triangles are found in the same pass: each facet is owned by its
-//! lowest vertex, whose neighbours include the facet's other corners, so the
-//! owner tests the facet's area on the differences `V_j − V_i` it has just
-//! computed. The pass assumes no facet is degenerate; when some are, the few
-//! vertices on the edges they invalidate are recomputed from the same input
-//! buffer, which gives exactly the result of a pass that knew beforehand.
+//! lowest vertex, and each block of vertices first tests the facets it owns
+//! (one flat loop over a contiguous slice; their corners are neighbours, so
+//! the block's reads are in cache afterwards). The pass assumes no facet is
+//! degenerate; when some are, the few vertices on the edges they invalidate
+//! are recomputed from the same input buffer, which gives exactly the result
+//! of a pass that knew beforehand.
 //! Collapsed facets (a repeated vertex) are degenerate in every step; the
 //! edges that only they hold are left out of the neighbour arrays once.
 //!
@@ -362,14 +363,16 @@ impl Uniform {
             .enumerate()
             .map(|(k, out)| {
                 let mut degenerate = Vec::new();
-                for (i, o) in (k * CHUNK..).zip(out.iter_mut()) {
-                    // SAFETY: `i` is a vertex; `cur` covers them all (checked above).
-                    let (p, bad) = unsafe { self.update(i, src, &scale, limit, true) };
-                    *o = p;
-                    if bad {
-                        // SAFETY: as above.
+                let start = k * CHUNK;
+                // SAFETY (all three): the chunk's vertices are vertices and
+                // `cur` covers them all (checked above).
+                if unsafe { self.run_degenerate(start..start + out.len(), src, limit) } {
+                    for i in start..start + out.len() {
                         unsafe { self.owned_degenerate(i, src, limit, |at| degenerate.push(at as u32)) };
                     }
+                }
+                for (i, o) in (start..).zip(out.iter_mut()) {
+                    *o = unsafe { self.update(i, src, &scale) };
                 }
                 degenerate
             })
@@ -452,31 +455,19 @@ impl Uniform {
         }
     }
 
-    /// Vertex `i`'s new position at `src`, and, when `test`, whether a facet
-    /// it owns is degenerate there.
+    /// Vertex `i`'s new position at `src`.
     ///
     /// # Safety
     /// `i` is a vertex and `src.covers()` is at least the vertex count.
     #[inline(always)]
-    unsafe fn update(
-        &self,
-        i: usize,
-        src: Values<'_>,
-        factor: &Factor,
-        limit: f64,
-        test: bool,
-    ) -> (P4, bool) {
+    unsafe fn update(&self, i: usize, src: Values<'_>, factor: &Factor) -> P4 {
         debug_assert!(i < self.order.len() && src.covers() >= self.order.len());
-        let mut bad = false;
         // SAFETY: `i + 1 < offsets.len()`, the offsets delimit `neighbours`,
         // which holds vertices (`validate`), and `src` covers them.
         unsafe {
-            if test {
-                self.owned_degenerate(i, src, limit, |_| bad = true);
-            }
             let p = src.at(i as u32);
             if !*self.moving.get_unchecked(i) {
-                return (p, bad);
+                return p;
             }
             let (from, to) = (
                 *self.offsets.get_unchecked(i) as usize,
@@ -495,7 +486,7 @@ impl Uniform {
             if k < to {
                 even += at(k);
             }
-            (p + (even + odd) * factor.over(to - from), bad)
+            p + (even + odd) * factor.over(to - from)
         }
     }
 

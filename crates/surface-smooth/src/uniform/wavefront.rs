@@ -34,6 +34,9 @@ use super::{Factor, P4, Uniform, Values};
 /// Vertices per tile.
 pub(super) const TILE: usize = 128;
 
+/// The most applications in one sweep.
+const MAX_BLOCK: usize = 64;
+
 /// When sweeps pay off.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Limits {
@@ -119,18 +122,22 @@ impl Tiles {
     fn ranges(&self, own: Range<usize>, k: usize) -> Vec<Range<usize>> {
         let mut ranges = vec![own; k];
         for a in (0..k.saturating_sub(1)).rev() {
-            let next = ranges[a + 1].clone();
-            let lo = self.lo[next.clone()]
-                .iter()
-                .min()
-                .map_or(next.start, |&l| l as usize);
-            let hi = self.hi[next.clone()]
-                .iter()
-                .max()
-                .map_or(next.end, |&h| h as usize + 1);
-            ranges[a] = lo.min(next.start)..hi.max(next.end);
+            ranges[a] = self.grow(ranges[a + 1].clone());
         }
         ranges
+    }
+
+    /// The tiles that `tiles` reads, with `tiles` themselves.
+    fn grow(&self, tiles: Range<usize>) -> Range<usize> {
+        let lo = self.lo[tiles.clone()]
+            .iter()
+            .min()
+            .map_or(tiles.start, |&l| l as usize);
+        let hi = self.hi[tiles.clone()]
+            .iter()
+            .max()
+            .map_or(tiles.end, |&h| h as usize + 1);
+        lo.min(tiles.start)..hi.max(tiles.end)
     }
 
     /// Ring-buffer length (vertices, a power of two) for blocks of `k`.
@@ -171,17 +178,19 @@ impl Uniform {
         let parts: Vec<Range<usize>> = (0..threads)
             .map(|p| t * p / threads..t * (p + 1) / threads)
             .collect();
-        let fits = |k: usize| {
-            let ring = tiles.ring_len(k) * size_of::<P4>() * 2 <= limits.ring_bytes;
-            let work: usize = parts
-                .iter()
-                .map(|own| tiles.ranges(own.clone(), k)[0].len())
-                .sum();
-            ring && (work - t) as f64 <= limits.max_halo * t as f64
-        };
+        // The tiles each part's first application writes, for the block
+        // length under consideration.
+        let mut first = parts.clone();
         let mut block = 1;
-        while block < applications && fits(block + 1) {
-            block += 1;
+        while block < applications.min(MAX_BLOCK) {
+            let k = block + 1;
+            first = first.into_iter().map(|r| tiles.grow(r)).collect();
+            let work: usize = first.iter().map(ExactSizeIterator::len).sum();
+            let ring = tiles.ring_len(k) * size_of::<P4>() * 2 <= limits.ring_bytes;
+            if !ring || (work - t) as f64 > limits.max_halo * t as f64 {
+                break;
+            }
+            block = k;
         }
         if block < 2 { plain } else { Plan { block, parts } }
     }
@@ -282,11 +291,11 @@ impl Uniform {
                 }
                 if a + 1 == k {
                     for i in vertices {
-                        out[i - base] = unsafe { self.update(i, src, factor, limit, false) }.0;
+                        out[i - base] = unsafe { self.update(i, src, factor) };
                     }
                 } else {
                     for i in vertices {
-                        dst[i & mask] = unsafe { self.update(i, src, factor, limit, false) }.0;
+                        dst[i & mask] = unsafe { self.update(i, src, factor) };
                     }
                 }
             }
