@@ -40,7 +40,7 @@ mod lanes;
 mod wavefront;
 
 pub(crate) use lanes::P4;
-use lanes::Values;
+use lanes::{Ring, Values, Whole};
 
 /// Vertices per parallel task.
 const CHUNK: usize = 8192;
@@ -356,7 +356,7 @@ impl Uniform {
             cur.len() == n && next.len() == n,
             "buffers of one position per vertex"
         );
-        let src = Values::whole(cur);
+        let src = Whole(cur);
         let scale = Factor::new(factor);
         let found: Vec<Vec<u32>> = next
             .par_chunks_mut(CHUNK)
@@ -410,7 +410,7 @@ impl Uniform {
     /// # Safety
     /// `i` is a vertex and `src.covers()` is at least the vertex count.
     #[inline(always)]
-    unsafe fn owned_degenerate(&self, i: usize, src: Values<'_>, limit: f64, mut found: impl FnMut(usize)) {
+    unsafe fn owned_degenerate(&self, i: usize, src: impl Values, limit: f64, mut found: impl FnMut(usize)) {
         // SAFETY: `i + 1 < owned_offsets.len()`, the offsets delimit `owned`
         // and its corners are vertices (`validate`), which `src` covers.
         unsafe {
@@ -437,7 +437,7 @@ impl Uniform {
     /// # Safety
     /// `vertices.end` is at most the vertex count and `src.covers()` at least.
     #[inline(always)]
-    unsafe fn run_degenerate(&self, vertices: Range<usize>, src: Values<'_>, limit: f64) -> bool {
+    unsafe fn run_degenerate(&self, vertices: Range<usize>, src: impl Values, limit: f64) -> bool {
         // SAFETY: as in `owned_degenerate`, for every vertex of the run.
         unsafe {
             let from = *self.owned_offsets.get_unchecked(vertices.start) as usize;
@@ -460,7 +460,7 @@ impl Uniform {
     /// # Safety
     /// `i` is a vertex and `src.covers()` is at least the vertex count.
     #[inline(always)]
-    unsafe fn update(&self, i: usize, src: Values<'_>, factor: &Factor) -> P4 {
+    unsafe fn update(&self, i: usize, src: impl Values, factor: &Factor) -> P4 {
         debug_assert!(i < self.order.len() && src.covers() >= self.order.len());
         // SAFETY: `i + 1 < offsets.len()`, the offsets delimit `neighbours`,
         // which holds vertices (`validate`), and `src` covers them.
@@ -474,18 +474,29 @@ impl Uniform {
                 *self.offsets.get_unchecked(i + 1) as usize,
             );
             let at = |k: usize| src.at(*self.neighbours.get_unchecked(k)) - p;
-            // Two accumulators halve the chain of dependent additions; the
-            // order is fixed, so the result is the same on every run.
-            let (mut even, mut odd) = (P4::ZERO, P4::ZERO);
-            let mut k = from;
-            while k + 1 < to {
-                even += at(k);
-                odd += at(k + 1);
-                k += 2;
-            }
-            if k < to {
-                even += at(k);
-            }
+            // Two accumulators, `even` over the neighbours 0, 2, 4, … of the
+            // row and `odd` over 1, 3, 5, …, halve the chain of dependent
+            // additions; the order is fixed, so the result is the same on
+            // every run. Degree 6, the most common, is written out (the same
+            // additions in the same order, without the loop).
+            let (even, odd) = if to - from == 6 {
+                (
+                    ((P4::ZERO + at(from)) + at(from + 2)) + at(from + 4),
+                    ((P4::ZERO + at(from + 1)) + at(from + 3)) + at(from + 5),
+                )
+            } else {
+                let (mut even, mut odd) = (P4::ZERO, P4::ZERO);
+                let mut k = from;
+                while k + 1 < to {
+                    even += at(k);
+                    odd += at(k + 1);
+                    k += 2;
+                }
+                if k < to {
+                    even += at(k);
+                }
+                (even, odd)
+            };
             p + (even + odd) * factor.over(to - from)
         }
     }

@@ -99,58 +99,66 @@ impl Mul<f64> for P4 {
     }
 }
 
-/// The positions an application reads: vertex `j` at `data[j & mask]`,
-/// either a whole buffer (`mask` all ones) or a ring of a power-of-two length
-/// (`mask = len − 1`).
+/// The positions an application reads: a whole buffer ([`Whole`]) or a ring
+/// of a power-of-two length ([`Ring`]). The kernel is compiled for each, so
+/// that reads from a whole buffer do no masking.
+pub(crate) trait Values: Copy {
+    /// The number of vertices it can be asked for.
+    fn covers(&self) -> usize;
+
+    /// Vertex `j`, unchecked.
+    ///
+    /// # Safety
+    /// `j < self.covers()`.
+    unsafe fn at(&self, j: u32) -> P4;
+}
+
+/// Vertex `j` at `data[j]`.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Values<'a> {
-    /// The buffer; for a ring, its length is `mask + 1`.
+pub(crate) struct Whole<'a>(pub(crate) &'a [P4]);
+
+impl Values for Whole<'_> {
+    fn covers(&self) -> usize {
+        self.0.len()
+    }
+
+    #[inline(always)]
+    unsafe fn at(&self, j: u32) -> P4 {
+        debug_assert!((j as usize) < self.0.len());
+        // SAFETY: `j < covers() = len`, the caller's promise.
+        unsafe { *self.0.get_unchecked(j as usize) }
+    }
+}
+
+/// Vertex `j` at `data[j mod len]`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Ring<'a> {
+    /// Its length is `mask + 1`.
     data: &'a [P4],
-    /// All ones for a whole buffer.
     mask: usize,
 }
 
-impl<'a> Values<'a> {
-    /// A whole buffer: vertex `j` at `data[j]`.
-    pub(crate) fn whole(data: &'a [P4]) -> Self {
-        Self {
-            data,
-            mask: usize::MAX,
-        }
-    }
-
-    /// A ring: vertex `j` at `data[j % data.len()]`.
-    ///
+impl<'a> Ring<'a> {
     /// # Panics
     /// If the length is not a power of two.
-    pub(crate) fn ring(data: &'a [P4]) -> Self {
+    pub(crate) fn new(data: &'a [P4]) -> Self {
         assert!(data.len().is_power_of_two(), "a ring's length is a power of two");
         Self {
             data,
             mask: data.len() - 1,
         }
     }
+}
 
-    /// The number of vertices a whole buffer holds (a ring: `usize::MAX`).
-    pub(crate) fn covers(&self) -> usize {
-        if self.mask == usize::MAX {
-            self.data.len()
-        } else {
-            usize::MAX
-        }
+impl Values for Ring<'_> {
+    fn covers(&self) -> usize {
+        usize::MAX
     }
 
-    /// Vertex `j`, unchecked.
-    ///
-    /// # Safety
-    /// `j < self.covers()`.
     #[inline(always)]
-    pub(crate) unsafe fn at(&self, j: u32) -> P4 {
-        let k = j as usize & self.mask;
-        debug_assert!(k < self.data.len());
-        // SAFETY: for a ring `k ≤ mask < len`; for a whole buffer `k = j`,
-        // below `covers() = len` by the caller's promise.
-        unsafe { *self.data.get_unchecked(k) }
+    unsafe fn at(&self, j: u32) -> P4 {
+        // SAFETY: `j & mask ≤ mask < len`, whatever `j`.
+        unsafe { *self.data.get_unchecked(j as usize & self.mask) }
     }
 }
 

@@ -29,7 +29,7 @@ use std::ops::Range;
 
 use rayon::prelude::*;
 
-use super::{Factor, P4, Uniform, Values};
+use super::{Factor, P4, Ring, Uniform, Values, Whole};
 
 /// Vertices per tile.
 pub(super) const TILE: usize = 128;
@@ -279,25 +279,58 @@ impl Uniform {
                 let test = own.contains(&tile);
                 let factor = &scales[a];
                 let [even, odd] = &mut rings;
-                let (src, dst) = match (a % 2, a == 0) {
-                    (_, true) => (Values::whole(input), even),
-                    (1, false) => (Values::ring(even), odd),
-                    _ => (Values::ring(odd), even),
+                let last = a + 1 == k;
+                let (src, dst): (Option<&[P4]>, &mut [P4]) = match (a == 0, a % 2) {
+                    (true, _) => (None, even),
+                    (false, 1) => (Some(even), odd),
+                    _ => (Some(odd), even),
                 };
-                // SAFETY (all three): the tile's vertices are vertices and
-                // `src` covers every vertex (checked above).
-                if test && unsafe { self.run_degenerate(vertices.clone(), src, limit) } {
+                let write = |i: usize, p: P4| {
+                    if last {
+                        out[i - base] = p;
+                    } else {
+                        dst[i & mask] = p;
+                    }
+                };
+                // SAFETY: the tile's vertices are vertices; `input` covers
+                // them all (checked above) and a ring covers any index.
+                let ok = unsafe {
+                    match src {
+                        None => self.tile(vertices, Whole(input), factor, limit, test, write),
+                        Some(ring) => self.tile(vertices, Ring::new(ring), factor, limit, test, write),
+                    }
+                };
+                if !ok {
                     return false;
                 }
-                if a + 1 == k {
-                    for i in vertices {
-                        out[i - base] = unsafe { self.update(i, src, factor) };
-                    }
-                } else {
-                    for i in vertices {
-                        dst[i & mask] = unsafe { self.update(i, src, factor) };
-                    }
-                }
+            }
+        }
+        true
+    }
+
+    /// One application on the vertices of a tile: tests the facets they own
+    /// when `test` (and returns `false`, writing nothing, if one is
+    /// degenerate), then hands each new position to `write`.
+    ///
+    /// # Safety
+    /// `vertices` are vertices and `src` covers them all.
+    #[inline(always)]
+    unsafe fn tile(
+        &self,
+        vertices: Range<usize>,
+        src: impl Values,
+        factor: &Factor,
+        limit: f64,
+        test: bool,
+        mut write: impl FnMut(usize, P4),
+    ) -> bool {
+        // SAFETY: the caller's promise.
+        unsafe {
+            if test && self.run_degenerate(vertices.clone(), src, limit) {
+                return false;
+            }
+            for i in vertices {
+                write(i, self.update(i, src, factor));
             }
         }
         true
