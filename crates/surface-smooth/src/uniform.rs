@@ -277,7 +277,10 @@ impl Uniform {
             .zip(self.order.par_chunks(CHUNK))
             .map(|(out, order)| {
                 let mut finite = true;
-                for (o, &v) in out.iter_mut().zip(order) {
+                for (k, (o, &v)) in out.iter_mut().zip(order).enumerate() {
+                    if let Some(&ahead) = order.get(k + PREFETCH) {
+                        prefetch(&positions[ahead as usize]);
+                    }
                     let p = positions[v as usize];
                     finite &= p.is_finite();
                     *o = P4::from(p);
@@ -301,10 +304,16 @@ impl Uniform {
     /// Writes engine-order positions back in the original order.
     pub(crate) fn scatter(&self, ordered: &[P4], positions: &mut [DVec3]) {
         positions
-            .par_iter_mut()
-            .with_min_len(CHUNK)
-            .zip(self.rank.par_iter())
-            .for_each(|(p, &r)| *p = ordered[r as usize].into());
+            .par_chunks_mut(CHUNK)
+            .zip(self.rank.par_chunks(CHUNK))
+            .for_each(|(out, rank)| {
+                for (k, (p, &r)) in out.iter_mut().zip(rank).enumerate() {
+                    if let Some(&ahead) = rank.get(k + PREFETCH) {
+                        prefetch(&ordered[ahead as usize]);
+                    }
+                    *p = ordered[r as usize].into();
+                }
+            });
     }
 
     /// The edges (new indices, `lo < hi`) all of whose facets are degenerate,
@@ -566,5 +575,20 @@ impl Uniform {
         } else {
             p + sum * (factor / count as f64)
         }
+    }
+}
+
+/// How far ahead the permutations ask for the positions they will read: they
+/// are random reads, each a cache miss.
+const PREFETCH: usize = 16;
+
+/// Asks the cache for the line holding `x`.
+#[inline(always)]
+fn prefetch<T>(x: &T) {
+    // SAFETY: SSE is part of the x86_64 baseline, and a prefetch has no
+    // effect but on the cache.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(std::ptr::from_ref(x).cast());
     }
 }
