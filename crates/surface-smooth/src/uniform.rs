@@ -591,4 +591,6 @@ fn prefetch<T>(x: &T) {
     unsafe {
         std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(std::ptr::from_ref(x).cast());
     }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = x;
 }
