@@ -179,7 +179,8 @@ impl Uniform {
                 owner_of.push(Some(r));
             }
         }
-        let lone = Self::collapsed_edges(mesh, &collapsed, &rank);
+        // The edges that only collapsed facets hold leave the rows once.
+        let lone = Self::edges_within(mesh, &collapsed, &rank);
         if !lone.is_empty() {
             let mut kept = Vec::with_capacity(neighbours.len());
             let mut starts = Vec::with_capacity(n + 1);
@@ -238,30 +239,30 @@ impl Uniform {
         built
     }
 
-    /// The edges (new indices, `lo < hi`, sorted) whose facets are all
-    /// `collapsed`: left out of every application.
-    fn collapsed_edges(mesh: &Mesh, collapsed: &[u32], rank: &[u32]) -> Vec<(u32, u32)> {
+    /// The edges (new indices, `lo < hi`, sorted) all of whose facets are in
+    /// `facets` (original indices, ascending).
+    fn edges_within(mesh: &Mesh, facets: &[u32], rank: &[u32]) -> Vec<(u32, u32)> {
         let c = mesh.connectivity();
-        let mut lone = Vec::new();
-        for &f in collapsed {
+        let mut edges = Vec::new();
+        for &f in facets {
             for s in 0..3 {
                 let Some(e) = c.halfedge_edge(3 * f as usize + s) else {
                     continue;
                 };
-                let only = c
+                let all = c
                     .edge_halfedges()
                     .row(e as usize)
                     .iter()
-                    .all(|&h| collapsed.binary_search(&(h / 3)).is_ok());
-                if only {
+                    .all(|&h| facets.binary_search(&(h / 3)).is_ok());
+                if all {
                     let [a, b] = c.edges()[e as usize].map(|v| rank[v as usize]);
-                    lone.push((a.min(b), a.max(b)));
+                    edges.push((a.min(b), a.max(b)));
                 }
             }
         }
-        lone.sort_unstable();
-        lone.dedup();
-        lone
+        edges.sort_unstable();
+        edges.dedup();
+        edges
     }
 
     /// Vertices that do not move (pinned or without neighbours).
@@ -319,26 +320,7 @@ impl Uniform {
     /// The edges (new indices, `lo < hi`) all of whose facets are degenerate,
     /// sorted, and a per-vertex flag for their endpoints.
     fn invalid_edges(&self, mesh: &Mesh, degenerate: &[u32]) -> (Vec<(u32, u32)>, Vec<bool>) {
-        let c = mesh.connectivity();
-        let mut invalid = Vec::new();
-        for &f in degenerate {
-            for s in 0..3 {
-                let Some(e) = c.halfedge_edge(3 * f as usize + s) else {
-                    continue;
-                };
-                let all = c
-                    .edge_halfedges()
-                    .row(e as usize)
-                    .iter()
-                    .all(|&h| degenerate.binary_search(&(h / 3)).is_ok());
-                if all {
-                    let [a, b] = c.edges()[e as usize].map(|v| self.rank[v as usize]);
-                    invalid.push((a.min(b), a.max(b)));
-                }
-            }
-        }
-        invalid.sort_unstable();
-        invalid.dedup();
+        let invalid = Self::edges_within(mesh, degenerate, &self.rank);
         let mut affected = vec![false; self.order.len()];
         for &(a, b) in &invalid {
             affected[a as usize] = true;
