@@ -26,6 +26,7 @@
 //! at a time, which handles degenerate facets exactly.
 
 use std::ops::Range;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
@@ -216,15 +217,16 @@ impl Uniform {
             pieces.push((own.clone(), head));
             rest = tail;
         }
+        let failed = AtomicBool::new(false);
         pieces
             .into_par_iter()
             .map(|(own, out)| {
                 #[cfg(target_arch = "x86_64")]
                 if std::arch::is_x86_feature_detected!("avx2") {
                     // SAFETY: the CPU has AVX2, just checked.
-                    return unsafe { self.sweep_part_avx2(input, out, own, factors, limit) };
+                    return unsafe { self.sweep_part_avx2(input, out, own, factors, limit, &failed) };
                 }
-                self.sweep_part(input, out, own, factors, limit)
+                self.sweep_part(input, out, own, factors, limit, &failed)
             })
             .collect::<Vec<bool>>()
             .into_iter()
@@ -242,8 +244,9 @@ impl Uniform {
         own: Range<usize>,
         factors: &[f64],
         limit: f64,
+        failed: &AtomicBool,
     ) -> bool {
-        self.sweep_part(input, out, own, factors, limit)
+        self.sweep_part(input, out, own, factors, limit, failed)
     }
 
     /// One thread's share of [`Uniform::sweep`]: `out` holds the owned tiles.
@@ -255,6 +258,7 @@ impl Uniform {
         own: Range<usize>,
         factors: &[f64],
         limit: f64,
+        failed: &AtomicBool,
     ) -> bool {
         let n = self.order.len();
         let k = factors.len();
@@ -268,6 +272,10 @@ impl Uniform {
         let base = own.start * TILE;
         let (first, last) = (ranges[0].start, ranges[0].end + (k - 1) * lag);
         for time in first..last {
+            // Another thread met a degenerate facet: the block is redone.
+            if failed.load(Ordering::Relaxed) {
+                return false;
+            }
             for (a, range) in ranges.iter().enumerate() {
                 let Some(tile) = time.checked_sub(a * lag) else {
                     break;
@@ -301,6 +309,7 @@ impl Uniform {
                     }
                 };
                 if !ok {
+                    failed.store(true, Ordering::Relaxed);
                     return false;
                 }
             }
