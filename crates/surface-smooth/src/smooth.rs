@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use surface_core::{Aabb, Mesh};
 
 use crate::cotangent::min_area;
-use crate::uniform::{P4, Uniform};
+use crate::uniform::{Limits, P4, Uniform};
 use crate::{Boundary, Method, SmoothError, SmoothOptions, SmoothReport, Status, implicit};
 
 /// A smoother for one mesh and one set of options.
@@ -27,6 +27,8 @@ pub struct Smoother<'m> {
     /// Working buffers of the uniform methods, kept between runs (a run that
     /// finds them taken by another thread allocates its own).
     buffers: Mutex<Option<[Vec<P4>; 2]>>,
+    /// When the uniform methods sweep several applications at once.
+    limits: Limits,
 }
 
 impl<'m> Smoother<'m> {
@@ -47,12 +49,14 @@ impl<'m> Smoother<'m> {
             twice_min_area: 2.0 * min_area(mesh, options.degenerate_area),
             uniform: OnceLock::new(),
             buffers: Mutex::new(None),
+            limits: Limits::DEFAULT,
         })
     }
 
     /// Builds what `method` needs before the first run (the neighbour arrays
     /// in locality order and the working buffers for the uniform methods), so
-    /// that a run measures the smoothing alone.
+    /// that a run measures the smoothing alone. The Smoother keeps both (64
+    /// bytes per vertex for the buffers) until it is dropped.
     pub fn prepare(&self, method: &Method) {
         if !matches!(method, Method::Implicit(_)) {
             let buffers = self.uniform().buffers();
@@ -97,8 +101,11 @@ impl<'m> Smoother<'m> {
                 value,
             }
         };
+        // The uniform methods check while copying the positions into their
+        // order; the others (and volume preservation, whose check comes
+        // next) check first.
         let implicit = matches!(method, Method::Implicit(_));
-        if implicit && !positions.par_iter().all(|p| p.is_finite()) {
+        if (implicit || self.options.preserve_volume) && !positions.par_iter().all(|p| p.is_finite()) {
             return Err(not_finite(positions));
         }
         let volume_before = if self.options.preserve_volume {
@@ -186,9 +193,10 @@ impl<'m> Smoother<'m> {
     ) -> SmoothReport {
         let twice_min_area = self.twice_min_area;
         let (mut worst, mut steps) = (0usize, 0usize);
-        let plan = u.plan(applications, rayon::current_num_threads());
-        // Blocks of equal length; after a sweep meets a degenerate facet, the
-        // rest goes one plain application at a time (such facets tend to stay).
+        let mut plan = u.plan(applications, rayon::current_num_threads(), self.limits);
+        // Blocks of equal length (the last may be shorter); after a sweep
+        // meets a degenerate facet, the rest goes one plain application at a
+        // time (such facets tend to stay).
         let blocks = applications.div_ceil(plan.block);
         let mut block = applications.div_ceil(blocks.max(1));
         let mut k = 0;
@@ -196,7 +204,7 @@ impl<'m> Smoother<'m> {
             let len = block.min(applications - k);
             if len >= 2 {
                 let factors: Vec<f64> = (k..k + len).map(factor).collect();
-                if u.sweep(&plan, cur, next, &factors, twice_min_area) {
+                if u.sweep(&mut plan, cur, next, &factors, twice_min_area) {
                     std::mem::swap(cur, next);
                     if !u.collapsed().is_empty() {
                         worst = worst.max(u.collapsed().len());
@@ -316,4 +324,93 @@ fn volume_and_centroid(facets: &[[u32; 3]], positions: &[DVec3]) -> (f64, DVec3)
             (v + pv, a + pa, c + pc)
         });
     (v, if a > 0.0 { r + c / a } else { r })
+}
+
+#[cfg(test)]
+mod tests {
+    use surface_testkit::{Rng, uv_sphere};
+
+    use super::*;
+    use crate::Taubin;
+
+    /// Runs Taubin with the given limits on `threads` threads.
+    fn run(
+        mesh: &Mesh,
+        options: &SmoothOptions,
+        limits: Limits,
+        threads: usize,
+    ) -> (Vec<DVec3>, SmoothReport) {
+        let mut smoother = Smoother::new(mesh, options).expect("valid options");
+        smoother.limits = limits;
+        let mut p = mesh.positions().to_vec();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a pool");
+        let report = pool
+            .install(|| smoother.smooth(&Method::Taubin(Taubin::DEFAULT), &mut p))
+            .expect("smooths");
+        (p, report)
+    }
+
+    /// A noisy UV sphere with a collapsed facet, and optionally a flat one.
+    fn sphere(flat: bool) -> Mesh {
+        let base = uv_sphere(120, 160);
+        let mut rng = Rng::new(11);
+        let mut p: Vec<DVec3> = base
+            .positions()
+            .iter()
+            .map(|&x| x + 0.01 * rng.direction())
+            .collect();
+        let mut f = base.facets().to_vec();
+        let [a, b, _] = f[f.len() / 3];
+        f.push([a, a, b]);
+        if flat {
+            let [a, b, _] = f[f.len() / 2];
+            p.push((p[a as usize] + p[b as usize]) / 2.0);
+            let mid = (p.len() - 1) as u32;
+            f.push([a, mid, b]);
+        }
+        Mesh::from_indexed(p, f).expect("a valid mesh")
+    }
+
+    #[test]
+    fn sweeps_and_plain_applications_give_the_same_bits_and_report() {
+        let sweep = Limits {
+            cached_bytes: 0,
+            max_halo: f64::INFINITY,
+            ..Limits::DEFAULT
+        };
+        let plain = Limits {
+            cached_bytes: usize::MAX,
+            ..Limits::DEFAULT
+        };
+        for flat in [false, true] {
+            let mesh = sphere(flat);
+            let n = mesh.positions().len();
+            let options = SmoothOptions {
+                mask: Some((0..n).map(|v| v % 7 != 0).collect()),
+                ..SmoothOptions::NONE
+            };
+            let pins = vec![false; n];
+            for threads in [1, 8] {
+                assert!(
+                    Uniform::new(&mesh, &pins).plan(10, threads, sweep).block >= 2,
+                    "the test sweeps"
+                );
+            }
+            let reference = run(&mesh, &options, plain, 1);
+            assert!(matches!(reference.1.status, Status::Degenerate { .. }));
+            for threads in [1, 2, 8] {
+                assert!(
+                    run(&mesh, &options, sweep, threads) == reference,
+                    "flat {flat}, {threads} threads"
+                );
+                assert!(
+                    run(&mesh, &options, plain, threads) == reference,
+                    "flat {flat}, {threads} threads"
+                );
+            }
+        }
+    }
 }

@@ -41,6 +41,7 @@ mod wavefront;
 
 pub(crate) use lanes::P4;
 use lanes::{Ring, Values, Whole};
+pub(crate) use wavefront::Limits;
 
 /// Vertices per parallel task.
 const CHUNK: usize = 8192;
@@ -92,7 +93,7 @@ pub(crate) struct Uniform {
     /// Row starts of `owned`, `order.len() + 1` entries.
     owned_offsets: Vec<u32>,
     /// For each vertex, the non-collapsed facets it owns (it is their lowest
-    /// corner), as their two other corners (new indices), in winding order.
+    /// corner), as `[owner, b, c]` (new indices) in winding order.
     owned: Vec<[u32; 3]>,
     /// Original facet index of each entry of `owned`.
     owned_origin: Vec<u32>,
@@ -382,7 +383,7 @@ impl Uniform {
         let (invalid, affected) = self.invalid_edges(mesh, &degenerate);
         for (i, &hit) in affected.iter().enumerate() {
             if hit && self.moving[i] {
-                next[i] = self.without(i, cur, factor, &invalid);
+                next[i] = self.without(i, cur, &scale, &invalid);
             }
         }
         degenerate
@@ -403,7 +404,8 @@ impl Uniform {
     #[inline(always)]
     unsafe fn owned_degenerate(&self, i: usize, src: impl Values, limit: f64, mut found: impl FnMut(usize)) {
         // SAFETY: `i + 1 < owned_offsets.len()`, the offsets delimit `owned`
-        // and its corners are vertices (`validate`), which `src` covers.
+        // and its corners are vertices, all by construction in `new` (and
+        // checked by `validate` in debug builds); `src` covers them.
         unsafe {
             let p = src.at(i as u32);
             let (from, to) = (
@@ -454,7 +456,8 @@ impl Uniform {
     unsafe fn update(&self, i: usize, src: impl Values, factor: &Factor) -> P4 {
         debug_assert!(i < self.order.len() && src.covers() >= self.order.len());
         // SAFETY: `i + 1 < offsets.len()`, the offsets delimit `neighbours`,
-        // which holds vertices (`validate`), and `src` covers them.
+        // which holds vertices, all by construction in `new` (and checked by
+        // `validate` in debug builds); `src` covers them.
         unsafe {
             let p = src.at(i as u32);
             if !*self.moving.get_unchecked(i) {
@@ -541,22 +544,32 @@ impl Uniform {
     }
 
     /// Vertex `i`'s new position with the `invalid` edges left out.
-    fn without(&self, i: usize, cur: &[P4], factor: f64, invalid: &[(u32, u32)]) -> P4 {
+    fn without(&self, i: usize, cur: &[P4], factor: &Factor, invalid: &[(u32, u32)]) -> P4 {
         let p = cur[i];
         let row = &self.neighbours[self.offsets[i] as usize..self.offsets[i + 1] as usize];
-        let (sum, count) = row.iter().fold((P4::ZERO, 0usize), |(s, n), &j| {
-            let key = ((i as u32).min(j), (i as u32).max(j));
-            if invalid.binary_search(&key).is_ok() {
-                (s, n)
-            } else {
-                (s + (cur[j as usize] - p), n + 1)
-            }
-        });
-        if count == 0 {
-            p
-        } else {
-            p + sum * (factor / count as f64)
+        let kept: Vec<u32> = row
+            .iter()
+            .copied()
+            .filter(|&j| {
+                invalid
+                    .binary_search(&((i as u32).min(j), (i as u32).max(j)))
+                    .is_err()
+            })
+            .collect();
+        if kept.is_empty() {
+            return p;
         }
+        // `update`'s order of additions: with no edge left out, the same bits.
+        let (mut even, mut odd) = (P4::ZERO, P4::ZERO);
+        let mut pairs = kept.chunks_exact(2);
+        for pair in &mut pairs {
+            even += cur[pair[0] as usize] - p;
+            odd += cur[pair[1] as usize] - p;
+        }
+        if let [last] = pairs.remainder() {
+            even += cur[*last as usize] - p;
+        }
+        p + (even + odd) * factor.over(kept.len())
     }
 }
 

@@ -3,9 +3,9 @@
 //!
 //! Every operation works lane by lane in a fixed order, as the `f64` operations
 //! of [`DVec3`] do, so a result is the same bits whether the compiler emits
-//! vector or scalar instructions: the engine compiles its hot loop twice
-//! (for AVX2 and for the baseline) and picks one at run time without changing
-//! any result.
+//! vector or scalar instructions: the engine compiles its sweeps twice (for
+//! AVX2 and for the baseline) and picks one at run time without changing any
+//! result; plain applications use the baseline build.
 
 use std::ops::{Add, AddAssign, Mul, Sub};
 

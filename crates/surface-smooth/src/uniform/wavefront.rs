@@ -40,20 +40,20 @@ const MAX_BLOCK: usize = 64;
 
 /// When sweeps pay off.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Limits {
+pub(crate) struct Limits {
     /// Bytes allowed for a thread's two ring buffers of values in flight.
-    pub(super) ring_bytes: usize,
+    pub(crate) ring_bytes: usize,
     /// Meshes whose values and neighbour arrays fit in this many bytes are
     /// cached anyway: plain applications are as fast and parallelise better.
-    pub(super) cached_bytes: usize,
+    pub(crate) cached_bytes: usize,
     /// The largest share of halo work accepted, as extra tiles per owned tile.
-    pub(super) max_halo: f64,
+    pub(crate) max_halo: f64,
 }
 
 impl Limits {
     /// For caches of 2–4 MiB per core: half of it for the values in flight,
     /// the rest for the neighbour arrays.
-    pub(super) const DEFAULT: Self = Self {
+    pub(crate) const DEFAULT: Self = Self {
         ring_bytes: 1 << 20,
         cached_bytes: 2 << 20,
         max_halo: 0.25,
@@ -154,27 +154,37 @@ pub(crate) struct Plan {
     pub(crate) block: usize,
     /// The tiles each thread owns (contiguous, in order, covering all).
     parts: Vec<Range<usize>>,
+    /// Each thread's two ring buffers, of [`Tiles::ring_len`]`(block)`
+    /// positions: allocated once per run.
+    rings: Vec<[Vec<P4>; 2]>,
+}
+
+/// What one thread of a sweep owns.
+struct Share<'a> {
+    /// Its tiles.
+    own: Range<usize>,
+    /// The output positions of its tiles.
+    out: &'a mut [P4],
+    /// Its ring buffers, at least [`Tiles::ring_len`]`(k)` long for a block
+    /// of `k`.
+    rings: &'a mut [Vec<P4>; 2],
 }
 
 impl Uniform {
     /// The grouping for `applications` applications on `threads` threads.
-    pub(crate) fn plan(&self, applications: usize, threads: usize) -> Plan {
-        self.plan_within(applications, threads, Limits::DEFAULT)
-    }
-
-    /// [`Uniform::plan`] under the given limits.
-    pub(super) fn plan_within(&self, applications: usize, threads: usize, limits: Limits) -> Plan {
+    pub(crate) fn plan(&self, applications: usize, threads: usize, limits: Limits) -> Plan {
         let tiles = &self.tiles;
         let n = self.order.len();
         let bytes = n * 2 * size_of::<P4>() + self.neighbours.len() * 4 + self.owned.len() * 12;
         let plain = Plan {
             block: 1,
             parts: Vec::new(),
+            rings: Vec::new(),
         };
-        if bytes <= limits.cached_bytes || applications < 2 {
+        let t = tiles.count();
+        if bytes <= limits.cached_bytes || applications < 2 || t == 0 {
             return plain;
         }
-        let t = tiles.count();
         let threads = threads.clamp(1, t);
         let parts: Vec<Range<usize>> = (0..threads)
             .map(|p| t * p / threads..t * (p + 1) / threads)
@@ -193,40 +203,60 @@ impl Uniform {
             }
             block = k;
         }
-        if block < 2 { plain } else { Plan { block, parts } }
+        if block < 2 {
+            return plain;
+        }
+        let ring = tiles.ring_len(block);
+        let rings = parts
+            .iter()
+            .map(|_| [vec![P4::ZERO; ring], vec![P4::ZERO; ring]])
+            .collect();
+        Plan { block, parts, rings }
     }
 
     /// Applies `factors` (one per application) to `input`, writing the result
     /// to `output`, when no facet is degenerate on the way. Returns `false`
     /// (and `output` holds nothing useful) when some facet is.
+    ///
+    /// # Panics
+    /// If `plan` is for plain applications, or `factors` has fewer than two
+    /// or more than `plan.block` entries.
     pub(crate) fn sweep(
         &self,
-        plan: &Plan,
+        plan: &mut Plan,
         input: &[P4],
         output: &mut [P4],
         factors: &[f64],
         twice_min_area: f64,
     ) -> bool {
+        assert!(
+            plan.block >= 2 && (2..=plan.block).contains(&factors.len()),
+            "a sweep makes 2 to `block` applications"
+        );
         let n = self.order.len();
         let limit = twice_min_area * twice_min_area;
         let mut pieces = Vec::with_capacity(plan.parts.len());
         let mut rest = output;
-        for own in &plan.parts {
+        for (own, rings) in plan.parts.iter().zip(&mut plan.rings) {
             let len = (own.end * TILE).min(n) - own.start * TILE;
             let (head, tail) = rest.split_at_mut(len);
-            pieces.push((own.clone(), head));
+            pieces.push(Share {
+                own: own.clone(),
+                out: head,
+                rings,
+            });
             rest = tail;
         }
         let failed = AtomicBool::new(false);
         pieces
             .into_par_iter()
-            .map(|(own, out)| {
+            .map(|share| {
                 #[cfg(target_arch = "x86_64")]
                 if std::arch::is_x86_feature_detected!("avx2") {
                     // SAFETY: the CPU has AVX2, just checked.
-                    return unsafe { self.sweep_part_avx2(input, out, own, factors, limit, &failed) };
+                    return unsafe { self.sweep_part_avx2(input, share, factors, limit, &failed) };
                 }
-                self.sweep_part(input, out, own, factors, limit, &failed)
+                self.sweep_part(input, share, factors, limit, &failed)
             })
             .collect::<Vec<bool>>()
             .into_iter()
@@ -235,40 +265,45 @@ impl Uniform {
 
     /// [`Uniform::sweep_part`] compiled for AVX2 (no FMA: the same operations,
     /// four lanes at a time, so the same bits).
+    ///
+    /// # Safety
+    /// The CPU has AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn sweep_part_avx2(
+    unsafe fn sweep_part_avx2(
         &self,
         input: &[P4],
-        out: &mut [P4],
-        own: Range<usize>,
+        share: Share<'_>,
         factors: &[f64],
         limit: f64,
         failed: &AtomicBool,
     ) -> bool {
-        self.sweep_part(input, out, own, factors, limit, failed)
+        self.sweep_part(input, share, factors, limit, failed)
     }
 
-    /// One thread's share of [`Uniform::sweep`]: `out` holds the owned tiles.
+    /// One thread's share of [`Uniform::sweep`].
     #[inline(always)]
     fn sweep_part(
         &self,
         input: &[P4],
-        out: &mut [P4],
-        own: Range<usize>,
+        share: Share<'_>,
         factors: &[f64],
         limit: f64,
         failed: &AtomicBool,
     ) -> bool {
+        let Share { own, out, rings } = share;
         let n = self.order.len();
         let k = factors.len();
         let scales: Vec<Factor> = factors.iter().map(|&f| Factor::new(f)).collect();
         let lag = self.tiles.lag;
         let ranges = self.tiles.ranges(own.clone(), k);
-        let ring = self.tiles.ring_len(k);
+        let ring = rings[0].len();
+        assert!(
+            ring.is_power_of_two() && ring >= self.tiles.ring_len(k) && rings[1].len() == ring,
+            "rings long enough for the block"
+        );
         let mask = ring - 1;
         assert_eq!(input.len(), n, "one position per vertex");
-        let mut rings = [vec![P4::ZERO; ring], vec![P4::ZERO; ring]];
         let base = own.start * TILE;
         let (first, last) = (ranges[0].start, ranges[0].end + (k - 1) * lag);
         for time in first..last {
@@ -286,7 +321,7 @@ impl Uniform {
                 let vertices = tile * TILE..((tile + 1) * TILE).min(n);
                 let test = own.contains(&tile);
                 let factor = &scales[a];
-                let [even, odd] = &mut rings;
+                let [even, odd] = &mut *rings;
                 let last = a + 1 == k;
                 let (src, dst): (Option<&[P4]>, &mut [P4]) = match (a == 0, a % 2) {
                     (true, _) => (None, even),
@@ -398,10 +433,10 @@ mod tests {
             for threads in [1, 2, 3, 8] {
                 for k in [2, 3, 7] {
                     let factors: Vec<f64> = (0..k).map(|a| if a % 2 == 0 { 0.5 } else { -0.53 }).collect();
-                    let plan = u.plan_within(k, threads, EVERYWHERE);
+                    let mut plan = u.plan(k, threads, EVERYWHERE);
                     assert_eq!(plan.block, k);
                     let mut out = vec![P4::ZERO; start.len()];
-                    assert!(u.sweep(&plan, &start, &mut out, &factors, 1e-20));
+                    assert!(u.sweep(&mut plan, &start, &mut out, &factors, 1e-20));
                     assert!(
                         out == plain(&mesh, &u, &start, &factors),
                         "{threads} threads, {k} applications"
@@ -422,9 +457,9 @@ mod tests {
             })
             .expect("every facet has an owner");
         start[owner] = (start[a as usize] + start[b as usize]) * 0.5;
-        let plan = u.plan_within(4, 2, EVERYWHERE);
+        let mut plan = u.plan(4, 2, EVERYWHERE);
         let mut out = vec![P4::ZERO; start.len()];
-        assert!(!u.sweep(&plan, &start, &mut out, &[0.5, -0.53, 0.5, -0.53], 1e-12));
+        assert!(!u.sweep(&mut plan, &start, &mut out, &[0.5, -0.53, 0.5, -0.53], 1e-12));
     }
 
     #[test]
@@ -434,14 +469,14 @@ mod tests {
             cached_bytes: usize::MAX,
             ..EVERYWHERE
         };
-        assert_eq!(u.plan_within(10, 2, cached).block, 1, "a cached mesh: no sweep");
-        assert_eq!(u.plan_within(1, 2, EVERYWHERE).block, 1);
+        assert_eq!(u.plan(10, 2, cached).block, 1, "a cached mesh: no sweep");
+        assert_eq!(u.plan(1, 2, EVERYWHERE).block, 1);
         let bytes = |k: usize| u.tiles.ring_len(k) * size_of::<P4>() * 2;
         let tight = Limits {
             ring_bytes: bytes(3),
             ..EVERYWHERE
         };
-        let block = u.plan_within(20, 2, tight).block;
+        let block = u.plan(20, 2, tight).block;
         assert!(block >= 3 && bytes(block) <= bytes(3) && bytes(block + 1) > bytes(3));
     }
 }
