@@ -49,6 +49,7 @@
 
 mod closest;
 mod error;
+mod expansion;
 mod pseudo_normal;
 mod ray;
 mod signed;

@@ -46,8 +46,10 @@ pub struct Bvh {
     /// obvhs's tree. `nodes[0]` is the root; an inner node's children are at
     /// `first_index` and `first_index + 1`; a leaf (`prim_count > 0`) covers
     /// `facets[first_index .. first_index + prim_count]` (already remapped).
-    /// Every node box contains its facets' `f64` corners and its children's
-    /// boxes. Empty when the mesh has no facets.
+    /// Leaves are numbered depth first, left child first, so the facets of
+    /// every subtree are contiguous and a subtree's first facet is that of
+    /// its leftmost leaf. Every node box contains its facets' `f64` corners
+    /// and its children's boxes. Empty when the mesh has no facets.
     tree: Bvh2,
     /// The facets in leaf order; their `facet` fields are a permutation of
     /// `0..facet_count`.
@@ -132,6 +134,8 @@ impl Bvh {
             obvhs::bvh2::builder::build_bvh2(&boxes, params, &mut core_time)
         };
         drop(boxes);
+        let mut tree = tree;
+        depth_first_leaves(&mut tree);
         let facets: Vec<LeafFacet> = tree
             .primitive_indices
             .par_iter()
@@ -143,7 +147,6 @@ impl Bvh {
             .collect();
         let bounds = Aabb::of_points(positions);
         let magnitude = bounds.map_or(0.0, |b| b.min.abs().max(b.max.abs()).max_element());
-        let mut tree = tree;
         let pad = pad_for(magnitude, bounds);
         tree.nodes.par_iter_mut().with_min_len(CHUNK).for_each(|n| {
             let lo = DVec3::from(n.min) - pad;
@@ -275,11 +278,47 @@ impl Bvh {
         if covered != n {
             return Err(format!("leaves cover {covered} facets of {n}"));
         }
+        let mut next = 0u32;
+        let mut stack = vec![0u32];
+        while let Some(i) = stack.pop() {
+            let node = &nodes[i as usize];
+            if node.is_leaf() {
+                if node.first_index != next {
+                    return Err(format!("leaf {i} is not numbered depth first"));
+                }
+                next += node.prim_count;
+            } else {
+                stack.push(node.first_index + 1);
+                stack.push(node.first_index);
+            }
+        }
         if deepest != self.depth {
             return Err(format!("depth is {} but the tree is {deepest} deep", self.depth));
         }
         Ok(())
     }
+}
+
+/// Renumbers the leaves' facet ranges depth first, left child first (the
+/// invariant on `Bvh::tree`), and `primitive_indices` with them.
+fn depth_first_leaves(tree: &mut Bvh2) {
+    if tree.nodes.is_empty() {
+        return;
+    }
+    let mut order = Vec::with_capacity(tree.primitive_indices.len());
+    let mut stack = vec![0u32];
+    while let Some(i) = stack.pop() {
+        let n = tree.nodes[i as usize];
+        if n.is_leaf() {
+            let start = n.first_index as usize;
+            tree.nodes[i as usize].first_index = order.len() as u32;
+            order.extend_from_slice(&tree.primitive_indices[start..start + n.prim_count as usize]);
+        } else {
+            stack.push(n.first_index + 1);
+            stack.push(n.first_index);
+        }
+    }
+    tree.primitive_indices = order;
 }
 
 /// `2⁻²⁰ × (coordinate magnitude + box diagonal)`: the padding of every node

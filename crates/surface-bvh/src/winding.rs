@@ -3,15 +3,20 @@
 //! 2013): exact, as the sum of signed solid angles (van Oosterom & Strackee
 //! 1983), and fast, by the hierarchical dipole expansion of Barill, Dickson,
 //! Schmidt, Levin & Jacobson, *Fast winding numbers for soups and clouds*
-//! (SIGGRAPH 2018), to order 2 on the nodes of the [`Bvh`].
+//! (SIGGRAPH 2018), to order 2 on the nodes of the [`Bvh`] (see `expansion`).
 //!
-//! For every node, in `f64`: the area-weighted centroid `p̃`, a radius `r`
-//! bounding every facet point's distance from `p̃` (the farthest corner of
-//! the node box), and the moments `∫ n dA`, `∫ (x − p̃) ⊗ n dA` and
-//! `∫ (x − p̃) ⊗ (x − p̃) ⊗ n dA`, integrated exactly over each triangle
-//! (children's moments are shifted to the parent's centre). A query at `q`
-//! uses a node's expansion when `|q − p̃| > β r`, descends otherwise, and sums
-//! leaves exactly. The error falls as `β` grows (about `β⁻³` at order 2).
+//! A query at `q` uses a node's expansion when `|q − p̃| > β r`, descends
+//! otherwise, and sums leaves exactly. The error falls as `β` grows (about
+//! `β⁻³` at order 2).
+//!
+//! The fast traversal runs over its own copy of the tree's shape, laid out
+//! for it: nodes in depth-first order (a node's first child right after it,
+//! each node knowing where its subtree ends), so that a query walks the array
+//! forward without a stack; subtrees of at most [`EXACT_LEAF`] facets are
+//! leaves summed exactly when near; leaves of at most [`ALWAYS_EXACT`]
+//! facets have no expansion at all (the exact sum costs about as much as
+//! evaluating one); the far fields sit in a separate array, read only where
+//! they are used.
 
 use std::f64::consts::PI;
 
@@ -20,7 +25,8 @@ use rayon::prelude::*;
 use surface_core::Mesh;
 
 use crate::closest::for_each_point;
-use crate::tree::{CHUNK, Stack, box_of};
+use crate::expansion::{Expansion, FarField};
+use crate::tree::{CHUNK, box_of};
 use crate::{BuildError, Bvh, QueryError, solid_angle};
 
 /// How winding numbers are computed: exactly, or fast with accuracy `β`.
@@ -65,210 +71,6 @@ impl Default for WindingAccuracy {
     }
 }
 
-/// The order-2 expansion of one node.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) struct Expansion {
-    /// The expansion centre `p̃` (area-weighted centroid; the box centre when
-    /// the node has no area).
-    center: DVec3,
-    /// Every facet point lies within this distance of `center`.
-    radius: f64,
-    /// Total area (weights the centre when merging children).
-    area: f64,
-    /// `∫ n dA`.
-    n0: DVec3,
-    /// `m1[j][i] = ∫ (x − p̃)_j n_i dA`.
-    m1: [[f64; 3]; 3],
-    /// `t2[pair(j, k)][i] = ∫ (x − p̃)_j (x − p̃)_k n_i dA`, pairs 00 01 02 11 12 22.
-    t2: [[f64; 3]; 6],
-}
-
-/// The (j, k) index pairs of the symmetric second moment.
-const PAIRS: [(usize, usize); 6] = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)];
-
-/// `pair(j, k)` for `j, k` in `0..3`.
-const PAIR_OF: [[usize; 3]; 3] = [[0, 1, 2], [1, 3, 4], [2, 4, 5]];
-
-impl Expansion {
-    /// The moments of some triangles about `center`.
-    fn of_triangles<'a>(
-        triangles: impl Iterator<Item = &'a [DVec3; 3]> + Clone,
-        lo: DVec3,
-        hi: DVec3,
-    ) -> Self {
-        let mut area = 0.0;
-        let mut weighted = DVec3::ZERO;
-        for t in triangles.clone() {
-            let a = 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length();
-            area += a;
-            weighted += a * (t[0] + t[1] + t[2]) / 3.0;
-        }
-        let center = if area > 0.0 {
-            weighted / area
-        } else {
-            0.5 * (lo + hi)
-        };
-        let farthest = triangles
-            .clone()
-            .flatten()
-            .map(|&x| (x - center).length())
-            .fold(0.0, f64::max);
-        let mut e = Self {
-            center,
-            radius: farthest.min(radius(center, lo, hi)),
-            area,
-            ..Self::default()
-        };
-        for t in triangles {
-            let an = 0.5 * (t[1] - t[0]).cross(t[2] - t[0]);
-            let d = t.map(|x| x - center);
-            let s = d[0] + d[1] + d[2];
-            e.n0 += an;
-            for j in 0..3 {
-                for i in 0..3 {
-                    e.m1[j][i] += s[j] / 3.0 * an[i];
-                }
-            }
-            for (p, &(j, k)) in PAIRS.iter().enumerate() {
-                let second = (d[0][j] * d[0][k] + d[1][j] * d[1][k] + d[2][j] * d[2][k] + s[j] * s[k]) / 12.0;
-                for i in 0..3 {
-                    e.t2[p][i] += second * an[i];
-                }
-            }
-        }
-        e
-    }
-
-    /// The expansion of a parent from its children's, about their
-    /// area-weighted centre.
-    fn merge(a: &Self, b: &Self, lo: DVec3, hi: DVec3) -> Self {
-        let area = a.area + b.area;
-        let center = if area > 0.0 {
-            (a.area * a.center + b.area * b.center) / area
-        } else {
-            0.5 * (lo + hi)
-        };
-        let children = [a, b].map(|c| (c.center - center).length() + c.radius);
-        let mut e = Self {
-            center,
-            radius: radius(center, lo, hi).min(children[0].max(children[1])),
-            area,
-            ..Self::default()
-        };
-        for c in [a, b] {
-            let delta = c.center - center;
-            e.n0 += c.n0;
-            for j in 0..3 {
-                for i in 0..3 {
-                    e.m1[j][i] += c.m1[j][i] + delta[j] * c.n0[i];
-                }
-            }
-            for (p, &(j, k)) in PAIRS.iter().enumerate() {
-                for i in 0..3 {
-                    e.t2[p][i] += c.t2[p][i]
-                        + delta[j] * c.m1[k][i]
-                        + delta[k] * c.m1[j][i]
-                        + delta[j] * delta[k] * c.n0[i];
-                }
-            }
-        }
-        e
-    }
-}
-
-/// The monomials `x^a y^b z^c` of degree 3, as sorted axis triples.
-const CUBIC: [[usize; 3]; 10] = [
-    [0, 0, 0],
-    [0, 0, 1],
-    [0, 0, 2],
-    [0, 1, 1],
-    [0, 1, 2],
-    [0, 2, 2],
-    [1, 1, 1],
-    [1, 1, 2],
-    [1, 2, 2],
-    [2, 2, 2],
-];
-
-/// The far field of a node, folded for evaluation: with `r = p̃ − q`,
-/// `w ≈ (a·r + t) / |r|³ + (m(r) + g·r) / |r|⁵ + c(r) / |r|⁷`, where `m` and
-/// `c` are the symmetric quadratic and cubic forms of the order-1 and order-2
-/// terms (the Taylor expansion of `(x − q) / (4π |x − q|³)` about `p̃`).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) struct FarField {
-    /// `∫ n dA / 4π`.
-    a: [f64; 3],
-    /// `tr(M₁) / 4π`.
-    t: f64,
-    /// `−3 rᵀ M₁ r / 4π` as coefficients of xx xy xz yy yz zz.
-    m: [f64; 6],
-    /// `−3/2 (2 Σᵢ T_{i k i} + Σⱼ T_{j j k}) / 4π`, per `k`.
-    g: [f64; 3],
-    /// `15/2 Σ T_{jki} r_i r_j r_k / 4π` as coefficients of the [`CUBIC`] monomials.
-    c: [f64; 10],
-}
-
-impl FarField {
-    fn of(e: &Expansion) -> Self {
-        let k = 1.0 / (4.0 * PI);
-        let m1 = &e.m1;
-        let t2 = &e.t2;
-        let mut f = Self {
-            a: (e.n0 * k).to_array(),
-            t: (m1[0][0] + m1[1][1] + m1[2][2]) * k,
-            ..Self::default()
-        };
-        for (p, &(j, i)) in PAIRS.iter().enumerate() {
-            let sym = if i == j { m1[j][i] } else { m1[j][i] + m1[i][j] };
-            f.m[p] = -3.0 * k * sym;
-        }
-        for kk in 0..3 {
-            let u: f64 = (0..3).map(|i| t2[PAIR_OF[i][kk]][i]).sum();
-            let v = t2[0][kk] + t2[3][kk] + t2[5][kk];
-            f.g[kk] = -1.5 * k * (2.0 * u + v);
-        }
-        for (p, moment) in t2.iter().enumerate() {
-            let (j, l) = PAIRS[p];
-            // The unordered pair (j, l) stands for both orders when j ≠ l.
-            let multiplicity = if j == l { 1.0 } else { 2.0 };
-            for (i, &value) in moment.iter().enumerate() {
-                let mut idx = [i, j, l];
-                idx.sort_unstable();
-                let slot = CUBIC.iter().position(|&c| c == idx).unwrap_or(0);
-                f.c[slot] += 7.5 * k * multiplicity * value;
-            }
-        }
-        f
-    }
-
-    /// The far-field winding number at `r = p̃ − q`.
-    #[inline(always)]
-    fn evaluate(&self, r: DVec3) -> f64 {
-        let (x, y, z) = (r.x, r.y, r.z);
-        let d2 = r.dot(r);
-        let inv2 = 1.0 / d2;
-        let inv3 = inv2 / d2.sqrt();
-        let inv5 = inv3 * inv2;
-        let inv7 = inv5 * inv2;
-        let [a0, a1, a2] = self.a;
-        let [m0, m1, m2, m3, m4, m5] = self.m;
-        let [g0, g1, g2] = self.g;
-        let c = &self.c;
-        let order01 = a0 * x + a1 * y + a2 * z + self.t;
-        let quad =
-            x * (m0 * x + m1 * y + m2 * z) + y * (m3 * y + m4 * z) + m5 * z * z + g0 * x + g1 * y + g2 * z;
-        let cubic = x * (x * (c[0] * x + c[1] * y + c[2] * z) + y * (c[3] * y + c[4] * z) + c[5] * z * z)
-            + y * (y * (c[6] * y + c[7] * z) + c[8] * z * z)
-            + c[9] * z * z * z;
-        order01 * inv3 + quad * inv5 + cubic * inv7
-    }
-}
-
-/// The distance from `center` to the farthest corner of box `[lo, hi]`.
-fn radius(center: DVec3, lo: DVec3, hi: DVec3) -> f64 {
-    (center - lo).abs().max((hi - center).abs()).length()
-}
-
 /// Generalized winding numbers of a mesh: exact and fast (Barill et al. 2018)
 /// on one [`Bvh`], with `is_inside` as `w > 0.5`, robust on open,
 /// non-manifold and self-intersecting meshes where ray parity fails.
@@ -290,11 +92,41 @@ fn radius(center: DVec3, lo: DVec3, hi: DVec3) -> f64 {
 pub struct WindingNumbers {
     /// The tree the expansions belong to.
     bvh: Bvh,
-    /// Per node of `bvh`, in node order: the expansion centre and `β`-free
-    /// radius (`[x, y, z, r]`), read by every visit.
-    spheres: Vec<[f64; 4]>,
-    /// Per node: the far field, read only where it is used.
+    /// The fast traversal's nodes (see the module documentation).
+    nodes: Vec<WindingNode>,
+    /// The far fields of the nodes that have one (`WindingNode::far`).
     far: Vec<FarField>,
+}
+
+/// Subtrees of at most this many facets are leaves of the fast traversal.
+pub(crate) const EXACT_LEAF: u32 = 4;
+
+/// Leaves of at most this many facets are always summed exactly.
+pub(crate) const ALWAYS_EXACT: u32 = 1;
+
+/// `WindingNode::far` of a node without a far field.
+const NO_FAR: u32 = u32::MAX;
+
+/// A node of the fast traversal, in depth-first order: an inner node's
+/// children follow it (the first at the next index), and `next` is the
+/// index right after its subtree.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct WindingNode {
+    /// The expansion centre `p̃`.
+    center: DVec3,
+    /// The square of the `β`-free radius: every facet point of the subtree
+    /// is within `√radius_squared` of `center`.
+    radius_squared: f64,
+    /// The index of the first node after this subtree (the node count for
+    /// the last subtree).
+    next: u32,
+    /// Its far field's index in `WindingNumbers::far`, or [`NO_FAR`] for a
+    /// leaf of at most [`ALWAYS_EXACT`] facets (and only then).
+    far: u32,
+    /// A leaf's first facet in the tree's leaf order (0 for inner nodes).
+    first: u32,
+    /// A leaf's facet count (at least 1), 0 for an inner node.
+    count: u32,
 }
 
 impl WindingNumbers {
@@ -309,8 +141,8 @@ impl WindingNumbers {
     /// Adds the expansions to a built tree.
     #[must_use]
     pub fn from_bvh(bvh: Bvh) -> Self {
-        let (spheres, far) = far_fields(&bvh);
-        Self { bvh, spheres, far }
+        let (nodes, far) = layout(&bvh);
+        Self { bvh, nodes, far }
     }
 
     /// The tree.
@@ -331,7 +163,7 @@ impl WindingNumbers {
     pub fn winding_number(&self, q: DVec3, accuracy: WindingAccuracy) -> f64 {
         match accuracy.beta {
             None => self.bvh.winding_number_exact(q),
-            Some(beta) => fast_winding(&self.bvh, &self.spheres, &self.far, q, beta),
+            Some(beta) => self.fast(q, beta),
         }
     }
 
@@ -361,7 +193,8 @@ impl WindingNumbers {
     /// A message naming the first broken invariant.
     pub fn validate(&self) -> Result<(), String> {
         self.bvh.validate()?;
-        if (self.spheres.clone(), self.far.clone()) != far_fields(&self.bvh) {
+        let (nodes, far) = layout(&self.bvh);
+        if (&self.nodes, &self.far) != (&nodes, &far) {
             return Err("the expansions do not belong to the tree".into());
         }
         Ok(())
@@ -434,107 +267,112 @@ fn expansions(bvh: &Bvh) -> Vec<Expansion> {
     out
 }
 
-/// The centres, radii and far fields of every node of `bvh`.
-fn far_fields(bvh: &Bvh) -> (Vec<[f64; 4]>, Vec<FarField>) {
+/// The fast traversal's nodes and far fields (see the module documentation).
+fn layout(bvh: &Bvh) -> (Vec<WindingNode>, Vec<FarField>) {
+    let tree = bvh.nodes();
+    if tree.is_empty() {
+        return (Vec::new(), Vec::new());
+    }
     let e = expansions(bvh);
-    let spheres = e
-        .iter()
-        .map(|e| [e.center.x, e.center.y, e.center.z, e.radius])
-        .collect();
-    let far = e.par_iter().with_min_len(CHUNK).map(FarField::of).collect();
-    (spheres, far)
-}
-
-/// Barill et al.'s traversal: expansions for far nodes, exact sums in near
-/// leaves; always in the same order for the same tree.
-pub(crate) fn fast_winding(bvh: &Bvh, spheres: &[[f64; 4]], far: &[FarField], q: DVec3, beta: f64) -> f64 {
-    let nodes = bvh.nodes();
-    if nodes.is_empty() {
-        return 0.0;
-    }
-    if !q.is_finite() {
-        return f64::NAN;
-    }
-    let facets = bvh.leaf_facets();
-    let beta2 = beta * beta;
-    let mut total = 0.0;
-    let mut exact = 0.0;
-    let mut stack: Stack<u32> = Stack::for_depth(bvh.depth() + 1);
-    stack.push(0);
+    // Per tree node: facets in its subtree and traversal nodes it becomes.
+    let mut facets = vec![0u32; tree.len()];
+    let mut size = vec![1u32; tree.len()];
+    let mut preorder = Vec::with_capacity(tree.len());
+    let mut stack = vec![0u32];
     while let Some(i) = stack.pop() {
-        let [x, y, z, radius] = spheres[i as usize];
-        let r = DVec3::new(x, y, z) - q;
-        let n = &nodes[i as usize];
-        if r.length_squared() > beta2 * radius * radius {
-            total += far[i as usize].evaluate(r);
-        } else if n.is_leaf() {
-            let start = n.first_index as usize;
-            for f in &facets[start..start + n.prim_count as usize] {
-                exact += solid_angle(q, f.corners);
-            }
+        let n = &tree[i as usize];
+        preorder.push(i);
+        if n.is_leaf() {
+            facets[i as usize] = n.prim_count;
         } else {
             stack.push(n.first_index + 1);
             stack.push(n.first_index);
         }
     }
-    total + exact / (4.0 * PI)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn expansion_of_one_triangle_converges_to_its_solid_angle() {
-        let t = [
-            DVec3::new(0.1, 0.0, 0.0),
-            DVec3::new(1.0, 0.2, 0.1),
-            DVec3::new(0.3, 0.9, -0.2),
-        ];
-        let e = Expansion::of_triangles([t].iter(), DVec3::splat(-1.0), DVec3::splat(1.0));
-        let mut last = f64::INFINITY;
-        for d in [4.0, 8.0, 16.0, 32.0] {
-            let q = DVec3::new(0.3, -0.5, 0.8).normalize() * d;
-            let exact = solid_angle(q, t) / (4.0 * PI);
-            let approx = FarField::of(&e).evaluate(e.center - q);
-            let rel = (approx - exact).abs() / exact.abs();
-            // Order 2: the relative error falls as (r / d)³.
-            assert!(
-                rel < 0.05 * (1.0 / d).powi(3) * 64.0,
-                "{d}: {exact:e} vs {approx:e}"
-            );
-            assert!(rel < last / 6.0, "{d}: {rel:e} after {last:e}");
-            last = rel;
+    for &i in preorder.iter().rev() {
+        let n = &tree[i as usize];
+        if !n.is_leaf() {
+            let c = n.first_index as usize;
+            facets[i as usize] = facets[c] + facets[c + 1];
+            if facets[i as usize] > EXACT_LEAF {
+                size[i as usize] = 1 + size[c] + size[c + 1];
+            }
         }
     }
+    // Depth first again, stopping at the traversal's leaves.
+    let mut nodes = Vec::with_capacity(size[0] as usize);
+    let mut with_far = Vec::new();
+    let mut first = 0u32;
+    stack.push(0);
+    while let Some(i) = stack.pop() {
+        let n = &tree[i as usize];
+        let count = facets[i as usize];
+        let leaf = n.is_leaf() || count <= EXACT_LEAF;
+        let far = if leaf && count <= ALWAYS_EXACT {
+            NO_FAR
+        } else {
+            with_far.push(i);
+            with_far.len() as u32 - 1
+        };
+        let ex = &e[i as usize];
+        nodes.push(WindingNode {
+            center: ex.center,
+            radius_squared: ex.radius * ex.radius,
+            next: nodes.len() as u32 + size[i as usize],
+            far,
+            first: if leaf { first } else { 0 },
+            count: if leaf { count } else { 0 },
+        });
+        if leaf {
+            first += count;
+        } else {
+            stack.push(n.first_index + 1);
+            stack.push(n.first_index);
+        }
+    }
+    let far = with_far
+        .par_iter()
+        .with_min_len(CHUNK)
+        .map(|&i| FarField::of(&e[i as usize]))
+        .collect();
+    (nodes, far)
+}
 
-    #[test]
-    fn merged_moments_equal_direct_moments() {
-        let t1 = [
-            DVec3::new(0.1, 0.0, 0.0),
-            DVec3::new(1.0, 0.2, 0.1),
-            DVec3::new(0.3, 0.9, -0.2),
-        ];
-        let t2 = [
-            DVec3::new(2.1, 0.5, 0.0),
-            DVec3::new(1.0, 1.2, 0.7),
-            DVec3::new(1.3, -0.9, 0.2),
-        ];
-        let (lo, hi) = (DVec3::splat(-3.0), DVec3::splat(3.0));
-        let a = Expansion::of_triangles([t1].iter(), lo, hi);
-        let b = Expansion::of_triangles([t2].iter(), lo, hi);
-        let m = Expansion::merge(&a, &b, lo, hi);
-        let d = Expansion::of_triangles([t1, t2].iter(), lo, hi);
-        assert!((m.center - d.center).length() < 1e-12);
-        for j in 0..3 {
-            for i in 0..3 {
-                assert!((m.m1[j][i] - d.m1[j][i]).abs() < 1e-12);
+impl WindingNumbers {
+    /// Barill et al.'s traversal: expansions for far nodes, exact sums in
+    /// near leaves; always in the same order for the same tree.
+    fn fast(&self, q: DVec3, beta: f64) -> f64 {
+        if self.nodes.is_empty() {
+            return 0.0;
+        }
+        if !q.is_finite() {
+            return f64::NAN;
+        }
+        let nodes = &self.nodes[..];
+        let facets = self.bvh.leaf_facets();
+        let beta2 = beta * beta;
+        let mut total = 0.0;
+        let mut exact = 0.0;
+        let mut i = 0;
+        while let Some(n) = nodes.get(i) {
+            if n.far != NO_FAR {
+                let r = n.center - q;
+                if r.length_squared() > beta2 * n.radius_squared {
+                    total += self.far[n.far as usize].evaluate(r);
+                    i = n.next as usize;
+                    continue;
+                }
+            }
+            if n.count > 0 {
+                let start = n.first as usize;
+                for f in &facets[start..start + n.count as usize] {
+                    exact += solid_angle(q, f.corners);
+                }
+                i = n.next as usize;
+            } else {
+                i += 1;
             }
         }
-        for p in 0..6 {
-            for i in 0..3 {
-                assert!((m.t2[p][i] - d.t2[p][i]).abs() < 1e-12, "{p} {i}");
-            }
-        }
+        total + exact / (4.0 * PI)
     }
 }
