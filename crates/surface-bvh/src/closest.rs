@@ -11,10 +11,10 @@
 //! box, so it hardly changes which boxes are visited).
 
 use glam::DVec3;
-use rayon::prelude::*;
 use surface_core::Mesh;
 
-use crate::tree::{CHUNK, Stack, box_distance_squared, f32_up};
+use crate::batch::for_each_point;
+use crate::tree::{Stack, box_distance_squared, f32_up};
 use crate::{Bvh, Feature, QueryError, closest_point_on_triangle};
 
 /// The closest point of a surface to a query point.
@@ -156,8 +156,9 @@ impl Bvh {
         best.result()
     }
 
-    /// The closest points of many points, in parallel (fixed chunks, so the
-    /// result is the same for any thread count): `out[i]` receives
+    /// The closest points of many points, in parallel (in a cache-friendly
+    /// order, see `batch`; the result is the same for any thread count):
+    /// `out[i]` receives
     /// [`closest_point`](Self::closest_point)`(points[i])`.
     ///
     /// # Errors
@@ -169,29 +170,6 @@ impl Bvh {
     ) -> Result<(), QueryError> {
         for_each_point(points, out, |p| self.closest_point(p))
     }
-}
-
-/// Runs `f` on every point in parallel chunks of fixed size, writing `out`.
-pub(crate) fn for_each_point<T: Send>(
-    points: &[DVec3],
-    out: &mut [T],
-    f: impl Fn(DVec3) -> T + Sync,
-) -> Result<(), QueryError> {
-    if points.len() != out.len() {
-        return Err(QueryError::LengthMismatch {
-            points: points.len(),
-            out: out.len(),
-        });
-    }
-    points
-        .par_chunks(CHUNK)
-        .zip(out.par_chunks_mut(CHUNK))
-        .for_each(|(ps, os)| {
-            for (p, o) in ps.iter().zip(os) {
-                *o = f(*p);
-            }
-        });
-    Ok(())
 }
 
 /// The closest point by brute force over all facets of `mesh`, in facet

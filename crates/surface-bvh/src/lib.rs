@@ -14,9 +14,10 @@
 //!   winding numbers with [`WindingAccuracy`], and `is_inside`.
 //!
 //! Every batch method (`closest_points`, `signed_distances`,
-//! `winding_numbers`) runs in parallel over fixed chunks into a caller's
-//! slice, with no allocation per query; results are the same for any number
-//! of threads.
+//! `winding_numbers`) runs in parallel into a caller's slice, in an order of
+//! its own (points sorted along a Morton curve, so that consecutive queries
+//! share cached nodes), with no allocation per query; results are the same
+//! for any order and any number of threads.
 //!
 //! ```
 //! use surface_bvh::{SignOptions, SignedDistance, WindingAccuracy, WindingNumbers};
@@ -47,6 +48,7 @@
 
 #![deny(missing_docs)]
 
+mod batch;
 mod closest;
 mod error;
 mod expansion;

@@ -24,7 +24,7 @@ use glam::DVec3;
 use surface_core::measure::signed_volume_about;
 use surface_core::{Aabb, Mesh};
 
-use crate::closest::for_each_point;
+use crate::batch::for_each_point;
 use crate::{BuildError, Bvh, ClosestPoint, PseudoNormals, QueryError, WindingAccuracy, WindingNumbers};
 
 /// Where the sign of a signed distance comes from.
@@ -202,7 +202,7 @@ impl SignedDistance {
         })
     }
 
-    /// Signed distances of many points in parallel (fixed chunks; the same
+    /// Signed distances of many points in parallel (in a cache-friendly order; the same
     /// for any thread count) into `out`.
     ///
     /// # Errors

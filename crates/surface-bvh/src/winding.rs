@@ -24,7 +24,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 use surface_core::Mesh;
 
-use crate::closest::for_each_point;
+use crate::batch::for_each_point;
 use crate::expansion::{Expansion, FarField};
 use crate::tree::{CHUNK, box_of};
 use crate::{BuildError, Bvh, QueryError, solid_angle};
@@ -173,7 +173,7 @@ impl WindingNumbers {
         self.winding_number(q, WindingAccuracy::FAST) > 0.5
     }
 
-    /// Winding numbers of many points in parallel (fixed chunks; the same
+    /// Winding numbers of many points in parallel (in a cache-friendly order; the same
     /// for any thread count) into `out`.
     ///
     /// # Errors

@@ -1,0 +1,143 @@
+//! Batches of independent point queries, run in parallel in an order that
+//! keeps the tree in cache.
+//!
+//! Each query walks the tree from the root, and on large meshes the nodes
+//! and leaves it reads are mostly cache misses when consecutive queries lie
+//! far apart. A batch therefore runs its points sorted along a Morton
+//! (Z-order) curve, so that neighbouring queries reuse the same nodes, and
+//! writes every result back to its point's slot. Each query is computed on
+//! its own, so the results are the same in any order and for any number of
+//! threads; the sort only changes the speed (several times faster on random
+//! points around a mesh of a million facets).
+
+use glam::DVec3;
+use rayon::prelude::*;
+
+use crate::QueryError;
+use crate::tree::CHUNK;
+
+/// Batches up to this size run in their own order (sorting would not pay).
+const SORT_MIN: usize = 2 * CHUNK;
+
+/// Bits per axis of the Morton code.
+const BITS: u32 = 21;
+
+/// Runs `f` on every point in parallel and writes `out[i] = f(points[i])`.
+/// Allocates per batch (the order and the results), never per query.
+///
+/// # Errors
+/// [`QueryError::LengthMismatch`] when `out` is not as long as `points`.
+pub(crate) fn for_each_point<T: Send>(
+    points: &[DVec3],
+    out: &mut [T],
+    f: impl Fn(DVec3) -> T + Sync,
+) -> Result<(), QueryError> {
+    if points.len() != out.len() {
+        return Err(QueryError::LengthMismatch {
+            points: points.len(),
+            out: out.len(),
+        });
+    }
+    if points.len() <= SORT_MIN || points.len() > u32::MAX as usize {
+        points
+            .par_chunks(CHUNK)
+            .zip(out.par_chunks_mut(CHUNK))
+            .for_each(|(ps, os)| {
+                for (p, o) in ps.iter().zip(os) {
+                    *o = f(*p);
+                }
+            });
+        return Ok(());
+    }
+    let order = morton_order(points);
+    let results: Vec<T> = order
+        .par_iter()
+        .with_min_len(CHUNK)
+        .map(|&i| f(points[i as usize]))
+        .collect();
+    for (&i, r) in order.iter().zip(results) {
+        out[i as usize] = r;
+    }
+    Ok(())
+}
+
+/// The indices of `points` sorted by the Morton code of each point in the
+/// box of the finite points (ties by index, so the order is unique);
+/// points that are not finite come last.
+fn morton_order(points: &[DVec3]) -> Vec<u32> {
+    let (lo, hi) = points
+        .iter()
+        .filter(|p| p.is_finite())
+        .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &p| {
+            (lo.min(p), hi.max(p))
+        });
+    let extent = hi - lo;
+    let cells = f64::from((1u32 << BITS) - 1);
+    let scale = DVec3::select(extent.cmpgt(DVec3::ZERO), cells / extent, DVec3::ZERO);
+    let mut keyed: Vec<(u64, u32)> = points
+        .par_iter()
+        .with_min_len(CHUNK)
+        .enumerate()
+        .map(|(i, &p)| {
+            let code = if p.is_finite() {
+                // In [0, cells] by construction; `as` saturates anyway.
+                let c = ((p - lo) * scale).min(DVec3::splat(cells));
+                spread(c.x as u64) | spread(c.y as u64) << 1 | spread(c.z as u64) << 2
+            } else {
+                u64::MAX
+            };
+            (code, i as u32)
+        })
+        .collect();
+    keyed.par_sort_unstable();
+    keyed.into_iter().map(|(_, i)| i).collect()
+}
+
+/// The low [`BITS`] bits of `x`, spaced three apart.
+fn spread(x: u64) -> u64 {
+    let mut x = x & ((1 << BITS) - 1);
+    x = (x | x << 32) & 0x001f_0000_0000_ffff;
+    x = (x | x << 16) & 0x001f_0000_ff00_00ff;
+    x = (x | x << 8) & 0x100f_00f0_0f00_f00f;
+    x = (x | x << 4) & 0x10c3_0c30_c30c_30c3;
+    x = (x | x << 2) & 0x1249_2492_4924_9249;
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spread_spaces_bits_three_apart() {
+        for b in 0..BITS {
+            assert_eq!(spread(1 << b), 1 << (3 * b));
+        }
+        assert_eq!(spread(u64::MAX), 0x1249_2492_4924_9249);
+    }
+
+    #[test]
+    fn a_sorted_batch_writes_every_result_to_its_own_point() {
+        let mut state = 7u64;
+        let mut unit = move || {
+            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut points: Vec<DVec3> = (0..3 * SORT_MIN)
+            .map(|_| DVec3::new(unit(), unit(), unit()) * 4.0 - 2.0)
+            .collect();
+        points[17] = DVec3::NAN;
+        points[100] = DVec3::new(f64::INFINITY, 0.0, 0.0);
+        points[101] = points[5];
+        let mut out = vec![DVec3::ZERO; points.len()];
+        for_each_point(&points, &mut out, |p| p * 2.0).unwrap();
+        for (p, o) in points.iter().zip(&out) {
+            assert!(p.is_nan() && o.is_nan() || *o == *p * 2.0, "{p} {o}");
+        }
+        let order = morton_order(&points);
+        let mut seen = order.clone();
+        seen.sort_unstable();
+        assert!(seen.iter().enumerate().all(|(i, &j)| i == j as usize));
+        assert!(order[order.len() - 2..].iter().all(|&i| i == 17 || i == 100));
+    }
+}
