@@ -22,15 +22,19 @@ const SORT_MIN: usize = 2 * CHUNK;
 /// Bits per axis of the Morton code.
 const BITS: u32 = 21;
 
-/// Runs `f` on every point in parallel and writes `out[i] = f(points[i])`.
-/// Allocates per batch (the order and the results), never per query.
+/// Runs `f` on every point in parallel and writes `out[i] = f(points[i], _)`.
+/// `f` may keep a hint `S` from one query to the next (such as the closest
+/// facet of the last point: the next one, a neighbour, is likely near it);
+/// each chunk of [`CHUNK`] queries starts from `S::default()`, and the
+/// results must not depend on the hint. Allocates per batch (the order and
+/// the results), never per query.
 ///
 /// # Errors
 /// [`QueryError::LengthMismatch`] when `out` is not as long as `points`.
-pub(crate) fn for_each_point<T: Send>(
+pub(crate) fn for_each_point<T: Send, S: Default>(
     points: &[DVec3],
     out: &mut [T],
-    f: impl Fn(DVec3) -> T + Sync,
+    f: impl Fn(DVec3, &mut S) -> T + Sync,
 ) -> Result<(), QueryError> {
     if points.len() != out.len() {
         return Err(QueryError::LengthMismatch {
@@ -43,20 +47,73 @@ pub(crate) fn for_each_point<T: Send>(
             .par_chunks(CHUNK)
             .zip(out.par_chunks_mut(CHUNK))
             .for_each(|(ps, os)| {
+                let mut hint = S::default();
                 for (p, o) in ps.iter().zip(os) {
-                    *o = f(*p);
+                    *o = f(*p, &mut hint);
                 }
             });
         return Ok(());
     }
     let order = morton_order(points);
-    let results: Vec<T> = order
-        .par_iter()
-        .with_min_len(CHUNK)
-        .map(|&i| f(points[i as usize]))
+    let results: Vec<Vec<T>> = order
+        .par_chunks(CHUNK)
+        .map(|c| {
+            let mut hint = S::default();
+            c.iter().map(|&i| f(points[i as usize], &mut hint)).collect()
+        })
         .collect();
-    for (&i, r) in order.iter().zip(results) {
+    for (&i, r) in order.iter().zip(results.into_iter().flatten()) {
         out[i as usize] = r;
+    }
+    Ok(())
+}
+
+/// Like [`for_each_point`] for a query answered `P` points at a time:
+/// `f` gets `P` points (neighbours along the Morton curve in large batches),
+/// padded with NaN after the last one, and returns their results in order.
+///
+/// # Errors
+/// [`QueryError::LengthMismatch`] when `out` is not as long as `points`.
+pub(crate) fn for_each_packet<T: Copy + Send, const P: usize>(
+    points: &[DVec3],
+    out: &mut [T],
+    f: impl Fn(&[DVec3; P]) -> [T; P] + Sync,
+) -> Result<(), QueryError> {
+    if points.len() != out.len() {
+        return Err(QueryError::LengthMismatch {
+            points: points.len(),
+            out: out.len(),
+        });
+    }
+    if points.len() <= SORT_MIN || points.len() > u32::MAX as usize {
+        points
+            .par_chunks(CHUNK)
+            .zip(out.par_chunks_mut(CHUNK))
+            .for_each(|(ps, os)| {
+                for (p, o) in ps.chunks(P).zip(os.chunks_mut(P)) {
+                    let mut q = [DVec3::NAN; P];
+                    q[..p.len()].copy_from_slice(p);
+                    o.copy_from_slice(&f(&q)[..o.len()]);
+                }
+            });
+        return Ok(());
+    }
+    let order = morton_order(points);
+    let results: Vec<[T; P]> = order
+        .par_chunks(P)
+        .with_min_len(CHUNK / P)
+        .map(|c| {
+            let mut q = [DVec3::NAN; P];
+            for (q, &i) in q.iter_mut().zip(c) {
+                *q = points[i as usize];
+            }
+            f(&q)
+        })
+        .collect();
+    for (c, r) in order.chunks(P).zip(results) {
+        for (&i, v) in c.iter().zip(r) {
+            out[i as usize] = v;
+        }
     }
     Ok(())
 }
@@ -130,10 +187,18 @@ mod tests {
         points[100] = DVec3::new(f64::INFINITY, 0.0, 0.0);
         points[101] = points[5];
         let mut out = vec![DVec3::ZERO; points.len()];
-        for_each_point(&points, &mut out, |p| p * 2.0).unwrap();
+        for_each_point(&points, &mut out, |p, (): &mut ()| p * 2.0).unwrap();
         for (p, o) in points.iter().zip(&out) {
             assert!(p.is_nan() && o.is_nan() || *o == *p * 2.0, "{p} {o}");
         }
+        let mut packed = vec![DVec3::ZERO; points.len()];
+        for_each_packet(&points, &mut packed, |q: &[DVec3; 4]| q.map(|p| p * 2.0)).unwrap();
+        assert!(
+            packed
+                .iter()
+                .zip(&out)
+                .all(|(a, b)| a == b || a.is_nan() && b.is_nan())
+        );
         let order = morton_order(&points);
         let mut seen = order.clone();
         seen.sort_unstable();

@@ -43,18 +43,22 @@ impl ClosestPoint {
 struct Best {
     squared: f64,
     facet: u32,
+    /// Where the facet was found: its position in the tree's leaf order (in
+    /// the mesh for brute force).
+    at: u32,
     point: DVec3,
     feature: Feature,
 }
 
 impl Best {
     #[inline(always)]
-    fn offer(&mut self, p: DVec3, corners: [DVec3; 3], facet: u32) -> bool {
+    fn offer(&mut self, p: DVec3, corners: [DVec3; 3], facet: u32, at: u32) -> bool {
         let c = closest_point_on_triangle(p, corners);
         if c.squared_distance < self.squared || (c.squared_distance == self.squared && facet < self.facet) {
             *self = Self {
                 squared: c.squared_distance,
                 facet,
+                at,
                 point: c.point,
                 feature: c.feature,
             };
@@ -74,9 +78,21 @@ impl Best {
     }
 }
 
+/// The leaf-order position of the facet closest to the previous query of a
+/// batch (`u32::MAX`, none, at first).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Seed(u32);
+
+impl Default for Seed {
+    fn default() -> Self {
+        Self(u32::MAX)
+    }
+}
+
 const EMPTY: Best = Best {
     squared: f64::INFINITY,
     facet: u32::MAX,
+    at: u32::MAX,
     point: DVec3::ZERO,
     feature: Feature::Face,
 };
@@ -110,6 +126,16 @@ impl Bvh {
     /// ```
     #[must_use]
     pub fn closest_point(&self, p: DVec3) -> Option<ClosestPoint> {
+        self.closest_seeded(p, &mut Seed::default())
+    }
+
+    /// [`closest_point`](Self::closest_point), starting from the facet that
+    /// was closest to the previous query (`seed`, updated), whose distance
+    /// bounds the search from the first node on. The result does not depend
+    /// on the seed: the traversal visits every box that may hold a facet at
+    /// most as far as the best so far, so the lowest-index closest facet is
+    /// always found; a good seed only prunes sooner.
+    pub(crate) fn closest_seeded(&self, p: DVec3, seed: &mut Seed) -> Option<ClosestPoint> {
         let nodes = self.nodes();
         if nodes.is_empty() || !p.is_finite() {
             return None;
@@ -118,6 +144,10 @@ impl Bvh {
         let slack = (self.magnitude() + p.abs().max_element()) * SLACK_RELATIVE;
         let mut best = EMPTY;
         let mut bound = f32::INFINITY;
+        if let Some(f) = facets.get(seed.0 as usize) {
+            best.offer(p, f.corners, f.facet, seed.0);
+            bound = prune_bound(best.squared, slack);
+        }
         let q = p.as_vec3a();
         let mut stack: Stack<(u32, f32)> = Stack::for_depth(self.depth());
         let mut current = Some(0u32);
@@ -134,8 +164,8 @@ impl Bvh {
             if node.is_leaf() {
                 let start = node.first_index as usize;
                 let mut improved = false;
-                for f in &facets[start..start + node.prim_count as usize] {
-                    improved |= best.offer(p, f.corners, f.facet);
+                for (k, f) in facets[start..start + node.prim_count as usize].iter().enumerate() {
+                    improved |= best.offer(p, f.corners, f.facet, (start + k) as u32);
                 }
                 if improved {
                     bound = prune_bound(best.squared, slack);
@@ -153,6 +183,7 @@ impl Bvh {
                 current = Some(near);
             }
         }
+        seed.0 = best.at;
         best.result()
     }
 
@@ -168,7 +199,7 @@ impl Bvh {
         points: &[DVec3],
         out: &mut [Option<ClosestPoint>],
     ) -> Result<(), QueryError> {
-        for_each_point(points, out, |p| self.closest_point(p))
+        for_each_point(points, out, |p, seed: &mut Seed| self.closest_seeded(p, seed))
     }
 }
 
@@ -183,7 +214,7 @@ pub fn closest_point_brute_force(mesh: &Mesh, p: DVec3) -> Option<ClosestPoint> 
     let positions = mesh.positions();
     let mut best = EMPTY;
     for (i, f) in mesh.facets().iter().enumerate() {
-        best.offer(p, f.map(|v| positions[v as usize]), i as u32);
+        best.offer(p, f.map(|v| positions[v as usize]), i as u32, i as u32);
     }
     best.result()
 }

@@ -4,8 +4,7 @@
 //! triangle, merged up the tree) and the far field folded for evaluation
 //! ([`FarField`]).
 //!
-//! For a node, in `f64`: the area-weighted centroid `p̃`, a radius `r`
-//! bounding every facet point's distance from `p̃`, and the moments
+//! For a node, in `f64`: the area-weighted centroid `p̃` and the moments
 //! `∫ n dA`, `∫ (x − p̃) ⊗ n dA` and `∫ (x − p̃) ⊗ (x − p̃) ⊗ n dA`
 //! (children's moments are shifted to the parent's centre).
 
@@ -19,8 +18,6 @@ pub(crate) struct Expansion {
     /// The expansion centre `p̃` (area-weighted centroid; the box centre when
     /// the node has no area).
     pub center: DVec3,
-    /// Every facet point lies within this distance of `center`.
-    pub radius: f64,
     /// Total area (weights the centre when merging children).
     area: f64,
     /// `∫ n dA`.
@@ -56,14 +53,8 @@ impl Expansion {
         } else {
             0.5 * (lo + hi)
         };
-        let farthest = triangles
-            .clone()
-            .flatten()
-            .map(|&x| (x - center).length())
-            .fold(0.0, f64::max);
         let mut e = Self {
             center,
-            radius: farthest.min(radius(center, lo, hi)),
             area,
             ..Self::default()
         };
@@ -96,10 +87,8 @@ impl Expansion {
         } else {
             0.5 * (lo + hi)
         };
-        let children = [a, b].map(|c| (c.center - center).length() + c.radius);
         let mut e = Self {
             center,
-            radius: radius(center, lo, hi).min(children[0].max(children[1])),
             area,
             ..Self::default()
         };
@@ -190,14 +179,20 @@ impl FarField {
     }
 
     /// The far-field winding number at `r = p̃ − q`.
-    #[inline(always)]
+    #[cfg(test)]
     pub(crate) fn evaluate(&self, r: DVec3) -> f64 {
-        let (x, y, z) = (r.x, r.y, r.z);
-        let d2 = r.dot(r);
-        let inv2 = 1.0 / d2;
-        let inv3 = inv2 / d2.sqrt();
-        let inv5 = inv3 * inv2;
-        let inv7 = inv5 * inv2;
+        self.evaluate_xyz(r.x, r.y, r.z, r.length_squared())
+    }
+
+    /// [`evaluate`](Self::evaluate) at `r = (x, y, z)` with `d2 = r · r`
+    /// given: one square root and one division, the powers of `1 / |r|`
+    /// by products, and the three orders nested as
+    /// `(o₀₁ + (m + c / |r|²) / |r|²) / |r|³`.
+    #[inline(always)]
+    pub(crate) fn evaluate_xyz(&self, x: f64, y: f64, z: f64, d2: f64) -> f64 {
+        let inv = 1.0 / d2.sqrt();
+        let inv2 = inv * inv;
+        let inv3 = inv2 * inv;
         let [a0, a1, a2] = self.a;
         let [m0, m1, m2, m3, m4, m5] = self.m;
         let [g0, g1, g2] = self.g;
@@ -208,13 +203,46 @@ impl FarField {
         let cubic = x * (x * (c[0] * x + c[1] * y + c[2] * z) + y * (c[3] * y + c[4] * z) + c[5] * z * z)
             + y * (y * (c[6] * y + c[7] * z) + c[8] * z * z)
             + c[9] * z * z * z;
-        order01 * inv3 + quad * inv5 + cubic * inv7
+        (order01 + (quad + cubic * inv2) * inv2) * inv3
     }
-}
 
-/// The distance from `center` to the farthest corner of box `[lo, hi]`.
-fn radius(center: DVec3, lo: DVec3, hi: DVec3) -> f64 {
-    (center - lo).abs().max((hi - center).abs()).length()
+    /// [`evaluate_xyz`](Self::evaluate_xyz) for `P` points side by side
+    /// (the same operations per lane, so the same results bit for bit).
+    #[inline(always)]
+    pub(crate) fn evaluate_lanes<const P: usize>(
+        &self,
+        x: &[f64; P],
+        y: &[f64; P],
+        z: &[f64; P],
+        d2: &[f64; P],
+    ) -> [f64; P] {
+        let [a0, a1, a2] = self.a;
+        let [m0, m1, m2, m3, m4, m5] = self.m;
+        let [g0, g1, g2] = self.g;
+        let c = &self.c;
+        let mut out = [0.0; P];
+        // One loop per step, so that the compiler keeps the lanes side by side.
+        for l in 0..P {
+            out[l] = 1.0 / d2[l].sqrt();
+        }
+        for l in 0..P {
+            let (x, y, z, inv) = (x[l], y[l], z[l], out[l]);
+            let inv2 = inv * inv;
+            let inv3 = inv2 * inv;
+            let order01 = a0 * x + a1 * y + a2 * z + self.t;
+            let quad = x * (m0 * x + m1 * y + m2 * z)
+                + y * (m3 * y + m4 * z)
+                + m5 * z * z
+                + g0 * x
+                + g1 * y
+                + g2 * z;
+            let cubic = x * (x * (c[0] * x + c[1] * y + c[2] * z) + y * (c[3] * y + c[4] * z) + c[5] * z * z)
+                + y * (y * (c[6] * y + c[7] * z) + c[8] * z * z)
+                + c[9] * z * z * z;
+            out[l] = (order01 + (quad + cubic * inv2) * inv2) * inv3;
+        }
+        out
+    }
 }
 
 #[cfg(test)]

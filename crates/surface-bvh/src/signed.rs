@@ -25,6 +25,7 @@ use surface_core::measure::signed_volume_about;
 use surface_core::{Aabb, Mesh};
 
 use crate::batch::for_each_point;
+use crate::closest::Seed;
 use crate::{BuildError, Bvh, ClosestPoint, PseudoNormals, QueryError, WindingAccuracy, WindingNumbers};
 
 /// Where the sign of a signed distance comes from.
@@ -184,7 +185,13 @@ impl SignedDistance {
     /// `None` when the mesh has no facets or `p` is not finite.
     #[must_use]
     pub fn signed_distance(&self, p: DVec3) -> Option<SignedClosestPoint> {
-        let closest = self.bvh().closest_point(p)?;
+        self.signed_seeded(p, &mut Seed::default())
+    }
+
+    /// [`signed_distance`](Self::signed_distance) with the closest point
+    /// seeded (`Bvh::closest_seeded`; the result does not depend on the seed).
+    fn signed_seeded(&self, p: DVec3, seed: &mut Seed) -> Option<SignedClosestPoint> {
+        let closest = self.bvh().closest_seeded(p, seed)?;
         let distance = closest.distance();
         let inside = match &self.sign {
             Sign::Pseudo(_, normals) => {
@@ -212,7 +219,7 @@ impl SignedDistance {
         points: &[DVec3],
         out: &mut [Option<SignedClosestPoint>],
     ) -> Result<(), QueryError> {
-        for_each_point(points, out, |p| self.signed_distance(p))
+        for_each_point(points, out, |p, seed: &mut Seed| self.signed_seeded(p, seed))
     }
 
     /// Checks the tree and the sign data.

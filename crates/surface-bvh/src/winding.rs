@@ -24,7 +24,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 use surface_core::Mesh;
 
-use crate::batch::for_each_point;
+use crate::batch::for_each_packet;
 use crate::expansion::{Expansion, FarField};
 use crate::tree::{CHUNK, box_of};
 use crate::{BuildError, Bvh, QueryError, solid_angle};
@@ -104,6 +104,9 @@ pub(crate) const EXACT_LEAF: u32 = 4;
 /// Leaves of at most this many facets are always summed exactly.
 pub(crate) const ALWAYS_EXACT: u32 = 1;
 
+/// Points per fast batch traversal (`WindingNumbers::fast_packet`).
+const PACKET: usize = 4;
+
 /// `WindingNode::far` of a node without a far field.
 const NO_FAR: u32 = u32::MAX;
 
@@ -114,8 +117,9 @@ const NO_FAR: u32 = u32::MAX;
 struct WindingNode {
     /// The expansion centre `p̃`.
     center: DVec3,
-    /// The square of the `β`-free radius: every facet point of the subtree
-    /// is within `√radius_squared` of `center`.
+    /// The square of the `β`-free radius: the largest squared distance from
+    /// `center` to a corner of the subtree's facets (so every facet point
+    /// is within `√radius_squared` of it).
     radius_squared: f64,
     /// The index of the first node after this subtree (the node count for
     /// the last subtree).
@@ -184,7 +188,12 @@ impl WindingNumbers {
         accuracy: WindingAccuracy,
         out: &mut [f64],
     ) -> Result<(), QueryError> {
-        for_each_point(points, out, |q| self.winding_number(q, accuracy))
+        match accuracy.beta {
+            None => for_each_packet(points, out, |q: &[DVec3; 1]| {
+                q.map(|q| self.bvh.winding_number_exact(q))
+            }),
+            Some(beta) => for_each_packet(points, out, |q| self.fast_packet(q, beta)),
+        }
     }
 
     /// Checks the tree and that the expansions match it.
@@ -302,6 +311,7 @@ fn layout(bvh: &Bvh) -> (Vec<WindingNode>, Vec<FarField>) {
     // Depth first again, stopping at the traversal's leaves.
     let mut nodes = Vec::with_capacity(size[0] as usize);
     let mut with_far = Vec::new();
+    let mut ranges = Vec::with_capacity(size[0] as usize);
     let mut first = 0u32;
     stack.push(0);
     while let Some(i) = stack.pop() {
@@ -315,9 +325,10 @@ fn layout(bvh: &Bvh) -> (Vec<WindingNode>, Vec<FarField>) {
             with_far.len() as u32 - 1
         };
         let ex = &e[i as usize];
+        ranges.push(first..first + count);
         nodes.push(WindingNode {
             center: ex.center,
-            radius_squared: ex.radius * ex.radius,
+            radius_squared: 0.0,
             next: nodes.len() as u32 + size[i as usize],
             far,
             first: if leaf { first } else { 0 },
@@ -330,6 +341,19 @@ fn layout(bvh: &Bvh) -> (Vec<WindingNode>, Vec<FarField>) {
             stack.push(n.first_index);
         }
     }
+    // The tightest radius: the farthest corner of the subtree's facets.
+    let leaf_facets = bvh.leaf_facets();
+    nodes
+        .par_iter_mut()
+        .zip(ranges)
+        .with_min_len(CHUNK / 8)
+        .for_each(|(n, range)| {
+            n.radius_squared = leaf_facets[range.start as usize..range.end as usize]
+                .iter()
+                .flat_map(|f| f.corners)
+                .map(|x| (x - n.center).length_squared())
+                .fold(0.0, f64::max);
+        });
     let far = with_far
         .par_iter()
         .with_min_len(CHUNK)
@@ -357,8 +381,9 @@ impl WindingNumbers {
         while let Some(n) = nodes.get(i) {
             if n.far != NO_FAR {
                 let r = n.center - q;
-                if r.length_squared() > beta2 * n.radius_squared {
-                    total += self.far[n.far as usize].evaluate(r);
+                let d2 = r.length_squared();
+                if d2 > beta2 * n.radius_squared {
+                    total += self.far[n.far as usize].evaluate_xyz(r.x, r.y, r.z, d2);
                     i = n.next as usize;
                     continue;
                 }
@@ -374,5 +399,73 @@ impl WindingNumbers {
             }
         }
         total + exact / (4.0 * PI)
+    }
+
+    /// [`fast`](Self::fast) for [`PACKET`] points at once, equal to it bit
+    /// for bit: one walk over the nodes serves them all. Point `l` takes part
+    /// at node `i` when `until[l] <= i`; where it uses a far field, it skips
+    /// the subtree (`until[l]` is set past it), and the walk descends while
+    /// any point takes part, else jumps to the first node where one does
+    /// again. So each point meets the nodes that `fast` visits, in the same
+    /// order, and sums the same terms in the same order; points close
+    /// together share their node reads, and the far fields of the points
+    /// that use one are evaluated side by side.
+    fn fast_packet(&self, q: &[DVec3; PACKET], beta: f64) -> [f64; PACKET] {
+        if self.nodes.is_empty() {
+            return [0.0; PACKET];
+        }
+        let nodes = &self.nodes[..];
+        let end = nodes.len() as u32;
+        let facets = self.bvh.leaf_facets();
+        let beta2 = beta * beta;
+        let mut total = [0.0; PACKET];
+        let mut exact = [0.0; PACKET];
+        let mut until = q.map(|p| if p.is_finite() { 0 } else { end });
+        let (qx, qy, qz) = (q.map(|p| p.x), q.map(|p| p.y), q.map(|p| p.z));
+        let mut i = 0;
+        while i < end {
+            let n = &nodes[i as usize];
+            if n.far != NO_FAR {
+                let bound = beta2 * n.radius_squared;
+                let c = n.center;
+                let rx = qx.map(|v| c.x - v);
+                let ry = qy.map(|v| c.y - v);
+                let rz = qz.map(|v| c.z - v);
+                let d2: [f64; PACKET] =
+                    std::array::from_fn(|l| rx[l] * rx[l] + ry[l] * ry[l] + rz[l] * rz[l]);
+                let far: [bool; PACKET] = std::array::from_fn(|l| until[l] <= i && d2[l] > bound);
+                if far.contains(&true) {
+                    let w = self.far[n.far as usize].evaluate_lanes(&rx, &ry, &rz, &d2);
+                    for l in 0..PACKET {
+                        if far[l] {
+                            total[l] += w[l];
+                            until[l] = n.next;
+                        }
+                    }
+                }
+            }
+            let mut any = false;
+            for l in 0..PACKET {
+                if until[l] <= i {
+                    any = true;
+                    let start = n.first as usize;
+                    for f in &facets[start..start + n.count as usize] {
+                        exact[l] += solid_angle(q[l], f.corners);
+                    }
+                }
+            }
+            i = if any {
+                i + 1
+            } else {
+                until.into_iter().min().unwrap_or(end)
+            };
+        }
+        std::array::from_fn(|l| {
+            if q[l].is_finite() {
+                total[l] + exact[l] / (4.0 * PI)
+            } else {
+                f64::NAN
+            }
+        })
     }
 }

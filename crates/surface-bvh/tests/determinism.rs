@@ -25,6 +25,16 @@ fn run(
     pseudo.signed_distances(points, &mut a).unwrap();
     winding.signed_distances(points, &mut b).unwrap();
     w.winding_numbers(points, WindingAccuracy::FAST, &mut c).unwrap();
+    // Batches (sorted, in packets) equal one query at a time.
+    for (k, p) in points.iter().enumerate().step_by(97) {
+        assert_eq!(a[k], pseudo.signed_distance(*p), "{p}");
+        assert_eq!(b[k], winding.signed_distance(*p), "{p}");
+        assert_eq!(
+            c[k].to_bits(),
+            w.winding_number(*p, WindingAccuracy::FAST).to_bits(),
+            "{p}"
+        );
+    }
     (a, b, c.iter().map(|v| v.to_bits()).collect())
 }
 
