@@ -26,7 +26,7 @@ fn run(
     winding.signed_distances(points, &mut b).unwrap();
     w.winding_numbers(points, WindingAccuracy::FAST, &mut c).unwrap();
     // Batches (sorted, in packets) equal one query at a time.
-    for (k, p) in points.iter().enumerate().step_by(97) {
+    for (k, p) in points.iter().enumerate() {
         assert_eq!(a[k], pseudo.signed_distance(*p), "{p}");
         assert_eq!(b[k], winding.signed_distance(*p), "{p}");
         assert_eq!(
