@@ -114,6 +114,7 @@ impl Expansion {
 }
 
 /// The monomials `x^a y^b z^c` of degree 3, as sorted axis triples.
+#[cfg(test)]
 const CUBIC: [[usize; 3]; 10] = [
     [0, 0, 0],
     [0, 0, 1],
@@ -126,6 +127,10 @@ const CUBIC: [[usize; 3]; 10] = [
     [1, 2, 2],
     [2, 2, 2],
 ];
+
+/// `CUBIC_SLOT[p][i]`: the `CUBIC` monomial of axes `i` and `PAIRS[p]`
+/// (the position of the sorted triple; checked by a test).
+const CUBIC_SLOT: [[usize; 3]; 6] = [[0, 1, 2], [1, 3, 4], [2, 4, 5], [3, 6, 7], [4, 7, 8], [5, 8, 9]];
 
 /// The far field of a node, folded for evaluation: with `r = p̃ − q`,
 /// `w ≈ (a·r + t) / |r|³ + (m(r) + g·r) / |r|⁵ + c(r) / |r|⁷`, where `m` and
@@ -141,7 +146,7 @@ pub(crate) struct FarField {
     m: [f64; 6],
     /// `−3/2 (2 Σᵢ T_{i k i} + Σⱼ T_{j j k}) / 4π`, per `k`.
     g: [f64; 3],
-    /// `15/2 Σ T_{jki} r_i r_j r_k / 4π` as coefficients of the [`CUBIC`] monomials.
+    /// `15/2 Σ T_{jki} r_i r_j r_k / 4π` as coefficients of the `CUBIC` monomials.
     c: [f64; 10],
 }
 
@@ -169,10 +174,7 @@ impl FarField {
             // The unordered pair (j, l) stands for both orders when j ≠ l.
             let multiplicity = if j == l { 1.0 } else { 2.0 };
             for (i, &value) in moment.iter().enumerate() {
-                let mut idx = [i, j, l];
-                idx.sort_unstable();
-                let slot = CUBIC.iter().position(|&c| c == idx).unwrap_or(0);
-                f.c[slot] += 7.5 * k * multiplicity * value;
+                f.c[CUBIC_SLOT[p][i]] += 7.5 * k * multiplicity * value;
             }
         }
         f
@@ -271,6 +273,17 @@ mod tests {
             );
             assert!(rel < last / 6.0, "{d}: {rel:e} after {last:e}");
             last = rel;
+        }
+    }
+
+    #[test]
+    fn cubic_slots_are_the_sorted_triples() {
+        for (p, &(j, l)) in PAIRS.iter().enumerate() {
+            for i in 0..3 {
+                let mut idx = [i, j, l];
+                idx.sort_unstable();
+                assert_eq!(CUBIC[CUBIC_SLOT[p][i]], idx, "{p} {i}");
+            }
         }
     }
 
