@@ -36,13 +36,7 @@ pub(crate) fn for_each_point<T: Send, S: Default>(
     out: &mut [T],
     f: impl Fn(DVec3, &mut S) -> T + Sync,
 ) -> Result<(), QueryError> {
-    if points.len() != out.len() {
-        return Err(QueryError::LengthMismatch {
-            points: points.len(),
-            out: out.len(),
-        });
-    }
-    if points.len() <= SORT_MIN || points.len() > u32::MAX as usize {
+    if !sorts(points, out)? {
         points
             .par_chunks(CHUNK)
             .zip(out.par_chunks_mut(CHUNK))
@@ -68,6 +62,21 @@ pub(crate) fn for_each_point<T: Send, S: Default>(
     Ok(())
 }
 
+/// Whether a batch is sorted along the Morton curve (large enough to gain,
+/// small enough for `u32` indices).
+///
+/// # Errors
+/// [`QueryError::LengthMismatch`] when `out` is not as long as `points`.
+fn sorts<T>(points: &[DVec3], out: &[T]) -> Result<bool, QueryError> {
+    if points.len() != out.len() {
+        return Err(QueryError::LengthMismatch {
+            points: points.len(),
+            out: out.len(),
+        });
+    }
+    Ok(points.len() > SORT_MIN && points.len() <= u32::MAX as usize)
+}
+
 /// Like [`for_each_point`] for a query answered `P` points at a time:
 /// `f` gets `P` points (neighbours along the Morton curve in large batches),
 /// padded with NaN after the last one, and returns their results in order.
@@ -79,13 +88,7 @@ pub(crate) fn for_each_packet<T: Copy + Send, const P: usize>(
     out: &mut [T],
     f: impl Fn(&[DVec3; P]) -> [T; P] + Sync,
 ) -> Result<(), QueryError> {
-    if points.len() != out.len() {
-        return Err(QueryError::LengthMismatch {
-            points: points.len(),
-            out: out.len(),
-        });
-    }
-    if points.len() <= SORT_MIN || points.len() > u32::MAX as usize {
+    if !sorts(points, out)? {
         points
             .par_chunks(CHUNK)
             .zip(out.par_chunks_mut(CHUNK))
