@@ -12,6 +12,9 @@ use std::f64::consts::PI;
 
 use glam::DVec3;
 
+#[cfg(target_arch = "x86_64")]
+mod avx2;
+
 /// The order-2 expansion of one node.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct Expansion {

@@ -411,6 +411,30 @@ impl WindingNumbers {
     /// together share their node reads, and the far fields of the points
     /// that use one are evaluated side by side.
     fn fast_packet(&self, q: &[DVec3; PACKET], beta: f64) -> [f64; PACKET] {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, just checked.
+            return unsafe { self.fast_packet_avx2(q, beta) };
+        }
+        self.walk_packet::<false>(q, beta)
+    }
+
+    /// [`fast_packet`](Self::fast_packet) compiled for AVX2, with the far
+    /// fields evaluated by explicit AVX2 intrinsics (no FMA: the same
+    /// operations per lane, so the same bits).
+    ///
+    /// # Safety
+    /// The CPU has AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn fast_packet_avx2(&self, q: &[DVec3; PACKET], beta: f64) -> [f64; PACKET] {
+        self.walk_packet::<true>(q, beta)
+    }
+
+    /// The walk of [`fast_packet`](Self::fast_packet); `AVX2` only where
+    /// the CPU has AVX2 (from [`fast_packet_avx2`](Self::fast_packet_avx2)).
+    #[inline(always)]
+    fn walk_packet<const AVX2: bool>(&self, q: &[DVec3; PACKET], beta: f64) -> [f64; PACKET] {
         if self.nodes.is_empty() {
             return [0.0; PACKET];
         }
@@ -435,7 +459,8 @@ impl WindingNumbers {
                     std::array::from_fn(|l| rx[l] * rx[l] + ry[l] * ry[l] + rz[l] * rz[l]);
                 let far: [bool; PACKET] = std::array::from_fn(|l| until[l] <= i && d2[l] > bound);
                 if far.contains(&true) {
-                    let w = self.far[n.far as usize].evaluate_lanes(&rx, &ry, &rz, &d2);
+                    let field = &self.far[n.far as usize];
+                    let w = lanes::<AVX2>(field, &rx, &ry, &rz, &d2);
                     for l in 0..PACKET {
                         if far[l] {
                             total[l] += w[l];
@@ -468,4 +493,23 @@ impl WindingNumbers {
             }
         })
     }
+}
+
+/// [`FarField::evaluate_lanes`], in AVX2 intrinsics when `AVX2` (only
+/// instantiated so where the CPU has AVX2).
+#[inline(always)]
+fn lanes<const AVX2: bool>(
+    field: &FarField,
+    x: &[f64; PACKET],
+    y: &[f64; PACKET],
+    z: &[f64; PACKET],
+    d2: &[f64; PACKET],
+) -> [f64; PACKET] {
+    #[cfg(target_arch = "x86_64")]
+    if AVX2 {
+        // SAFETY: `AVX2` is true only in `fast_packet_avx2`, which runs only
+        // where the CPU has AVX2.
+        return unsafe { field.evaluate_lanes_avx2(x, y, z, d2) };
+    }
+    field.evaluate_lanes(x, y, z, d2)
 }
