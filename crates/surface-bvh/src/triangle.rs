@@ -10,6 +10,11 @@
 
 use glam::DVec3;
 
+#[cfg(target_arch = "x86_64")]
+mod avx2;
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx2::solid_angle_terms_avx2;
+
 /// The part of a triangle that holds the closest point.
 ///
 /// Corners are numbered 0, 1, 2 in the facet's order; side `s` runs from

@@ -469,15 +469,12 @@ impl WindingNumbers {
                     }
                 }
             }
-            let mut any = false;
-            for l in 0..PACKET {
-                if until[l] <= i {
-                    any = true;
-                    let start = n.first as usize;
-                    for f in &facets[start..start + n.count as usize] {
-                        exact[l] += solid_angle(q[l], f.corners);
-                    }
-                }
+            let near: [bool; PACKET] = std::array::from_fn(|l| until[l] <= i);
+            let any = near.contains(&true);
+            if any && n.count > 0 {
+                let start = n.first as usize;
+                let leaf = &facets[start..start + n.count as usize];
+                near_field::<AVX2>(leaf, q, [&qx, &qy, &qz], near, &mut exact);
             }
             i = if any {
                 i + 1
@@ -512,4 +509,40 @@ fn lanes<const AVX2: bool>(
         return unsafe { field.evaluate_lanes_avx2(x, y, z, d2) };
     }
     field.evaluate_lanes(x, y, z, d2)
+}
+
+/// Adds the solid angles of the facets `leaf` at the points `q[l]` with
+/// `near[l]` to `exact[l]`, facet after facet (each lane in the order of
+/// `leaf`, as the points alone); the `atan2` arguments in AVX2 intrinsics
+/// when `AVX2` (only instantiated so where the CPU has AVX2).
+#[inline(always)]
+fn near_field<const AVX2: bool>(
+    leaf: &[crate::tree::LeafFacet],
+    q: &[DVec3; PACKET],
+    [x, y, z]: [&[f64; PACKET]; 3],
+    near: [bool; PACKET],
+    exact: &mut [f64; PACKET],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if AVX2 {
+        for f in leaf {
+            // SAFETY: `AVX2` is true only in `fast_packet_avx2`, which runs
+            // only where the CPU has AVX2.
+            let (det, den) = unsafe { crate::triangle::solid_angle_terms_avx2(x, y, z, &f.corners) };
+            for l in 0..PACKET {
+                if near[l] {
+                    exact[l] += 2.0 * det[l].atan2(den[l]);
+                }
+            }
+        }
+        return;
+    }
+    let _ = (x, y, z);
+    for l in 0..PACKET {
+        if near[l] {
+            for f in leaf {
+                exact[l] += solid_angle(q[l], f.corners);
+            }
+        }
+    }
 }
