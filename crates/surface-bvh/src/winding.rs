@@ -546,3 +546,40 @@ fn near_field<const AVX2: bool>(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_avx2_walk_equals_the_scalar_walk_bit_for_bit() {
+        let mut state = 0x5851_f42d_4c95_7f2du64;
+        let mut unit = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        // A soup of small triangles on a sphere, with points in and around it.
+        let mut positions = Vec::new();
+        for _ in 0..600 {
+            let c = DVec3::new(unit(), unit(), unit()).normalize_or(DVec3::X);
+            for _ in 0..3 {
+                positions.push(c + 0.1 * DVec3::new(unit(), unit(), unit()));
+            }
+        }
+        let facets = (0..600).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect();
+        let w = WindingNumbers::new(&Mesh::from_indexed(positions, facets).unwrap()).unwrap();
+        for _ in 0..500 {
+            let q: [DVec3; PACKET] = std::array::from_fn(|_| 1.5 * DVec3::new(unit(), unit(), unit()));
+            for beta in [1.0, 2.0, 3.5] {
+                let scalar = w.walk_packet::<false>(&q, beta);
+                let chosen = w.fast_packet(&q, beta);
+                for l in 0..PACKET {
+                    assert_eq!(scalar[l].to_bits(), chosen[l].to_bits(), "{l}");
+                    assert_eq!(scalar[l].to_bits(), w.fast(q[l], beta).to_bits(), "{l}");
+                }
+            }
+        }
+    }
+}
