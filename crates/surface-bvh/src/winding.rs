@@ -411,6 +411,30 @@ impl WindingNumbers {
     /// together share their node reads, and the far fields of the points
     /// that use one are evaluated side by side.
     fn fast_packet(&self, q: &[DVec3; PACKET], beta: f64) -> [f64; PACKET] {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, just checked.
+            return unsafe { self.fast_packet_avx2(q, beta) };
+        }
+        self.walk_packet::<false>(q, beta)
+    }
+
+    /// [`fast_packet`](Self::fast_packet) compiled for AVX2, with the far
+    /// fields evaluated by explicit AVX2 intrinsics (no FMA: the same
+    /// operations per lane, so the same bits).
+    ///
+    /// # Safety
+    /// The CPU has AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn fast_packet_avx2(&self, q: &[DVec3; PACKET], beta: f64) -> [f64; PACKET] {
+        self.walk_packet::<true>(q, beta)
+    }
+
+    /// The walk of [`fast_packet`](Self::fast_packet); `AVX2` only where
+    /// the CPU has AVX2 (from [`fast_packet_avx2`](Self::fast_packet_avx2)).
+    #[inline(always)]
+    fn walk_packet<const AVX2: bool>(&self, q: &[DVec3; PACKET], beta: f64) -> [f64; PACKET] {
         if self.nodes.is_empty() {
             return [0.0; PACKET];
         }
@@ -435,7 +459,8 @@ impl WindingNumbers {
                     std::array::from_fn(|l| rx[l] * rx[l] + ry[l] * ry[l] + rz[l] * rz[l]);
                 let far: [bool; PACKET] = std::array::from_fn(|l| until[l] <= i && d2[l] > bound);
                 if far.contains(&true) {
-                    let w = self.far[n.far as usize].evaluate_lanes(&rx, &ry, &rz, &d2);
+                    let field = &self.far[n.far as usize];
+                    let w = lanes::<AVX2>(field, &rx, &ry, &rz, &d2);
                     for l in 0..PACKET {
                         if far[l] {
                             total[l] += w[l];
@@ -444,15 +469,12 @@ impl WindingNumbers {
                     }
                 }
             }
-            let mut any = false;
-            for l in 0..PACKET {
-                if until[l] <= i {
-                    any = true;
-                    let start = n.first as usize;
-                    for f in &facets[start..start + n.count as usize] {
-                        exact[l] += solid_angle(q[l], f.corners);
-                    }
-                }
+            let near: [bool; PACKET] = std::array::from_fn(|l| until[l] <= i);
+            let any = near.contains(&true);
+            if any && n.count > 0 {
+                let start = n.first as usize;
+                let leaf = &facets[start..start + n.count as usize];
+                near_field::<AVX2>(leaf, q, [&qx, &qy, &qz], near, &mut exact);
             }
             i = if any {
                 i + 1
@@ -467,5 +489,97 @@ impl WindingNumbers {
                 f64::NAN
             }
         })
+    }
+}
+
+/// [`FarField::evaluate_lanes`], in AVX2 intrinsics when `AVX2` (only
+/// instantiated so where the CPU has AVX2).
+#[inline(always)]
+fn lanes<const AVX2: bool>(
+    field: &FarField,
+    x: &[f64; PACKET],
+    y: &[f64; PACKET],
+    z: &[f64; PACKET],
+    d2: &[f64; PACKET],
+) -> [f64; PACKET] {
+    #[cfg(target_arch = "x86_64")]
+    if AVX2 {
+        // SAFETY: `AVX2` is true only in `fast_packet_avx2`, which runs only
+        // where the CPU has AVX2.
+        return unsafe { field.evaluate_lanes_avx2(x, y, z, d2) };
+    }
+    field.evaluate_lanes(x, y, z, d2)
+}
+
+/// Adds the solid angles of the facets `leaf` at the points `q[l]` with
+/// `near[l]` to `exact[l]`, facet after facet (each lane in the order of
+/// `leaf`, as the points alone); the `atan2` arguments in AVX2 intrinsics
+/// when `AVX2` (only instantiated so where the CPU has AVX2).
+#[inline(always)]
+fn near_field<const AVX2: bool>(
+    leaf: &[crate::tree::LeafFacet],
+    q: &[DVec3; PACKET],
+    [x, y, z]: [&[f64; PACKET]; 3],
+    near: [bool; PACKET],
+    exact: &mut [f64; PACKET],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if AVX2 {
+        for f in leaf {
+            // SAFETY: `AVX2` is true only in `fast_packet_avx2`, which runs
+            // only where the CPU has AVX2.
+            let (det, den) = unsafe { crate::triangle::solid_angle_terms_avx2(x, y, z, &f.corners) };
+            for l in 0..PACKET {
+                if near[l] {
+                    exact[l] += 2.0 * det[l].atan2(den[l]);
+                }
+            }
+        }
+        return;
+    }
+    let _ = (x, y, z);
+    for l in 0..PACKET {
+        if near[l] {
+            for f in leaf {
+                exact[l] += solid_angle(q[l], f.corners);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_avx2_walk_equals_the_scalar_walk_bit_for_bit() {
+        let mut state = 0x5851_f42d_4c95_7f2du64;
+        let mut unit = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        // A soup of small triangles on a sphere, with points in and around it.
+        let mut positions = Vec::new();
+        for _ in 0..600 {
+            let c = DVec3::new(unit(), unit(), unit()).normalize_or(DVec3::X);
+            for _ in 0..3 {
+                positions.push(c + 0.1 * DVec3::new(unit(), unit(), unit()));
+            }
+        }
+        let facets = (0..600).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect();
+        let w = WindingNumbers::new(&Mesh::from_indexed(positions, facets).unwrap()).unwrap();
+        for _ in 0..500 {
+            let q: [DVec3; PACKET] = std::array::from_fn(|_| 1.5 * DVec3::new(unit(), unit(), unit()));
+            for beta in [1.0, 2.0, 3.5] {
+                let scalar = w.walk_packet::<false>(&q, beta);
+                let chosen = w.fast_packet(&q, beta);
+                for l in 0..PACKET {
+                    assert_eq!(scalar[l].to_bits(), chosen[l].to_bits(), "{l}");
+                    assert_eq!(scalar[l].to_bits(), w.fast(q[l], beta).to_bits(), "{l}");
+                }
+            }
+        }
     }
 }
