@@ -22,7 +22,12 @@ fn surface(args: &[&str], stdin: Option<&str>) -> Output {
         .spawn()
         .expect("runs");
     let mut input = child.stdin.take().expect("stdin");
-    input.write_all(stdin.unwrap_or("").as_bytes()).expect("writes");
+    // A command that refuses its arguments may exit before reading its input:
+    // the write then fails with a broken pipe, which is not the test's concern.
+    let written = input.write_all(stdin.unwrap_or("").as_bytes());
+    if let Err(e) = written {
+        assert_eq!(e.kind(), std::io::ErrorKind::BrokenPipe, "writing the points: {e}");
+    }
     drop(input);
     child.wait_with_output().expect("finishes")
 }
