@@ -553,13 +553,9 @@ mod tests {
 
     #[test]
     fn the_avx2_walk_equals_the_scalar_walk_bit_for_bit() {
-        let mut state = 0x5851_f42d_4c95_7f2du64;
-        let mut unit = move || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rng = surface_testkit::Rng::new(0x5851_f42d_4c95_7f2d);
+        // Uniform in [-1, 1).
+        let mut unit = move || 2.0 * rng.unit() - 1.0;
         // A soup of small triangles on a sphere, with points in and around it.
         let mut positions = Vec::new();
         for _ in 0..600 {

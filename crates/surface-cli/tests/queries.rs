@@ -26,7 +26,11 @@ fn surface(args: &[&str], stdin: Option<&str>) -> Output {
     // the write then fails with a broken pipe, which is not the test's concern.
     let written = input.write_all(stdin.unwrap_or("").as_bytes());
     if let Err(e) = written {
-        assert_eq!(e.kind(), std::io::ErrorKind::BrokenPipe, "writing the points: {e}");
+        assert_eq!(
+            e.kind(),
+            std::io::ErrorKind::BrokenPipe,
+            "writing the points: {e}"
+        );
     }
     drop(input);
     child.wait_with_output().expect("finishes")

@@ -75,13 +75,9 @@ mod tests {
             eprintln!("no AVX2: skipped");
             return;
         }
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut unit = move || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rng = surface_testkit::Rng::new(0x2545_f491_4f6c_dd1d);
+        // Uniform in [-1, 1).
+        let mut unit = move || 2.0 * rng.unit() - 1.0;
         for round in 0..2000 {
             let scale = 10f64.powi(round % 7 - 3);
             let mut v = || DVec3::new(unit(), unit(), unit()) * scale;
