@@ -38,6 +38,20 @@ const PAIRS: [(usize, usize); 6] = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 
 const PAIR_OF: [[usize; 3]; 3] = [[0, 1, 2], [1, 3, 4], [2, 4, 5]];
 
 impl Expansion {
+    /// No moments yet, about the area-weighted centre `weighted / area`, or
+    /// the box centre when there is no area.
+    fn empty_about(weighted: DVec3, area: f64, lo: DVec3, hi: DVec3) -> Self {
+        Self {
+            center: if area > 0.0 {
+                weighted / area
+            } else {
+                0.5 * (lo + hi)
+            },
+            area,
+            ..Self::default()
+        }
+    }
+
     /// The moments of some triangles about `center`.
     pub(crate) fn of_triangles<'a>(
         triangles: impl Iterator<Item = &'a [DVec3; 3]> + Clone,
@@ -51,16 +65,8 @@ impl Expansion {
             area += a;
             weighted += a * (t[0] + t[1] + t[2]) / 3.0;
         }
-        let center = if area > 0.0 {
-            weighted / area
-        } else {
-            0.5 * (lo + hi)
-        };
-        let mut e = Self {
-            center,
-            area,
-            ..Self::default()
-        };
+        let mut e = Self::empty_about(weighted, area, lo, hi);
+        let center = e.center;
         for t in triangles {
             let an = 0.5 * (t[1] - t[0]).cross(t[2] - t[0]);
             let d = t.map(|x| x - center);
@@ -84,17 +90,8 @@ impl Expansion {
     /// The expansion of a parent from its children's, about their
     /// area-weighted centre.
     pub(crate) fn merge(a: &Self, b: &Self, lo: DVec3, hi: DVec3) -> Self {
-        let area = a.area + b.area;
-        let center = if area > 0.0 {
-            (a.area * a.center + b.area * b.center) / area
-        } else {
-            0.5 * (lo + hi)
-        };
-        let mut e = Self {
-            center,
-            area,
-            ..Self::default()
-        };
+        let mut e = Self::empty_about(a.area * a.center + b.area * b.center, a.area + b.area, lo, hi);
+        let center = e.center;
         for c in [a, b] {
             let delta = c.center - center;
             e.n0 += c.n0;
