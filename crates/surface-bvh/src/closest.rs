@@ -1,5 +1,5 @@
-//! Exact closest points: a nearer-child-first traversal of the [`Bvh`] with
-//! squared box-distance pruning, and the leaf test of Ericson's *Real-Time
+//! Exact closest points: a nearest-child-first traversal of the [`Bvh`]'s
+//! four-wide copy (see `wide`) with squared box-distance pruning, and the leaf test of Ericson's *Real-Time
 //! Collision Detection* (2005, §5.1.5) in `f64`.
 //!
 //! The result equals brute force over all facets ([`closest_point_brute_force`])
@@ -10,11 +10,12 @@
 //! `2⁻²⁰` relative to the coordinate magnitude, far below the size of a leaf
 //! box, so it hardly changes which boxes are visited).
 
-use glam::DVec3;
+use glam::{DVec3, Vec4};
 use surface_core::Mesh;
 
 use crate::batch::for_each_point;
-use crate::tree::{Stack, box_distance_squared, f32_up};
+use crate::tree::{Stack, f32_up};
+use crate::wide::{Child, splat};
 use crate::{Bvh, Feature, QueryError, closest_point_on_triangle};
 
 /// The closest point of a surface to a query point.
@@ -136,8 +137,9 @@ impl Bvh {
     /// most as far as the best so far, so the lowest-index closest facet is
     /// always found; a good seed only prunes sooner.
     pub(crate) fn closest_seeded(&self, p: DVec3, seed: &mut Seed) -> Option<ClosestPoint> {
-        let nodes = self.nodes();
-        if nodes.is_empty() || !p.is_finite() {
+        let wide = self.wide();
+        let root = wide.root?;
+        if !p.is_finite() {
             return None;
         }
         let facets = self.leaf_facets();
@@ -148,23 +150,23 @@ impl Bvh {
             best.offer(p, f.corners, f.facet, seed.0);
             bound = prune_bound(best.squared, slack);
         }
-        let q = p.as_vec3a();
-        let mut stack: Stack<(u32, f32)> = Stack::for_depth(self.depth());
-        let mut current = Some(0u32);
+        let q = splat(p.as_vec3a());
+        // A wide node pushes at most three of its children.
+        let mut stack: Stack<(Child, f32)> = Stack::for_depth(3 * wide.depth + 1);
+        let mut current = Some(root);
         loop {
-            let Some(index) = current.take() else {
+            let Some(child) = current.take() else {
                 match stack.pop() {
-                    Some((i, d2)) if d2 <= bound => current = Some(i),
+                    Some((c, d2)) if d2 <= bound => current = Some(c),
                     Some(_) => {}
                     None => break,
                 }
                 continue;
             };
-            let node = &nodes[index as usize];
-            if node.is_leaf() {
-                let start = node.first_index as usize;
+            if child.count > 0 {
+                let start = child.first as usize;
                 let mut improved = false;
-                for (k, f) in facets[start..start + node.prim_count as usize].iter().enumerate() {
+                for (k, f) in facets[start..start + child.count as usize].iter().enumerate() {
                     improved |= best.offer(p, f.corners, f.facet, (start + k) as u32);
                 }
                 if improved {
@@ -172,16 +174,31 @@ impl Bvh {
                 }
                 continue;
             }
-            let (l, r) = (node.first_index, node.first_index + 1);
-            let dl = box_distance_squared(&nodes[l as usize], q);
-            let dr = box_distance_squared(&nodes[r as usize], q);
-            let (near, dn, far, df) = if dl <= dr { (l, dl, r, dr) } else { (r, dr, l, dl) };
-            if dn <= bound {
-                if df <= bound {
-                    stack.push((far, df));
-                }
-                current = Some(near);
+            let quad = &wide.quads[child.first as usize];
+            let d2 = quad.distances_squared(&q);
+            let mut hits = d2.cmple(Vec4::splat(bound)).bitmask() & ((1 << quad.len) - 1);
+            if hits == 0 {
+                continue;
             }
+            // The children within the bound, nearest first (ties by slot).
+            let mut near = [(0f32, 0usize); 4];
+            let mut n = 0;
+            while hits != 0 {
+                let slot = hits.trailing_zeros() as usize;
+                hits &= hits - 1;
+                let d = d2[slot];
+                let mut k = n;
+                while k > 0 && near[k - 1].0 > d {
+                    near[k] = near[k - 1];
+                    k -= 1;
+                }
+                near[k] = (d, slot);
+                n += 1;
+            }
+            for &(d, slot) in near[1..n].iter().rev() {
+                stack.push((quad.child(slot), d));
+            }
+            current = Some(quad.child(near[0].1));
         }
         seed.0 = best.at;
         best.result()

@@ -57,6 +57,7 @@ mod ray;
 mod signed;
 mod tree;
 mod triangle;
+mod wide;
 mod winding;
 
 pub use closest::{ClosestPoint, closest_point_brute_force};

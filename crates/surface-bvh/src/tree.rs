@@ -18,6 +18,7 @@ use rayon::prelude::*;
 use surface_core::{Aabb, Mesh};
 
 use crate::BuildError;
+use crate::wide::{MAX_LEAF, Wide};
 
 /// Items per parallel task in builds and batches (fixed, so results never
 /// depend on the thread count).
@@ -51,6 +52,9 @@ pub struct Bvh {
     /// its leftmost leaf. Every node box contains its facets' `f64` corners
     /// and its children's boxes. Empty when the mesh has no facets.
     tree: Bvh2,
+    /// The same tree collapsed to four children per node, for closest
+    /// points; its leaves are `tree`'s leaves.
+    wide: Wide,
     /// The facets in leaf order; their `facet` fields are a permutation of
     /// `0..facet_count`.
     facets: Vec<LeafFacet>,
@@ -128,7 +132,7 @@ impl Bvh {
             Bvh2::default()
         } else {
             let mut params = BvhBuildParams::fast_build();
-            params.max_prims_per_leaf = 4;
+            params.max_prims_per_leaf = MAX_LEAF;
             params.collapse_traversal_cost = 1.0;
             let mut core_time = std::time::Duration::ZERO;
             obvhs::bvh2::builder::build_bvh2(&boxes, params, &mut core_time)
@@ -154,8 +158,10 @@ impl Bvh {
             n.min = glam::Vec3::new(f32_down(lo.x), f32_down(lo.y), f32_down(lo.z));
             n.max = glam::Vec3::new(f32_up(hi.x), f32_up(hi.y), f32_up(hi.z));
         });
+        let wide = Wide::new(&tree.nodes);
         let mut bvh = Self {
             depth: 0,
+            wide,
             tree,
             facets,
             magnitude,
@@ -214,6 +220,15 @@ impl Bvh {
 
     pub(crate) fn nodes(&self) -> &[Bvh2Node] {
         &self.tree.nodes
+    }
+
+    pub(crate) fn wide(&self) -> &Wide {
+        &self.wide
+    }
+
+    #[cfg(test)]
+    pub(crate) fn wide_mut(&mut self) -> &mut Wide {
+        &mut self.wide
     }
 
     pub(crate) fn obvhs(&self) -> &Bvh2 {
@@ -295,7 +310,7 @@ impl Bvh {
         if deepest != self.depth {
             return Err(format!("depth is {} but the tree is {deepest} deep", self.depth));
         }
-        Ok(())
+        self.wide.validate(nodes, &self.facets)
     }
 }
 
@@ -331,16 +346,6 @@ fn pad_for(magnitude: f64, bounds: Option<Aabb>) -> f64 {
 /// The node-box padding of `bvh` (see `pad_for`).
 pub(crate) fn ray_pad(bvh: &Bvh) -> f64 {
     pad_for(bvh.magnitude, bvh.bounds)
-}
-
-/// The squared distance from `p` (rounded to `f32`) to the box of `node`,
-/// in `f32`: within `2⁻²²` of the coordinate magnitude of the exact value.
-#[inline(always)]
-pub(crate) fn box_distance_squared(node: &Bvh2Node, p: Vec3A) -> f32 {
-    let lo = Vec3A::from(node.min);
-    let hi = Vec3A::from(node.max);
-    let gap = (lo - p).max(p - hi).max(Vec3A::ZERO);
-    gap.dot(gap)
 }
 
 /// The corners (min, max) of a node box, in `f64` (exact).
