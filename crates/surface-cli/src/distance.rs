@@ -63,8 +63,8 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         let sdf =
             SignedDistance::new(&mesh, &options).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
         build_seconds = seconds(build);
-        let query = Instant::now();
         let mut out: Vec<Option<SignedClosestPoint>> = vec![None; points.len()];
+        let query = Instant::now();
         crate::progress::batched(points.len(), "signed distances", |r| {
             sdf.signed_distances(&points[r.clone()], &mut out[r])
         })
@@ -78,8 +78,8 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     } else {
         let bvh = Bvh::new(&mesh).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
         build_seconds = seconds(build);
-        let query = Instant::now();
         let mut out: Vec<Option<ClosestPoint>> = vec![None; points.len()];
+        let query = Instant::now();
         crate::progress::batched(points.len(), "distances", |r| {
             bvh.closest_points(&points[r.clone()], &mut out[r])
         })

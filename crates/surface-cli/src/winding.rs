@@ -42,8 +42,8 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     let build = Instant::now();
     let winding = WindingNumbers::new(&mesh).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
     let build_seconds = seconds(build);
-    let query = Instant::now();
     let mut out = vec![0.0; points.len()];
+    let query = Instant::now();
     crate::progress::batched(points.len(), "winding numbers", |r| {
         winding.winding_numbers(&points[r.clone()], accuracy, &mut out[r])
     })
