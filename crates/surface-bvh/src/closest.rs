@@ -1,9 +1,11 @@
 //! Exact closest points: a nearest-child-first traversal of the [`Bvh`]'s
-//! four-wide copy (see `wide`) with squared box-distance pruning, and the leaf test of Ericson's *Real-Time
-//! Collision Detection* (2005, §5.1.5) in `f64`.
+//! four-wide copy (see `wide`) with squared box-distance pruning, and the
+//! leaf test of Ericson's *Real-Time Collision Detection* (2005, §5.1.5) in
+//! `f64`.
 //!
 //! The result equals brute force over all facets ([`closest_point_brute_force`])
-//! bit for bit: both call [`closest_point_on_triangle`], both keep the lowest
+//! bit for bit: both run the test of [`closest_point_on_triangle`] (the tree
+//! with the side products it keeps per facet), both keep the lowest
 //! facet index among equal squared distances, and the traversal prunes a box
 //! only when its distance exceeds the best one by more than any rounding error
 //! of the leaf test and of the `f32` box distance can explain (a margin of
@@ -15,8 +17,9 @@ use surface_core::Mesh;
 
 use crate::batch::for_each_point;
 use crate::tree::{Stack, f32_up};
+use crate::triangle::closest_with_sides;
 use crate::wide::{Child, splat};
-use crate::{Bvh, Feature, QueryError, closest_point_on_triangle};
+use crate::{Bvh, Feature, QueryError, TriangleClosest, closest_point_on_triangle};
 
 /// The closest point of a surface to a query point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -53,8 +56,7 @@ struct Best {
 
 impl Best {
     #[inline(always)]
-    fn offer(&mut self, p: DVec3, corners: [DVec3; 3], facet: u32, at: u32) -> bool {
-        let c = closest_point_on_triangle(p, corners);
+    fn offer(&mut self, c: TriangleClosest, facet: u32, at: u32) -> bool {
         if c.squared_distance < self.squared || (c.squared_distance == self.squared && facet < self.facet) {
             *self = Self {
                 squared: c.squared_distance,
@@ -147,7 +149,7 @@ impl Bvh {
         let mut best = EMPTY;
         let mut bound = f32::INFINITY;
         if let Some(f) = facets.get(seed.0 as usize) {
-            best.offer(p, f.corners, f.facet, seed.0);
+            best.offer(closest_with_sides(p, f.corners, f.sides), f.facet, seed.0);
             bound = prune_bound(best.squared, slack);
         }
         let q = splat(p.as_vec3a());
@@ -167,7 +169,11 @@ impl Bvh {
                 let start = child.first as usize;
                 let mut improved = false;
                 for (k, f) in facets[start..start + child.count as usize].iter().enumerate() {
-                    improved |= best.offer(p, f.corners, f.facet, (start + k) as u32);
+                    improved |= best.offer(
+                        closest_with_sides(p, f.corners, f.sides),
+                        f.facet,
+                        (start + k) as u32,
+                    );
                 }
                 if improved {
                     bound = prune_bound(best.squared, slack);
@@ -177,6 +183,7 @@ impl Bvh {
             let quad = &wide.quads[child.first as usize];
             let d2 = quad.distances_squared(&q);
             let mut hits = d2.cmple(Vec4::splat(bound)).bitmask() & ((1 << quad.len) - 1);
+            let d2 = d2.to_array();
             if hits == 0 {
                 continue;
             }
@@ -231,7 +238,11 @@ pub fn closest_point_brute_force(mesh: &Mesh, p: DVec3) -> Option<ClosestPoint> 
     let positions = mesh.positions();
     let mut best = EMPTY;
     for (i, f) in mesh.facets().iter().enumerate() {
-        best.offer(p, f.map(|v| positions[v as usize]), i as u32, i as u32);
+        best.offer(
+            closest_point_on_triangle(p, f.map(|v| positions[v as usize])),
+            i as u32,
+            i as u32,
+        );
     }
     best.result()
 }

@@ -9,6 +9,8 @@
 //! applied once, here) with their original indices, so a leaf's facets lie
 //! together in memory and no remap reaches the API.
 
+use std::mem::MaybeUninit;
+
 use glam::{DVec3, Vec3A};
 use obvhs::BvhBuildParams;
 use obvhs::aabb::Aabb as Box32;
@@ -18,6 +20,7 @@ use rayon::prelude::*;
 use surface_core::{Aabb, Mesh};
 
 use crate::BuildError;
+use crate::triangle::Sides;
 use crate::wide::{MAX_LEAF, Wide};
 
 /// Items per parallel task in builds and batches (fixed, so results never
@@ -32,6 +35,8 @@ pub(crate) const INLINE_STACK: usize = 64;
 pub(crate) struct LeafFacet {
     /// Its three corners, in the facet's order.
     pub corners: [DVec3; 3],
+    /// `Sides::of(corners)`, for closest points.
+    pub sides: Sides,
     /// Its index in the mesh.
     pub facet: u32,
 }
@@ -146,6 +151,7 @@ impl Bvh {
             .with_min_len(CHUNK)
             .map(|&i| LeafFacet {
                 corners: corners[i as usize],
+                sides: Sides::of(corners[i as usize]),
                 facet: i,
             })
             .collect();
@@ -355,17 +361,19 @@ pub(crate) fn box_of(node: &Bvh2Node) -> (DVec3, DVec3) {
 
 /// A traversal stack: a fixed-size array for trees up to [`INLINE_STACK`]
 /// deep, a vector allocated once per query otherwise (only pathological
-/// trees are that deep).
-pub(crate) enum Stack<T: Copy + Default> {
-    Inline([T; INLINE_STACK], usize),
+/// trees are that deep). The array is not initialised up front (a query
+/// writes only the few entries it pushes).
+pub(crate) enum Stack<T: Copy> {
+    /// `items[..len]` have been written by `push`.
+    Inline([MaybeUninit<T>; INLINE_STACK], usize),
     Heap(Vec<T>),
 }
 
-impl<T: Copy + Default> Stack<T> {
+impl<T: Copy> Stack<T> {
     #[inline(always)]
     pub(crate) fn for_depth(depth: usize) -> Self {
         if depth < INLINE_STACK {
-            Self::Inline([T::default(); INLINE_STACK], 0)
+            Self::Inline([const { MaybeUninit::uninit() }; INLINE_STACK], 0)
         } else {
             Self::Heap(Vec::with_capacity(depth))
         }
@@ -375,7 +383,7 @@ impl<T: Copy + Default> Stack<T> {
     pub(crate) fn push(&mut self, v: T) {
         match self {
             Self::Inline(items, len) => {
-                items[*len] = v;
+                items[*len].write(v);
                 *len += 1;
             }
             Self::Heap(items) => items.push(v),
@@ -390,7 +398,9 @@ impl<T: Copy + Default> Stack<T> {
                     None
                 } else {
                     *len -= 1;
-                    Some(items[*len])
+                    // SAFETY: `items[..len]` have been written (the invariant
+                    // on `Inline`, kept by `push`).
+                    Some(unsafe { items[*len].assume_init() })
                 }
             }
             Self::Heap(items) => items.pop(),

@@ -65,6 +65,32 @@ fn closest_on_side(p: DVec3, a: DVec3, b: DVec3, side: u8) -> (DVec3, Feature) {
     }
 }
 
+/// The dot products of a triangle's sides `ab = b − a` and `ac = c − a`
+/// that the closest-point test uses for every query point, computed once
+/// per triangle ([`Sides::of`]; the tree keeps them with its facets).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Sides {
+    /// `ab · ab`.
+    ab_ab: f64,
+    /// `ab · ac`.
+    ab_ac: f64,
+    /// `ac · ac`.
+    ac_ac: f64,
+}
+
+impl Sides {
+    /// The products of `[a, b, c]`'s sides.
+    #[inline]
+    pub(crate) fn of([a, b, c]: [DVec3; 3]) -> Self {
+        let (ab, ac) = (b - a, c - a);
+        Self {
+            ab_ab: ab.dot(ab),
+            ab_ac: ab.dot(ac),
+            ac_ac: ac.dot(ac),
+        }
+    }
+}
+
 /// The closest point of triangle `[a, b, c]` to `p`, by Voronoi regions
 /// (Ericson 2005, `ClosestPtPointTriangle`).
 ///
@@ -72,8 +98,16 @@ fn closest_on_side(p: DVec3, a: DVec3, b: DVec3, side: u8) -> (DVec3, Feature) {
 /// the closest point is then taken over the three sides.
 #[must_use]
 #[inline]
-pub fn closest_point_on_triangle(p: DVec3, [a, b, c]: [DVec3; 3]) -> TriangleClosest {
-    let (point, feature) = closest_feature(p, a, b, c);
+pub fn closest_point_on_triangle(p: DVec3, corners: [DVec3; 3]) -> TriangleClosest {
+    closest_with_sides(p, corners, Sides::of(corners))
+}
+
+/// [`closest_point_on_triangle`] with the side products already computed
+/// (`sides` must be `Sides::of(corners)`): the same operations, so the same
+/// bits.
+#[inline(always)]
+pub(crate) fn closest_with_sides(p: DVec3, corners: [DVec3; 3], sides: Sides) -> TriangleClosest {
+    let (point, feature) = closest_feature(p, corners, sides);
     let d = p - point;
     TriangleClosest {
         point,
@@ -82,8 +116,11 @@ pub fn closest_point_on_triangle(p: DVec3, [a, b, c]: [DVec3; 3]) -> TriangleClo
     }
 }
 
+/// Ericson's region tests, with `ab · (p − b)`, `ac · (p − b)`,
+/// `ab · (p − c)` and `ac · (p − c)` obtained from `ab · (p − a)` and
+/// `ac · (p − a)` by subtracting the side products (`p − b = (p − a) − ab`).
 #[inline(always)]
-fn closest_feature(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> (DVec3, Feature) {
+fn closest_feature(p: DVec3, [a, b, c]: [DVec3; 3], s: Sides) -> (DVec3, Feature) {
     let ab = b - a;
     let ac = c - a;
     let ap = p - a;
@@ -92,9 +129,8 @@ fn closest_feature(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> (DVec3, Feature) {
     if d1 <= 0.0 && d2 <= 0.0 {
         return (a, Feature::Vertex(0));
     }
-    let bp = p - b;
-    let d3 = ab.dot(bp);
-    let d4 = ac.dot(bp);
+    let d3 = d1 - s.ab_ab;
+    let d4 = d2 - s.ab_ac;
     if d3 >= 0.0 && d4 <= d3 {
         return (b, Feature::Vertex(1));
     }
@@ -103,9 +139,8 @@ fn closest_feature(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> (DVec3, Feature) {
         let v = ratio(d1, d1 - d3);
         return (a + ab * v, Feature::Edge(0));
     }
-    let cp = p - c;
-    let d5 = ab.dot(cp);
-    let d6 = ac.dot(cp);
+    let d5 = d1 - s.ab_ac;
+    let d6 = d2 - s.ac_ac;
     if d6 >= 0.0 && d5 <= d6 {
         return (c, Feature::Vertex(2));
     }
