@@ -57,14 +57,27 @@ impl Quad {
         len: 0,
     };
 
-    fn set(&mut self, slot: usize, node: &Bvh2Node, child: Child) {
-        for axis in 0..3 {
-            self.lo[axis][slot] = node.min[axis];
-            self.hi[axis][slot] = node.max[axis];
+    /// The node over `children` (2 to 4 binary nodes and what each stands for).
+    fn over(children: &[(&Bvh2Node, Child)]) -> Self {
+        let mut lo = [[f32::INFINITY; 4]; 3];
+        let mut hi = [[f32::INFINITY; 4]; 3];
+        let (mut first, mut count) = ([0; 4], [0; 4]);
+        for (slot, (node, child)) in children.iter().enumerate() {
+            for axis in 0..3 {
+                lo[axis][slot] = node.min[axis];
+                hi[axis][slot] = node.max[axis];
+            }
+            first[slot] = child.first;
+            // At most `MAX_LEAF` (checked by `Bvh::validate`).
+            count[slot] = child.count as u16;
         }
-        self.first[slot] = child.first;
-        // At most `MAX_LEAF` (checked by `Bvh::validate`).
-        self.count[slot] = child.count as u16;
+        Self {
+            lo: lo.map(Vec4::from_array),
+            hi: hi.map(Vec4::from_array),
+            first,
+            count,
+            len: children.len() as u16,
+        }
     }
 
     /// The child in `slot`.
@@ -137,7 +150,10 @@ impl Wide {
                 depth: 0,
             };
         }
-        let mut quads = vec![Quad::EMPTY];
+        // Each wide node stands for at least one inner binary node; about a
+        // third of them is typical.
+        let mut quads = Vec::with_capacity(nodes.len() / 6 + 1);
+        quads.push(Quad::EMPTY);
         let mut depth = 1;
         // (binary node, wide node, wide depth)
         let mut pending = vec![(0usize, 0usize, 1usize)];
@@ -160,7 +176,7 @@ impl Wide {
                 kids[k + 1] = inner + 1;
                 len += 1;
             }
-            quads[q].len = len as u16;
+            let mut children = [(&nodes[0], Child::default()); 4];
             for (slot, &k) in kids[..len].iter().enumerate() {
                 let node = &nodes[k];
                 let child = if node.is_leaf() {
@@ -177,8 +193,9 @@ impl Wide {
                         count: 0,
                     }
                 };
-                quads[q].set(slot, node, child);
+                children[slot] = (node, child);
             }
+            quads[q] = Quad::over(&children[..len]);
         }
         Self {
             quads,
