@@ -359,11 +359,12 @@ impl Parser {
     }
 }
 
-/// Reads ASCII STL from bytes that start (after whitespace) with `solid`.
+/// Reads ASCII STL from bytes that start (after a UTF-8 byte-order mark and
+/// whitespace, both optional) with `solid`.
 pub(super) fn read(bytes: &[u8], options: ReadOptions) -> Result<StlFile, StlError> {
     let mut parser = Parser::new(options);
     let mut line = 0;
-    for raw in bytes.split(|&b| b == b'\n') {
+    for raw in super::without_bom(bytes).split(|&b| b == b'\n') {
         line += 1;
         parser.line(line, raw)?;
     }

@@ -10,7 +10,8 @@
 //! starts with `solid` are common (SolidWorks writes them). The rules, in order:
 //! 1. **Binary** when the file is at least 84 bytes long and its length equals
 //!    `84 + 50 · count`, `count` being the little-endian `u32` at byte 80.
-//! 2. **ASCII** when, after optional whitespace, it starts with `solid` in any
+//! 2. **ASCII** when, after an optional UTF-8 byte-order mark (some Windows
+//!    tools write one) and optional whitespace, it starts with `solid` in any
 //!    case and holds no NUL byte (text STL never does; binary padding nearly
 //!    always does).
 //! 3. Otherwise, a file of at least 84 bytes is a binary file whose facet count
@@ -406,6 +407,11 @@ enum Detected {
     Unknown,
 }
 
+/// `bytes` without a leading UTF-8 byte-order mark.
+fn without_bom(bytes: &[u8]) -> &[u8] {
+    bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes)
+}
+
 fn detect(bytes: &[u8]) -> Detected {
     let count = (bytes.len() >= 84).then(|| binary::declared_count(bytes));
     if let Some(count) = count {
@@ -413,7 +419,7 @@ fn detect(bytes: &[u8]) -> Detected {
             return Detected::Binary { count };
         }
     }
-    let text = bytes.trim_ascii_start();
+    let text = without_bom(bytes).trim_ascii_start();
     if text.len() >= 5 && text[..5].eq_ignore_ascii_case(b"solid") && !bytes.contains(&0) {
         return Detected::Ascii;
     }
@@ -446,6 +452,19 @@ mod tests {
     fn ascii_allows_leading_whitespace_and_any_case() {
         assert_eq!(detect(b"  \r\nSOLID x\nendsolid"), Detected::Ascii);
         assert_eq!(detect(b"Solid"), Detected::Ascii);
+    }
+
+    #[test]
+    fn ascii_may_open_with_a_byte_order_mark() {
+        let text = "\u{feff}solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid x\n";
+        assert_eq!(detect(text.as_bytes()), Detected::Ascii);
+        let stl = read_stl_bytes(text.as_bytes(), ReadOptions::STRICT).unwrap();
+        assert_eq!((stl.facets.len(), stl.solids[0].name.as_str()), (1, "x"));
+        // A mark anywhere else is not skipped.
+        let inside = text
+            .replacen('\u{feff}', "", 1)
+            .replacen("facet", "\u{feff}facet", 1);
+        assert!(read_stl_bytes(inside.as_bytes(), ReadOptions::STRICT).is_err());
     }
 
     #[test]
