@@ -218,7 +218,8 @@ impl Bvh {
         self.leaf_facets()
             .iter()
             .map(|f| solid_angle(q, f.corners))
-            .sum::<f64>()
+            // From +0, so that no facets give +0 (`sum` starts from −0).
+            .fold(0.0, |s, a| s + a)
             / (4.0 * PI)
     }
 }
@@ -231,7 +232,8 @@ pub fn winding_number_brute_force(mesh: &Mesh, q: DVec3) -> f64 {
     mesh.facets()
         .iter()
         .map(|f| solid_angle(q, f.map(|v| positions[v as usize])))
-        .sum::<f64>()
+        // From +0, so that no facets give +0 (`sum` starts from −0).
+        .fold(0.0, |s, a| s + a)
         / (4.0 * PI)
 }
 

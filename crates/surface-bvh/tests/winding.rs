@@ -7,6 +7,7 @@ use common::{corpus, cube, query_points, sphere};
 use surface_bvh::{
     Bvh, SignMethod, SignOptions, SignedDistance, WindingAccuracy, WindingNumbers, winding_number_brute_force,
 };
+use surface_core::Mesh;
 use surface_core::glam::DVec3;
 
 const EXACT: WindingAccuracy = WindingAccuracy::EXACT;
@@ -147,4 +148,19 @@ fn pseudo_normal_and_winding_signs_agree_on_closed_oriented_corpus_meshes() {
         checked += 1;
     }
     assert!(checked >= 25, "{checked}");
+}
+
+#[test]
+fn an_empty_mesh_winds_zero_times_with_a_positive_zero() {
+    let empty = Mesh::from_indexed(Vec::new(), Vec::new()).unwrap();
+    let w = WindingNumbers::new(&empty).unwrap();
+    let q = DVec3::new(0.5, -1.0, 2.0);
+    for value in [
+        w.winding_number(q, WindingAccuracy::EXACT),
+        w.winding_number(q, WindingAccuracy::FAST),
+        winding_number_brute_force(&empty, q),
+    ] {
+        assert_eq!(value.to_bits(), 0.0f64.to_bits());
+    }
+    assert!(!w.is_inside(q));
 }
