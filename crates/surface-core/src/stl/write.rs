@@ -3,7 +3,10 @@
 //! [`write_stl`] never leaves a damaged file behind: it writes a temporary file
 //! in the destination's folder, flushes it to disk, then renames it over the
 //! destination. A failure at any point removes the temporary file and leaves an
-//! existing destination untouched.
+//! existing destination untouched. A destination that is a symbolic link is
+//! followed (the file it names is replaced, the link stays), and an existing
+//! destination's permissions carry over to the new file. Errors name the
+//! destination, never the temporary file.
 
 use std::fs::{self, OpenOptions};
 use std::io::{self, BufWriter, Write};
@@ -21,7 +24,7 @@ pub enum WriteError {
     /// The file system refused.
     #[error("{}: cannot write: {source}", path.display())]
     Io {
-        /// The destination or the temporary file.
+        /// The destination, as the caller named it.
         path: PathBuf,
         /// The reason.
         #[source]
@@ -59,31 +62,32 @@ where
     I::IntoIter: ExactSizeIterator,
 {
     let path = path.as_ref();
-    let tmp = temporary_path(path);
+    let io = |source| WriteError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    // A link is followed: its target is what gets replaced.
+    let target = match fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_symlink() => fs::canonicalize(path).map_err(io)?,
+        _ => path.to_path_buf(),
+    };
+    let permissions = fs::metadata(&target).ok().map(|m| m.permissions());
+    let tmp = temporary_path(&target);
     let result = (|| {
         let file = OpenOptions::new()
             .write(true)
             .create_new(true)
             .open(&tmp)
-            .map_err(|source| WriteError::Io {
-                path: tmp.clone(),
-                source,
-            })?;
+            .map_err(io)?;
         let mut out = BufWriter::with_capacity(1 << 20, file);
-        write_stl_to(&mut out, name, facets, format).map_err(|e| with_path(e, &tmp))?;
-        let file = out.into_inner().map_err(|e| WriteError::Io {
-            path: tmp.clone(),
-            source: e.into_error(),
-        })?;
-        file.sync_all().map_err(|source| WriteError::Io {
-            path: tmp.clone(),
-            source,
-        })?;
+        write_stl_to(&mut out, name, facets, format).map_err(|e| with_path(e, path))?;
+        let file = out.into_inner().map_err(|e| io(e.into_error()))?;
+        if let Some(permissions) = permissions {
+            file.set_permissions(permissions).map_err(io)?;
+        }
+        file.sync_all().map_err(io)?;
         drop(file);
-        fs::rename(&tmp, path).map_err(|source| WriteError::Io {
-            path: path.to_path_buf(),
-            source,
-        })
+        fs::rename(&tmp, &target).map_err(io)
     })();
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
@@ -204,9 +208,31 @@ mod tests {
     }
 
     #[test]
-    fn missing_folder_is_an_io_error_naming_the_path() {
+    fn missing_folder_is_an_io_error_naming_the_destination() {
         let path = Path::new("/nonexistent-surface-dir/x.stl");
         let err = write_stl(path, "x", [], StlFormat::Ascii).unwrap_err();
-        assert!(err.to_string().contains("nonexistent-surface-dir"), "{err}");
+        assert!(
+            err.to_string().starts_with("/nonexistent-surface-dir/x.stl: "),
+            "{err}"
+        );
+        assert!(!err.to_string().contains(".tmp"), "{err}");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_linked_destination_keeps_its_link_and_permissions() {
+        use std::os::unix::fs::{PermissionsExt, symlink};
+        let dir = std::env::temp_dir().join(format!("surface-link-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        let (target, link) = (dir.join("target.stl"), dir.join("link.stl"));
+        fs::write(&target, b"old").unwrap();
+        fs::set_permissions(&target, fs::Permissions::from_mode(0o640)).unwrap();
+        symlink(&target, &link).unwrap();
+        let facet = Facet::new(DVec3::ZERO, DVec3::X, DVec3::Y);
+        write_stl(&link, "x", [facet], StlFormat::Binary).unwrap();
+        assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert_eq!(fs::metadata(&target).unwrap().len(), 84 + 50);
+        assert_eq!(fs::metadata(&target).unwrap().permissions().mode() & 0o777, 0o640);
+        fs::remove_dir_all(&dir).unwrap();
     }
 }
