@@ -76,6 +76,10 @@ pub(crate) struct Sides {
     ab_ac: f64,
     /// `ac · ac`.
     ac_ac: f64,
+    /// The squared distance `|p − a|²` below which the signs of Ericson's
+    /// `va`, `vb`, `vc` cannot be rounding noise (see `closest_feature`);
+    /// negative for a triangle without area, NaN when not finite.
+    trusted: f64,
 }
 
 impl Sides {
@@ -83,10 +87,23 @@ impl Sides {
     #[inline]
     pub(crate) fn of([a, b, c]: [DVec3; 3]) -> Self {
         let (ab, ac) = (b - a, c - a);
+        let (ab_ab, ab_ac, ac_ac) = (ab.dot(ab), ab.dot(ac), ac.dot(ac));
+        // The terms of `va + vb + vc` are at most |ab||ac|(3|ap| + L)², with
+        // L = |ab| + |ac|, which is at most |ab||ac|(18|ap|² + 2L²); the sum
+        // itself, |ab × ac|², exceeds four times `SLIVER` times that below
+        // `trusted`, so rounding (a few ε of the terms) cannot flip it.
+        let (lab, lac) = (ab_ab.sqrt(), ac_ac.sqrt());
+        let area2 = ab.cross(ac).length_squared();
+        let trusted = if area2 > 0.0 {
+            (area2 / (4.0 * SLIVER * lab * lac) - 2.0 * (lab + lac).powi(2)) / 18.0
+        } else {
+            -1.0
+        };
         Self {
-            ab_ab: ab.dot(ab),
-            ab_ac: ab.dot(ac),
-            ac_ac: ac.dot(ac),
+            ab_ab,
+            ab_ac,
+            ac_ac,
+            trusted,
         }
     }
 }
@@ -119,6 +136,15 @@ pub(crate) fn closest_with_sides(p: DVec3, corners: [DVec3; 3], sides: Sides) ->
 /// Ericson's region tests, with `ab · (p − b)`, `ac · (p − b)`,
 /// `ab · (p − c)` and `ac · (p − c)` obtained from `ab · (p − a)` and
 /// `ac · (p − a)` by subtracting the side products (`p − b = (p − a) − ab`).
+///
+/// The side and face regions rest on the signs of `va`, `vb`, `vc`, whose
+/// sum is the doubled area squared. Within `Sides::trusted` of `a` those
+/// signs are sound and Ericson's order of tests runs as it is. Farther, or on
+/// a sliver, the corner regions (which rest on the dot products alone) are
+/// tested first; then, when the sum is within rounding error of zero (the
+/// signs are noise, as on a triangle without area), the nearest of the three
+/// sides is taken, or the face point when its weights are valid and it is
+/// nearer still.
 #[inline(always)]
 fn closest_feature(p: DVec3, [a, b, c]: [DVec3; 3], s: Sides) -> (DVec3, Feature) {
     let ab = b - a;
@@ -133,6 +159,13 @@ fn closest_feature(p: DVec3, [a, b, c]: [DVec3; 3], s: Sides) -> (DVec3, Feature
     let d4 = d2 - s.ab_ac;
     if d3 >= 0.0 && d4 <= d3 {
         return (b, Feature::Vertex(1));
+    }
+    #[expect(
+        clippy::neg_cmp_op_on_partial_ord,
+        reason = "NaN (a non-finite triangle) takes the guarded path"
+    )]
+    if !(ap.length_squared() < s.trusted) {
+        return guarded(p, [a, b, c], [d1, d2, d3, d4, d1 - s.ab_ac, d2 - s.ac_ac]);
     }
     let vc = d1 * d4 - d3 * d2;
     if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
@@ -155,12 +188,63 @@ fn closest_feature(p: DVec3, [a, b, c]: [DVec3; 3], s: Sides) -> (DVec3, Feature
         return (b + (c - b) * w, Feature::Edge(1));
     }
     let sum = va + vb + vc;
-    if sum > 0.0 && sum.is_finite() {
-        let v = vb / sum;
-        let w = vc / sum;
-        return (a + ab * v + ac * w, Feature::Face);
+    (a + ab * (vb / sum) + ac * (vc / sum), Feature::Face)
+}
+
+/// The rest of [`closest_feature`] where the signs of `va`, `vb`, `vc`
+/// must be checked against their rounding error (`d` holds `d1 … d6`; the
+/// corners `a` and `b` are already ruled out).
+#[inline(never)]
+fn guarded(p: DVec3, [a, b, c]: [DVec3; 3], [d1, d2, d3, d4, d5, d6]: [f64; 6]) -> (DVec3, Feature) {
+    let (ab, ac) = (b - a, c - a);
+    if d6 >= 0.0 && d5 <= d6 {
+        return (c, Feature::Vertex(2));
     }
-    // Zero area: the closest point lies on a side.
+    let vc = d1 * d4 - d3 * d2;
+    let vb = d5 * d2 - d1 * d6;
+    let va = d3 * d6 - d5 * d4;
+    let sum = va + vb + vc;
+    let terms = (d1 * d4).abs()
+        + (d3 * d2).abs()
+        + (d5 * d2).abs()
+        + (d1 * d6).abs()
+        + (d3 * d6).abs()
+        + (d5 * d4).abs();
+    if !(sum > SLIVER * terms && sum.is_finite()) {
+        let side = closest_on_sides(p, a, b, c);
+        // With `va`, `vb`, `vc` all non-negative the weights below are a
+        // convex combination: the face point is on the triangle, so it is an
+        // upper bound, never nearer than the truth.
+        if sum > 0.0 && sum.is_finite() && va >= 0.0 && vb >= 0.0 && vc >= 0.0 {
+            let face = a + ab * (vb / sum) + ac * (vc / sum);
+            if (p - face).length_squared() < (p - side.0).length_squared() {
+                return (face, Feature::Face);
+            }
+        }
+        return side;
+    }
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return (a + ab * ratio(d1, d1 - d3), Feature::Edge(0));
+    }
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return (a + ac * ratio(d2, d2 - d6), Feature::Edge(2));
+    }
+    if va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0 {
+        let w = ratio(d4 - d3, (d4 - d3) + (d5 - d6));
+        return (b + (c - b) * w, Feature::Edge(1));
+    }
+    (a + ab * (vb / sum) + ac * (vc / sum), Feature::Face)
+}
+
+/// `sum` below this fraction of the magnitude of its terms is rounding noise
+/// (64 units of `f64` rounding: each term carries a few roundings of its own
+/// factors).
+const SLIVER: f64 = 64.0 * f64::EPSILON;
+
+/// The closest point of the three sides of `[a, b, c]` to `p` (the nearest
+/// side first found wins ties).
+#[inline(never)]
+fn closest_on_sides(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> (DVec3, Feature) {
     let mut best = closest_on_side(p, a, b, 0);
     let mut best_d2 = (p - best.0).length_squared();
     for (x, y, s) in [(b, c, 1), (c, a, 2)] {
@@ -314,6 +398,47 @@ mod tests {
         let dot = [DVec3::ONE; 3];
         let c = closest_point_on_triangle(DVec3::ZERO, dot);
         assert_eq!((c.point, c.squared_distance), (DVec3::ONE, 3.0));
+        // A repeated corner in any place: the closest point is on the segment.
+        let (o, x, p) = (DVec3::ZERO, DVec3::X, DVec3::new(0.5, 1.0, 0.0));
+        for corners in [[o, o, x], [o, x, o], [x, o, o], [o, x, x], [x, o, x], [x, x, o]] {
+            let c = closest_point_on_triangle(p, corners);
+            assert_eq!(
+                (c.point, c.squared_distance),
+                (DVec3::new(0.5, 0.0, 0.0), 1.0),
+                "{corners:?}"
+            );
+        }
+    }
+
+    /// The distance from `p` to segment `a b`, by projection.
+    fn segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
+        let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+        p.distance(a + (b - a) * t)
+    }
+
+    #[test]
+    fn slivers_are_as_near_as_their_nearest_side() {
+        // Corners collinear up to a tiny offset: the triangle's distance is
+        // within the offset of the nearest side's, an independent reference.
+        let mut rng = surface_testkit::Rng::new(11);
+        for round in 0..20_000 {
+            let a = rng.cube();
+            let b = rng.cube();
+            let t = rng.unit() * 1.4 - 0.2;
+            let offset = rng.direction() * (a.distance(b) * 10f64.powf(-9.0 - 7.0 * rng.unit()));
+            let c = a + (b - a) * t + offset;
+            let p = rng.cube() * 2.0;
+            let got = closest_point_on_triangle(p, [a, b, c]);
+            let side = segment_distance(p, a, b)
+                .min(segment_distance(p, b, c))
+                .min(segment_distance(p, c, a));
+            let tol = 1e-12 * (1.0 + p.length());
+            let d = got.squared_distance.sqrt();
+            assert!(
+                d <= side + tol && d >= side - offset.length() - tol,
+                "round {round}: {d} against sides {side} ({a} {b} {c} {p})"
+            );
+        }
     }
 
     #[test]
