@@ -48,6 +48,7 @@
 
 #![deny(missing_docs)]
 
+mod atan;
 mod batch;
 mod closest;
 mod error;

@@ -147,12 +147,28 @@ fn closest_feature(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> (DVec3, Feature) {
 /// outward-oriented surface sum to 4π at an inside point.
 #[must_use]
 #[inline]
-pub fn solid_angle(p: DVec3, [a, b, c]: [DVec3; 3]) -> f64 {
+pub fn solid_angle(p: DVec3, corners: [DVec3; 3]) -> f64 {
+    let (det, den) = solid_angle_terms(p, corners);
+    2.0 * det.atan2(den)
+}
+
+/// [`solid_angle`] with the crate's own branch-free `atan2` (within a few
+/// units in the last place of `f64::atan2`; the same bits in AVX2), for
+/// the near leaves of the fast winding number.
+#[inline]
+pub(crate) fn solid_angle_fast(p: DVec3, corners: [DVec3; 3]) -> f64 {
+    let (det, den) = solid_angle_terms(p, corners);
+    2.0 * crate::atan::atan2(det, den)
+}
+
+/// The arguments `(det, den)` of the `atan2` in [`solid_angle`].
+#[inline(always)]
+fn solid_angle_terms(p: DVec3, [a, b, c]: [DVec3; 3]) -> (f64, f64) {
     let (a, b, c) = (a - p, b - p, c - p);
     let (la, lb, lc) = (a.length(), b.length(), c.length());
     let det = a.dot(b.cross(c));
     let den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
-    2.0 * det.atan2(den)
+    (det, den)
 }
 
 /// A hit of a ray with one triangle.

@@ -16,7 +16,8 @@
 //! leaves summed exactly when near; leaves of at most [`ALWAYS_EXACT`]
 //! facets have no expansion at all (the exact sum costs about as much as
 //! evaluating one); the far fields sit in a separate array, read only where
-//! they are used.
+//! they are used. The near leaves' solid angles take the crate's own
+//! branch-free `atan2` (`atan`, the same bits in AVX2 and in scalar code).
 
 use std::f64::consts::PI;
 
@@ -27,6 +28,7 @@ use surface_core::Mesh;
 use crate::batch::for_each_packet;
 use crate::expansion::{Expansion, FarField};
 use crate::tree::{CHUNK, box_of};
+use crate::triangle::solid_angle_fast;
 use crate::{BuildError, Bvh, QueryError, solid_angle};
 
 /// How winding numbers are computed: exactly, or fast with accuracy `β`.
@@ -391,7 +393,7 @@ impl WindingNumbers {
             if n.count > 0 {
                 let start = n.first as usize;
                 for f in &facets[start..start + n.count as usize] {
-                    exact += solid_angle(q, f.corners);
+                    exact += solid_angle_fast(q, f.corners);
                 }
                 i = n.next as usize;
             } else {
@@ -528,10 +530,13 @@ fn near_field<const AVX2: bool>(
         for f in leaf {
             // SAFETY: `AVX2` is true only in `fast_packet_avx2`, which runs
             // only where the CPU has AVX2.
-            let (det, den) = unsafe { crate::triangle::solid_angle_terms_avx2(x, y, z, &f.corners) };
+            let angle = unsafe {
+                let (det, den) = crate::triangle::solid_angle_terms_avx2(x, y, z, &f.corners);
+                crate::atan::atan2_avx2(&det, &den)
+            };
             for l in 0..PACKET {
                 if near[l] {
-                    exact[l] += 2.0 * det[l].atan2(den[l]);
+                    exact[l] += 2.0 * angle[l];
                 }
             }
         }
@@ -541,7 +546,7 @@ fn near_field<const AVX2: bool>(
     for l in 0..PACKET {
         if near[l] {
             for f in leaf {
-                exact[l] += solid_angle(q[l], f.corners);
+                exact[l] += solid_angle_fast(q[l], f.corners);
             }
         }
     }
