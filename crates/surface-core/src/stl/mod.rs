@@ -251,7 +251,7 @@ pub enum StlErrorKind {
     /// The file could not be read.
     #[error("cannot read: {0}")]
     Io(#[from] io::Error),
-    /// A 0-byte (or whitespace-only) file.
+    /// A 0-byte file, or one of whitespace (after an optional byte-order mark) only.
     #[error("the file is empty")]
     Empty,
     /// Neither ASCII (`solid …`) nor long enough for a binary header.

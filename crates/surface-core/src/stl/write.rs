@@ -4,8 +4,9 @@
 //! in the destination's folder, flushes it to disk, then renames it over the
 //! destination. A failure at any point removes the temporary file and leaves an
 //! existing destination untouched. A destination that is a symbolic link is
-//! followed (the file it names is replaced, the link stays), and an existing
-//! destination's permissions carry over to the new file. Errors name the
+//! followed (the file it names is replaced or created, the link stays), and
+//! an existing destination's permissions carry over to the new file (without
+//! set-user-ID, set-group-ID and sticky bits; best effort). Errors name the
 //! destination, never the temporary file.
 
 use std::fs::{self, OpenOptions};
@@ -66,11 +67,9 @@ where
         path: path.to_path_buf(),
         source,
     };
-    // A link is followed: its target is what gets replaced.
-    let target = match fs::symlink_metadata(path) {
-        Ok(m) if m.file_type().is_symlink() => fs::canonicalize(path).map_err(io)?,
-        _ => path.to_path_buf(),
-    };
+    // A link is followed: its target, which need not exist yet, is what
+    // gets replaced.
+    let target = link_target(path).map_err(io)?;
     let permissions = fs::metadata(&target).ok().map(|m| m.permissions());
     let tmp = temporary_path(&target);
     let result = (|| {
@@ -82,17 +81,55 @@ where
         let mut out = BufWriter::with_capacity(1 << 20, file);
         write_stl_to(&mut out, name, facets, format).map_err(|e| with_path(e, path))?;
         let file = out.into_inner().map_err(|e| io(e.into_error()))?;
-        if let Some(permissions) = permissions {
-            file.set_permissions(permissions).map_err(io)?;
-        }
         file.sync_all().map_err(io)?;
         drop(file);
         fs::rename(&tmp, &target).map_err(io)
     })();
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
+        return result;
+    }
+    // Best effort: the data is saved; some file systems refuse modes.
+    if let Some(permissions) = permissions {
+        let _ = fs::set_permissions(&target, plain(permissions));
     }
     result
+}
+
+/// The most links followed from one destination (as Linux's limit).
+const MAX_LINKS: usize = 40;
+
+/// `path` with its symbolic links followed, the last target not required
+/// to exist (a dangling link is saved through, creating its target).
+fn link_target(path: &Path) -> io::Result<PathBuf> {
+    let mut at = path.to_path_buf();
+    for _ in 0..MAX_LINKS {
+        match fs::symlink_metadata(&at) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let next = fs::read_link(&at)?;
+                at = match at.parent() {
+                    Some(dir) if next.is_relative() => dir.join(next),
+                    _ => next,
+                };
+            }
+            _ => return Ok(at),
+        }
+    }
+    Err(io::Error::other(format!("more than {MAX_LINKS} symbolic links")))
+}
+
+/// `permissions` without set-user-ID, set-group-ID and sticky bits, which
+/// the new file must not inherit from the one it replaces.
+fn plain(permissions: fs::Permissions) -> fs::Permissions {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        fs::Permissions::from_mode(permissions.mode() & 0o777)
+    }
+    #[cfg(not(unix))]
+    {
+        permissions
+    }
 }
 
 fn with_path(e: WriteError, path: &Path) -> WriteError {
@@ -233,6 +270,19 @@ mod tests {
         assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
         assert_eq!(fs::metadata(&target).unwrap().len(), 84 + 50);
         assert_eq!(fs::metadata(&target).unwrap().permissions().mode() & 0o777, 0o640);
+        // A dangling link, relative, is saved through: its target is created.
+        let (missing, dangling) = (dir.join("new.stl"), dir.join("dangling.stl"));
+        symlink("new.stl", &dangling).unwrap();
+        write_stl(&dangling, "x", [facet], StlFormat::Binary).unwrap();
+        assert!(fs::symlink_metadata(&dangling).unwrap().file_type().is_symlink());
+        assert_eq!(fs::metadata(&missing).unwrap().len(), 84 + 50);
+        // Set-user-ID is not inherited.
+        fs::set_permissions(&target, fs::Permissions::from_mode(0o4755)).unwrap();
+        write_stl(&target, "x", [facet], StlFormat::Binary).unwrap();
+        assert_eq!(
+            fs::metadata(&target).unwrap().permissions().mode() & 0o7777,
+            0o755
+        );
         fs::remove_dir_all(&dir).unwrap();
     }
 }
