@@ -16,7 +16,8 @@ use glam::{DVec3, Vec4};
 use surface_core::Mesh;
 
 use crate::batch::for_each_point;
-use crate::tree::{Stack, f32_up};
+use crate::stack::Stack;
+use crate::tree::f32_up;
 use crate::triangle::closest_with_sides;
 use crate::wide::{Child, splat};
 use crate::{Bvh, Feature, QueryError, TriangleClosest, closest_point_on_triangle};
@@ -153,8 +154,9 @@ impl Bvh {
             bound = prune_bound(best.squared, slack);
         }
         let q = splat(p.as_vec3a());
-        // A wide node pushes at most three of its children.
-        let mut stack: Stack<(Child, f32)> = Stack::for_depth(3 * wide.depth + 1);
+        // A wide node pushes at most three of its children: in place for
+        // trees up to 63 wide levels deep (about 126 binary ones).
+        let mut stack: Stack<(Child, f32), 190> = Stack::with_capacity(3 * wide.depth + 1);
         let mut current = Some(root);
         loop {
             let Some(child) = current.take() else {

@@ -56,6 +56,7 @@ mod expansion;
 mod pseudo_normal;
 mod ray;
 mod signed;
+mod stack;
 mod tree;
 mod triangle;
 mod wide;

@@ -9,8 +9,6 @@
 //! applied once, here) with their original indices, so a leaf's facets lie
 //! together in memory and no remap reaches the API.
 
-use std::mem::MaybeUninit;
-
 use glam::{DVec3, Vec3A};
 use obvhs::BvhBuildParams;
 use obvhs::aabb::Aabb as Box32;
@@ -26,9 +24,6 @@ use crate::wide::{MAX_LEAF, Wide};
 /// Items per parallel task in builds and batches (fixed, so results never
 /// depend on the thread count).
 pub(crate) const CHUNK: usize = 1024;
-
-/// Depth up to which traversals keep their stack in a fixed-size array.
-pub(crate) const INLINE_STACK: usize = 64;
 
 /// A facet stored in leaf order.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -357,55 +352,6 @@ pub(crate) fn ray_pad(bvh: &Bvh) -> f64 {
 /// The corners (min, max) of a node box, in `f64` (exact).
 pub(crate) fn box_of(node: &Bvh2Node) -> (DVec3, DVec3) {
     (DVec3::from(node.min), DVec3::from(node.max))
-}
-
-/// A traversal stack: a fixed-size array for trees up to [`INLINE_STACK`]
-/// deep, a vector allocated once per query otherwise (only pathological
-/// trees are that deep). The array is not initialised up front (a query
-/// writes only the few entries it pushes).
-pub(crate) enum Stack<T: Copy> {
-    /// `items[..len]` have been written by `push`.
-    Inline([MaybeUninit<T>; INLINE_STACK], usize),
-    Heap(Vec<T>),
-}
-
-impl<T: Copy> Stack<T> {
-    #[inline(always)]
-    pub(crate) fn for_depth(depth: usize) -> Self {
-        if depth < INLINE_STACK {
-            Self::Inline([const { MaybeUninit::uninit() }; INLINE_STACK], 0)
-        } else {
-            Self::Heap(Vec::with_capacity(depth))
-        }
-    }
-
-    #[inline(always)]
-    pub(crate) fn push(&mut self, v: T) {
-        match self {
-            Self::Inline(items, len) => {
-                items[*len].write(v);
-                *len += 1;
-            }
-            Self::Heap(items) => items.push(v),
-        }
-    }
-
-    #[inline(always)]
-    pub(crate) fn pop(&mut self) -> Option<T> {
-        match self {
-            Self::Inline(items, len) => {
-                if *len == 0 {
-                    None
-                } else {
-                    *len -= 1;
-                    // SAFETY: `items[..len]` have been written (the invariant
-                    // on `Inline`, kept by `push`).
-                    Some(unsafe { items[*len].assume_init() })
-                }
-            }
-            Self::Heap(items) => items.pop(),
-        }
-    }
 }
 
 #[cfg(test)]

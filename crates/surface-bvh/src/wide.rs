@@ -68,8 +68,7 @@ impl Quad {
                 hi[axis][slot] = node.max[axis];
             }
             first[slot] = child.first;
-            // At most `MAX_LEAF` (checked by `Bvh::validate`).
-            count[slot] = child.count as u16;
+            count[slot] = u16::try_from(child.count).expect("obvhs keeps leaves to MAX_LEAF facets");
         }
         Self {
             lo: lo.map(Vec4::from_array),
@@ -150,9 +149,9 @@ impl Wide {
                 depth: 0,
             };
         }
-        // Each wide node stands for at least one inner binary node; about a
-        // third of them is typical.
-        let mut quads = Vec::with_capacity(nodes.len() / 6 + 1);
+        // Each wide node stands for at least one inner binary node; a wide
+        // node for every four binary nodes is typical.
+        let mut quads = Vec::with_capacity(nodes.len() / 4 + 1);
         quads.push(Quad::EMPTY);
         let mut depth = 1;
         // (binary node, wide node, wide depth)
@@ -216,7 +215,11 @@ impl Wide {
                 Err("an empty wide tree has nodes".into())
             };
         };
+        if root.count > 0 && !self.quads.is_empty() {
+            return Err("a wide tree whose root is a leaf has nodes".into());
+        }
         let mut seen = vec![false; self.quads.len()];
+        let mut facet_seen = vec![false; facets.len()];
         let mut covered = 0usize;
         let mut deepest = 0;
         let mut stack = vec![(root, None::<(Vec3A, Vec3A)>, 1usize)];
@@ -238,6 +241,12 @@ impl Wide {
                     if let Some(f) = leaf.iter().find(|f| !f.corners.iter().all(inside)) {
                         return Err(format!("facet {} sticks out of its wide leaf box", f.facet));
                     }
+                }
+                if let Some(i) = range
+                    .clone()
+                    .find(|&i| std::mem::replace(&mut facet_seen[i], true))
+                {
+                    return Err(format!("facet position {i} is in two wide leaves"));
                 }
                 covered += leaf.len();
                 continue;

@@ -164,7 +164,8 @@ impl WindingNumbers {
     }
 
     /// The winding number at `q`: 1 inside a closed outward surface, 0
-    /// outside, fractional near holes. NaN when `q` is not finite.
+    /// outside, fractional near holes. NaN when `q` is not finite (0 on a
+    /// mesh without facets, whatever `q`).
     #[must_use]
     pub fn winding_number(&self, q: DVec3, accuracy: WindingAccuracy) -> f64 {
         match accuracy.beta {
@@ -214,7 +215,8 @@ impl WindingNumbers {
 
 impl Bvh {
     /// The exact winding number at `q`: the sum of the signed solid angles of
-    /// all facets over 4π, in leaf order. NaN when `q` is not finite.
+    /// all facets over 4π, in leaf order. NaN when `q` is not finite (0 on a
+    /// mesh without facets, whatever `q`).
     #[must_use]
     pub fn winding_number_exact(&self, q: DVec3) -> f64 {
         self.leaf_facets()
