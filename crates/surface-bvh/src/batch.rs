@@ -5,7 +5,8 @@
 //! and leaves it reads are mostly cache misses when consecutive queries lie
 //! far apart. A batch therefore runs its points sorted along a Morton
 //! (Z-order) curve, so that neighbouring queries reuse the same nodes, and
-//! writes every result back to its point's slot. Each query is computed on
+//! writes every result back to its point's slot (in parallel, each slot
+//! reading its result through the inverse of the order). Each query is computed on
 //! its own, so the results are the same in any order and for any number of
 //! threads; the sort only changes the speed (several times faster on random
 //! points around a mesh of a million facets).
@@ -31,7 +32,7 @@ const BITS: u32 = 21;
 ///
 /// # Errors
 /// [`QueryError::LengthMismatch`] when `out` is not as long as `points`.
-pub(crate) fn for_each_point<T: Send, S: Default>(
+pub(crate) fn for_each_point<T: Copy + Send + Sync, S: Default>(
     points: &[DVec3],
     out: &mut [T],
     f: impl Fn(DVec3, &mut S) -> T + Sync,
@@ -56,10 +57,20 @@ pub(crate) fn for_each_point<T: Send, S: Default>(
             c.iter().map(|&i| f(points[i as usize], &mut hint)).collect()
         })
         .collect();
-    for (&i, r) in order.iter().zip(results.into_iter().flatten()) {
-        out[i as usize] = r;
-    }
+    out.par_iter_mut()
+        .zip(ranks(&order))
+        .with_min_len(CHUNK)
+        .for_each(|(o, r)| *o = results[r / CHUNK][r % CHUNK]);
     Ok(())
+}
+
+/// The inverse of `order`: where each point sits in it.
+fn ranks(order: &[u32]) -> Vec<usize> {
+    let mut rank = vec![0; order.len()];
+    for (k, &i) in order.iter().enumerate() {
+        rank[i as usize] = k;
+    }
+    rank
 }
 
 /// Whether a batch is sorted along the Morton curve (large enough to gain,
@@ -83,7 +94,7 @@ fn sorts<T>(points: &[DVec3], out: &[T]) -> Result<bool, QueryError> {
 ///
 /// # Errors
 /// [`QueryError::LengthMismatch`] when `out` is not as long as `points`.
-pub(crate) fn for_each_packet<T: Copy + Send, const P: usize>(
+pub(crate) fn for_each_packet<T: Copy + Send + Sync, const P: usize>(
     points: &[DVec3],
     out: &mut [T],
     f: impl Fn(&[DVec3; P]) -> [T; P] + Sync,
@@ -113,11 +124,10 @@ pub(crate) fn for_each_packet<T: Copy + Send, const P: usize>(
             f(&q)
         })
         .collect();
-    for (c, r) in order.chunks(P).zip(results) {
-        for (&i, v) in c.iter().zip(r) {
-            out[i as usize] = v;
-        }
-    }
+    out.par_iter_mut()
+        .zip(ranks(&order))
+        .with_min_len(CHUNK)
+        .for_each(|(o, r)| *o = results[r / P][r % P]);
     Ok(())
 }
 
