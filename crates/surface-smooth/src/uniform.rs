@@ -354,19 +354,14 @@ impl Uniform {
             .par_chunks_mut(CHUNK)
             .enumerate()
             .map(|(k, out)| {
-                let mut degenerate = Vec::new();
-                let start = k * CHUNK;
-                // SAFETY (all three): the chunk's vertices are vertices and
-                // `cur` covers them all (checked above).
-                if unsafe { self.run_degenerate(start..start + out.len(), src, limit) } {
-                    for i in start..start + out.len() {
-                        unsafe { self.owned_degenerate(i, src, limit, |at| degenerate.push(at as u32)) };
-                    }
+                #[cfg(target_arch = "x86_64")]
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    // SAFETY: the CPU has AVX2, just checked; the chunk's
+                    // vertices are vertices and `cur` covers them (checked above).
+                    return unsafe { self.step_chunk_avx2(k * CHUNK, out, src, &scale, limit) };
                 }
-                for (i, o) in (start..).zip(out.iter_mut()) {
-                    *o = unsafe { self.update(i, src, &scale) };
-                }
-                degenerate
+                // SAFETY: as above.
+                unsafe { self.step_chunk(k * CHUNK, out, src, &scale, limit) }
             })
             .collect();
         let mut degenerate: Vec<u32> = found
@@ -387,6 +382,53 @@ impl Uniform {
             }
         }
         degenerate
+    }
+
+    /// One chunk of [`Uniform::step`]: the new positions of vertices
+    /// `start .. start + out.len()` into `out`, and the facets they own that
+    /// are degenerate at `src` (indices into `owned`).
+    ///
+    /// # Safety
+    /// The chunk's vertices are vertices and `src` covers them all.
+    #[inline(always)]
+    unsafe fn step_chunk(
+        &self,
+        start: usize,
+        out: &mut [P4],
+        src: Whole<'_>,
+        scale: &Factor,
+        limit: f64,
+    ) -> Vec<u32> {
+        let mut degenerate = Vec::new();
+        // SAFETY (all three): the caller's promise.
+        if unsafe { self.run_degenerate(start..start + out.len(), src, limit) } {
+            for i in start..start + out.len() {
+                unsafe { self.owned_degenerate(i, src, limit, |at| degenerate.push(at as u32)) };
+            }
+        }
+        for (i, o) in (start..).zip(out.iter_mut()) {
+            *o = unsafe { self.update(i, src, scale) };
+        }
+        degenerate
+    }
+
+    /// [`Uniform::step_chunk`] compiled for AVX2 (no FMA: the same
+    /// operations, four lanes at a time, so the same bits).
+    ///
+    /// # Safety
+    /// The CPU has AVX2, and `step_chunk`'s own condition.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn step_chunk_avx2(
+        &self,
+        start: usize,
+        out: &mut [P4],
+        src: Whole<'_>,
+        scale: &Factor,
+        limit: f64,
+    ) -> Vec<u32> {
+        // SAFETY: the caller's promise.
+        unsafe { self.step_chunk(start, out, src, scale, limit) }
     }
 
     /// The facets collapsed to an edge or a point: degenerate in every step.

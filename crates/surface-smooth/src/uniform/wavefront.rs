@@ -446,6 +446,37 @@ mod tests {
         }
     }
 
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx2_plain_step_gives_the_scalar_bits() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        for pinned_every in [0, 5] {
+            let (_, u, start) = sphere(pinned_every);
+            let n = start.len();
+            let (mut scalar, mut avx2) = (vec![P4::ZERO; n], vec![P4::ZERO; n]);
+            let src = Whole(&start);
+            let scale = Factor::new(-0.53);
+            // SAFETY: vertices `0..n` are vertices and `start` covers them; the
+            // CPU has AVX2 (checked above).
+            let (a, b) = unsafe {
+                (
+                    u.step_chunk(0, &mut scalar, src, &scale, 1e-20),
+                    u.step_chunk_avx2(0, &mut avx2, src, &scale, 1e-20),
+                )
+            };
+            assert_eq!(a, b);
+            assert!(
+                scalar
+                    .iter()
+                    .zip(&avx2)
+                    .all(|(x, y)| x.0.map(f64::to_bits) == y.0.map(f64::to_bits))
+            );
+            assert_ne!(scalar, start, "the step moved something");
+        }
+    }
+
     #[test]
     fn a_sweep_gives_up_on_a_degenerate_facet() {
         let (_, u, mut start) = sphere(0);
