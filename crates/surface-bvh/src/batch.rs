@@ -57,20 +57,26 @@ pub(crate) fn for_each_point<T: Copy + Send + Sync, S: Default>(
             c.iter().map(|&i| f(points[i as usize], &mut hint)).collect()
         })
         .collect();
-    out.par_iter_mut()
-        .zip(ranks(&order))
-        .with_min_len(CHUNK)
-        .for_each(|(o, r)| *o = results[r / CHUNK][r % CHUNK]);
+    write_back(out, &order, &results, CHUNK);
     Ok(())
 }
 
-/// The inverse of `order`: where each point sits in it.
-fn ranks(order: &[u32]) -> Vec<usize> {
+/// Writes `out[order[k]] = results[k / group][k % group]` for every `k`, in
+/// parallel: each slot reads its result through the inverse of `order`.
+fn write_back<T: Copy + Send + Sync, R: AsRef<[T]> + Sync>(
+    out: &mut [T],
+    order: &[u32],
+    results: &[R],
+    group: usize,
+) {
     let mut rank = vec![0; order.len()];
     for (k, &i) in order.iter().enumerate() {
         rank[i as usize] = k;
     }
-    rank
+    out.par_iter_mut()
+        .zip(rank)
+        .with_min_len(CHUNK)
+        .for_each(|(o, r)| *o = results[r / group].as_ref()[r % group]);
 }
 
 /// Whether a batch is sorted along the Morton curve (large enough to gain,
@@ -124,10 +130,7 @@ pub(crate) fn for_each_packet<T: Copy + Send + Sync, const P: usize>(
             f(&q)
         })
         .collect();
-    out.par_iter_mut()
-        .zip(ranks(&order))
-        .with_min_len(CHUNK)
-        .for_each(|(o, r)| *o = results[r / P][r % P]);
+    write_back(out, &order, &results, P);
     Ok(())
 }
 
