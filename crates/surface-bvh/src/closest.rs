@@ -184,30 +184,39 @@ impl Bvh {
             }
             let quad = &wide.quads[child.first as usize];
             let d2 = quad.distances_squared(&q);
-            let mut hits = d2.cmple(Vec4::splat(bound)).bitmask() & ((1 << quad.len) - 1);
-            let d2 = d2.to_array();
+            let hits = d2.cmple(Vec4::splat(bound)).bitmask() & ((1 << quad.len) - 1);
             if hits == 0 {
                 continue;
             }
-            // The children within the bound, nearest first (ties by slot).
-            let mut near = [(0f32, 0usize); 4];
-            let mut n = 0;
-            while hits != 0 {
-                let slot = hits.trailing_zeros() as usize;
-                hits &= hits - 1;
-                let d = d2[slot];
-                let mut k = n;
-                while k > 0 && near[k - 1].0 > d {
-                    near[k] = near[k - 1];
-                    k -= 1;
+            if hits & (hits - 1) == 0 {
+                current = Some(quad.child(hits.trailing_zeros() as usize));
+                continue;
+            }
+            // The children within the bound, nearest first (ties by slot),
+            // sorted without branches: each key is the distance's bits (a
+            // non-negative `f32` orders as its bits do) above the slot.
+            let d2 = d2.to_array();
+            let mut keys: [u64; 4] = std::array::from_fn(|s| {
+                if hits >> s & 1 == 1 {
+                    u64::from(d2[s].to_bits()) << 2 | s as u64
+                } else {
+                    u64::MAX
                 }
-                near[k] = (d, slot);
-                n += 1;
-            }
-            for &(d, slot) in near[1..n].iter().rev() {
-                stack.push((quad.child(slot), d));
-            }
-            current = Some(quad.child(near[0].1));
+            });
+            sort4(&mut keys);
+            let entry = |k: u64| (quad.child((k & 3) as usize), f32::from_bits((k >> 2) as u32));
+            // Push keys n − 1, …, 1 (the farthest first), written as three
+            // entries of which the first n − 1 count.
+            let n = hits.count_ones() as usize;
+            stack.push_first(
+                [
+                    entry(keys[(n + 3) & 3]),
+                    entry(keys[(n + 2) & 3]),
+                    entry(keys[(n + 1) & 3]),
+                ],
+                n - 1,
+            );
+            current = Some(entry(keys[0]).0);
         }
         seed.0 = best.at;
         best.result()
@@ -229,6 +238,17 @@ impl Bvh {
     }
 }
 
+/// Sorts four keys ascending with the five comparators of the optimal
+/// network, as minima and maxima (no branches).
+#[inline(always)]
+fn sort4(k: &mut [u64; 4]) {
+    for (i, j) in [(0, 1), (2, 3), (0, 2), (1, 3), (1, 2)] {
+        let (a, b) = (k[i], k[j]);
+        k[i] = a.min(b);
+        k[j] = a.max(b);
+    }
+}
+
 /// The closest point by brute force over all facets of `mesh`, in facet
 /// order: the reference that [`Bvh::closest_point`] equals bit for bit.
 /// `None` when the mesh has no facets or `p` is not finite.
@@ -247,4 +267,27 @@ pub fn closest_point_brute_force(mesh: &Mesh, p: DVec3) -> Option<ClosestPoint> 
         );
     }
     best.result()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sort4;
+
+    #[test]
+    fn the_network_sorts_every_order_of_four_keys() {
+        let values = [3u64, 7, 7, u64::MAX];
+        for a in 0..4 {
+            for b in 0..4 {
+                for c in 0..4 {
+                    for d in 0..4 {
+                        let mut k = [a, b, c, d].map(|i| values[i]);
+                        let mut sorted = k;
+                        sorted.sort_unstable();
+                        sort4(&mut k);
+                        assert_eq!(k, sorted);
+                    }
+                }
+            }
+        }
+    }
 }

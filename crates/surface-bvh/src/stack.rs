@@ -27,14 +27,28 @@ impl<T: Copy, const N: usize> Stack<T, N> {
         }
     }
 
-    /// Pushes `v`; more than the capacity asked for panics when in place.
+    /// Pushes `items[..count]` (`count ≤ M`), without a branch on `count`
+    /// when in place: all `M` items are written and `count` of them kept.
+    /// More than the capacity asked for panics when in place.
     #[inline(always)]
-    pub(crate) fn push(&mut self, v: T) {
+    pub(crate) fn push_first<const M: usize>(&mut self, items: [T; M], count: usize) {
+        debug_assert!(count <= M);
         match &mut self.heap {
-            Some(items) => items.push(v),
+            Some(all) => all.extend_from_slice(&items[..count]),
             None => {
-                self.inline[self.len].write(v);
-                self.len += 1;
+                match self.inline.get_mut(self.len..self.len + M) {
+                    Some(room) => {
+                        for (slot, item) in room.iter_mut().zip(items) {
+                            slot.write(item);
+                        }
+                    }
+                    None => {
+                        for (slot, item) in self.inline[self.len..self.len + count].iter_mut().zip(items) {
+                            slot.write(item);
+                        }
+                    }
+                }
+                self.len += count;
             }
         }
     }
@@ -65,10 +79,24 @@ mod tests {
             let mut s: Stack<u32, 4> = Stack::with_capacity(capacity);
             assert!(s.heap.is_some() == (capacity > 4));
             for v in 0..capacity as u32 {
-                s.push(v);
+                s.push_first([v], 1);
             }
             let popped: Vec<u32> = std::iter::from_fn(|| s.pop()).collect();
             assert_eq!(popped, (0..capacity as u32).rev().collect::<Vec<_>>());
+        }
+    }
+
+    #[test]
+    fn push_first_keeps_only_the_first_items() {
+        for capacity in [5, 10] {
+            let mut s: Stack<u32, 6> = Stack::with_capacity(capacity);
+            s.push_first([1, 2, 3], 2);
+            s.push_first([4, 5, 6], 0);
+            s.push_first([7, 8, 9], 3);
+            // Room for fewer than three more in place: only `count` written.
+            s.push_first([10, 11, 12], 1);
+            let popped: Vec<u32> = std::iter::from_fn(|| s.pop()).collect();
+            assert_eq!(popped, [10, 9, 8, 7, 2, 1]);
         }
     }
 }
