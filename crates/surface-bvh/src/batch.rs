@@ -9,7 +9,10 @@
 //! reading its result through the inverse of the order). Each query is computed on
 //! its own, so the results are the same in any order and for any number of
 //! threads; the sort only changes the speed (several times faster on random
-//! points around a mesh of a million facets).
+//! points around a mesh of a million facets). In that order the points
+//! themselves are read at random, so each query asks the cache for the point
+//! a few queries ahead ([`prefetch`]), which keeps that miss off the start of
+//! every query.
 
 use glam::DVec3;
 use rayon::prelude::*;
@@ -22,6 +25,9 @@ const SORT_MIN: usize = 2 * CHUNK;
 
 /// Bits per axis of the Morton code.
 const BITS: u32 = 21;
+
+/// How many points ahead a sorted batch asks the cache for.
+const AHEAD: usize = 4;
 
 /// Runs `f` on every point in parallel and writes `out[i] = f(points[i], _)`.
 /// `f` may keep a hint `S` from one query to the next (such as the closest
@@ -54,21 +60,24 @@ pub(crate) fn for_each_point<T: Copy + Send + Sync, S: Default>(
         .par_chunks(CHUNK)
         .map(|c| {
             let mut hint = S::default();
-            c.iter().map(|&i| f(points[i as usize], &mut hint)).collect()
+            c.iter()
+                .enumerate()
+                .map(|(k, &i)| {
+                    if let Some(&ahead) = c.get(k + AHEAD) {
+                        prefetch(&points[ahead as usize]);
+                    }
+                    f(points[i as usize], &mut hint)
+                })
+                .collect()
         })
         .collect();
-    write_back(out, &order, &results, CHUNK);
+    write_back(out, &order, |r| results[r / CHUNK][r % CHUNK]);
     Ok(())
 }
 
-/// Writes `out[order[k]] = results[k / group][k % group]` for every `k`, in
-/// parallel: each slot reads its result through the inverse of `order`.
-fn write_back<T: Copy + Send + Sync, R: AsRef<[T]> + Sync>(
-    out: &mut [T],
-    order: &[u32],
-    results: &[R],
-    group: usize,
-) {
+/// Writes `out[order[k]] = result(k)` for every `k`, in parallel: each slot
+/// reads its result through the inverse of `order`.
+fn write_back<T: Copy + Send + Sync>(out: &mut [T], order: &[u32], result: impl Fn(usize) -> T + Sync) {
     let mut rank = vec![0; order.len()];
     for (k, &i) in order.iter().enumerate() {
         rank[i as usize] = k;
@@ -76,7 +85,20 @@ fn write_back<T: Copy + Send + Sync, R: AsRef<[T]> + Sync>(
     out.par_iter_mut()
         .zip(rank)
         .with_min_len(CHUNK)
-        .for_each(|(o, r)| *o = results[r / group].as_ref()[r % group]);
+        .for_each(|(o, r)| *o = result(r));
+}
+
+/// Asks the cache for the line holding `x` (no effect but on speed).
+#[inline(always)]
+fn prefetch<T>(x: &T) {
+    // SAFETY: SSE is part of the x86_64 baseline, and a prefetch neither
+    // reads nor writes memory as far as the program can tell.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(std::ptr::from_ref(x).cast());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = x;
 }
 
 /// Whether a batch is sorted along the Morton curve (large enough to gain,
@@ -119,18 +141,30 @@ pub(crate) fn for_each_packet<T: Copy + Send + Sync, const P: usize>(
         return Ok(());
     }
     let order = morton_order(points);
-    let results: Vec<[T; P]> = order
-        .par_chunks(P)
-        .with_min_len(CHUNK / P)
+    let results: Vec<Vec<[T; P]>> = order
+        .par_chunks(CHUNK)
         .map(|c| {
-            let mut q = [DVec3::NAN; P];
-            for (q, &i) in q.iter_mut().zip(c) {
-                *q = points[i as usize];
-            }
-            f(&q)
+            let packets = c.chunks(P);
+            let next = c.chunks(P).skip(1).map(Some).chain(std::iter::once(None));
+            packets
+                .zip(next)
+                .map(|(packet, next)| {
+                    for &ahead in next.unwrap_or_default() {
+                        prefetch(&points[ahead as usize]);
+                    }
+                    let mut q = [DVec3::NAN; P];
+                    for (q, &i) in q.iter_mut().zip(packet) {
+                        *q = points[i as usize];
+                    }
+                    f(&q)
+                })
+                .collect()
         })
         .collect();
-    write_back(out, &order, &results, P);
+    // CHUNK is a multiple of P: every chunk but the last holds CHUNK / P
+    // full packets.
+    const { assert!(CHUNK % P == 0, "packets do not straddle chunks") };
+    write_back(out, &order, |r| results[r / CHUNK][r % CHUNK / P][r % P]);
     Ok(())
 }
 
