@@ -463,17 +463,16 @@ impl WindingNumbers {
                 let rz = qz.map(|v| c.z - v);
                 let d2: [f64; PACKET] =
                     std::array::from_fn(|l| rx[l] * rx[l] + ry[l] * ry[l] + rz[l] * rz[l]);
-                let far: [bool; PACKET] = std::array::from_fn(|l| until[l] <= i && d2[l] > bound);
-                if far.contains(&true) {
-                    let field = &self.far[n.far as usize];
-                    let w = lanes::<AVX2>(field, &rx, &ry, &rz, &d2);
-                    for l in 0..PACKET {
-                        if far[l] {
-                            total[l] += w[l];
-                            until[l] = n.next;
-                        }
-                    }
-                }
+                let field = &self.far[n.far as usize];
+                far_step::<AVX2>(
+                    field,
+                    [&rx, &ry, &rz, &d2],
+                    bound,
+                    i,
+                    n.next,
+                    &mut until,
+                    &mut total,
+                );
             }
             let near: [bool; PACKET] = std::array::from_fn(|l| until[l] <= i);
             let any = near.contains(&true);
@@ -498,23 +497,38 @@ impl WindingNumbers {
     }
 }
 
-/// [`FarField::evaluate_lanes`], in AVX2 intrinsics when `AVX2` (only
-/// instantiated so where the CPU has AVX2).
+/// One far-field step of the walk at node `i` (see
+/// [`FarField::far_step_avx2`], which it is in AVX2 intrinsics when `AVX2`,
+/// only instantiated so where the CPU has AVX2): the lanes not skipping
+/// (`until[l] <= i`) for which the node is far (`d2[l] > bound`) add its
+/// field and skip to `next`.
 #[inline(always)]
-fn lanes<const AVX2: bool>(
+fn far_step<const AVX2: bool>(
     field: &FarField,
-    x: &[f64; PACKET],
-    y: &[f64; PACKET],
-    z: &[f64; PACKET],
-    d2: &[f64; PACKET],
-) -> [f64; PACKET] {
+    [x, y, z, d2]: [&[f64; PACKET]; 4],
+    bound: f64,
+    i: u32,
+    next: u32,
+    until: &mut [u32; PACKET],
+    total: &mut [f64; PACKET],
+) {
     #[cfg(target_arch = "x86_64")]
     if AVX2 {
         // SAFETY: `AVX2` is true only in `fast_packet_avx2`, which runs only
         // where the CPU has AVX2.
-        return unsafe { field.evaluate_lanes_avx2(x, y, z, d2) };
+        unsafe { field.far_step_avx2([x, y, z, d2], bound, i, next, until, total) };
+        return;
     }
-    field.evaluate_lanes(x, y, z, d2)
+    let far: [bool; PACKET] = std::array::from_fn(|l| until[l] <= i && d2[l] > bound);
+    if far.contains(&true) {
+        let w = field.evaluate_lanes(x, y, z, d2);
+        for l in 0..PACKET {
+            if far[l] {
+                total[l] += w[l];
+                until[l] = next;
+            }
+        }
+    }
 }
 
 /// Adds the solid angles of the facets `leaf` at the points `q[l]` with

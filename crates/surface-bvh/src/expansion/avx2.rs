@@ -1,10 +1,14 @@
-//! [`FarField::evaluate_lanes`] for four points with explicit AVX2
-//! intrinsics: the same operations in the same order per lane, with no
-//! fused multiply-add, so the same bits as the scalar code.
+//! [`FarField::evaluate_lanes`] and the walk's far-field step for four
+//! points with explicit AVX2 intrinsics: the same operations in the same
+//! order per lane, with no fused multiply-add, so the same bits as the
+//! scalar code.
 
 use std::arch::x86_64::{
-    __m256d, _mm256_add_pd, _mm256_div_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_sqrt_pd,
-    _mm256_storeu_pd,
+    __m128i, __m256d, _CMP_GT_OQ, _mm_andnot_si128, _mm_blendv_epi8, _mm_cmpgt_epi32, _mm_loadu_si128,
+    _mm_set1_epi32, _mm_storeu_si128, _mm256_add_pd, _mm256_and_pd, _mm256_castpd_si256, _mm256_castsi256_pd,
+    _mm256_castsi256_si128, _mm256_cmp_pd, _mm256_cvtepi32_epi64, _mm256_div_pd, _mm256_loadu_pd,
+    _mm256_movemask_pd, _mm256_mul_pd, _mm256_permutevar8x32_epi32, _mm256_set_epi32, _mm256_set1_pd,
+    _mm256_sqrt_pd, _mm256_storeu_pd,
 };
 
 use super::FarField;
@@ -66,6 +70,52 @@ impl FarField {
             let mut out = [0.0; 4];
             _mm256_storeu_pd(out.as_mut_ptr(), w);
             out
+        }
+    }
+}
+
+impl FarField {
+    /// One far-field step of a four-point walk at node `i`: the lanes with
+    /// `until[l] <= i` and `d2[l] > bound` (the far ones) add this field at
+    /// `(x, y, z)` to `total` and skip to `next` (`until[l] = next`); the
+    /// others are left as they were, bit for bit (they add `+0`, and a sum
+    /// that starts at `+0` is never `−0`). The masks are vector operations,
+    /// not branches per lane (which mispredicted about 19 times per point
+    /// in the ico5 box). Node indices are below `2³¹` (signed compares).
+    ///
+    /// # Safety
+    /// The CPU has AVX2.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(crate) unsafe fn far_step_avx2(
+        &self,
+        [x, y, z, d2]: [&[f64; 4]; 4],
+        bound: f64,
+        i: u32,
+        next: u32,
+        until: &mut [u32; 4],
+        total: &mut [f64; 4],
+    ) {
+        // SAFETY: the loads and stores read and write whole arrays of four;
+        // the caller guarantees AVX2.
+        unsafe {
+            let beyond = _mm256_cmp_pd::<_CMP_GT_OQ>(_mm256_loadu_pd(d2.as_ptr()), _mm256_set1_pd(bound));
+            let u = _mm_loadu_si128(until.as_ptr().cast::<__m128i>());
+            let skipping = _mm_cmpgt_epi32(u, _mm_set1_epi32(i as i32));
+            let beyond32 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(
+                _mm256_castpd_si256(beyond),
+                _mm256_set_epi32(7, 5, 3, 1, 6, 4, 2, 0),
+            ));
+            let far32 = _mm_andnot_si128(skipping, beyond32);
+            let far = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(far32));
+            if _mm256_movemask_pd(far) == 0 {
+                return;
+            }
+            let w = _mm256_loadu_pd(self.evaluate_lanes_avx2(x, y, z, d2).as_ptr());
+            let sum = _mm256_add_pd(_mm256_loadu_pd(total.as_ptr()), _mm256_and_pd(w, far));
+            _mm256_storeu_pd(total.as_mut_ptr(), sum);
+            let moved = _mm_blendv_epi8(u, _mm_set1_epi32(next as i32), far32);
+            _mm_storeu_si128(until.as_mut_ptr().cast::<__m128i>(), moved);
         }
     }
 }
