@@ -117,17 +117,18 @@ impl Bvh {
     /// box (beyond ±3.4 × 10³⁸).
     pub fn new(mesh: &Mesh) -> Result<Self, BuildError> {
         let positions = mesh.positions();
-        let corners: Vec<[DVec3; 3]> = mesh
-            .facets()
-            .par_iter()
-            .with_min_len(CHUNK)
-            .map(|f| f.map(|v| positions[v as usize]))
-            .collect();
+        // Corners are looked up where needed rather than copied out once:
+        // a copy would be 72 bytes per facet to allocate and fault in.
+        let corners = |f: usize| mesh.facets()[f].map(|v| positions[v as usize]);
         let limit = f64::from(f32::MAX);
         if let Some(vertex) = positions.iter().position(|p| p.abs().max_element() > limit) {
             return Err(BuildError::OutOfF32Range { vertex });
         }
-        let boxes: Vec<Box32> = corners.par_iter().with_min_len(CHUNK).map(outward_box).collect();
+        let boxes: Vec<Box32> = (0..mesh.facets().len())
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .map(|f| outward_box(&corners(f)))
+            .collect();
         let tree = if boxes.is_empty() {
             Bvh2::default()
         } else {
@@ -144,10 +145,13 @@ impl Bvh {
             .primitive_indices
             .par_iter()
             .with_min_len(CHUNK)
-            .map(|&i| LeafFacet {
-                corners: corners[i as usize],
-                sides: Sides::of(corners[i as usize]),
-                facet: i,
+            .map(|&i| {
+                let corners = corners(i as usize);
+                LeafFacet {
+                    corners,
+                    sides: Sides::of(corners),
+                    facet: i,
+                }
             })
             .collect();
         let bounds = Aabb::of_points(positions);
