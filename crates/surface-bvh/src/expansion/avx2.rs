@@ -96,6 +96,7 @@ impl FarField {
         until: &mut [u32; 4],
         total: &mut [f64; 4],
     ) {
+        debug_assert!(i32::try_from(next.max(i)).is_ok() && until.iter().all(|&u| i32::try_from(u).is_ok()));
         // SAFETY: the loads and stores read and write whole arrays of four;
         // the caller guarantees AVX2.
         unsafe {
