@@ -160,6 +160,14 @@ pub enum SmoothError {
     /// a valid surface: the pinned vertices are eliminated so that it is SPD).
     #[error("the implicit system could not be factored: {0}")]
     Factorization(String),
+    /// The surface has more vertices than the smoother addresses.
+    #[error("the surface has {vertices} vertices; the smoother takes at most {limit}")]
+    TooManyVertices {
+        /// Vertices of the surface.
+        vertices: usize,
+        /// The most the smoother takes.
+        limit: usize,
+    },
 }
 
 impl SmoothOptions {

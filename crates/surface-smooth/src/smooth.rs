@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use surface_core::{Aabb, Mesh};
 
 use crate::cotangent::min_area;
-use crate::uniform::{Limits, P4, Uniform};
+use crate::uniform::{Limits, MAX_VERTICES, P4, Uniform};
 use crate::{Boundary, Method, SmoothError, SmoothOptions, SmoothReport, Status, implicit};
 
 /// A smoother for one mesh and one set of options.
@@ -39,6 +39,13 @@ impl<'m> Smoother<'m> {
     pub fn new(mesh: &'m Mesh, options: &SmoothOptions) -> Result<Self, SmoothError> {
         if mesh.facets().is_empty() {
             return Err(SmoothError::EmptySurface);
+        }
+        let vertices = mesh.positions().len();
+        if vertices > MAX_VERTICES {
+            return Err(SmoothError::TooManyVertices {
+                vertices,
+                limit: MAX_VERTICES,
+            });
         }
         options.validate(mesh.positions().len())?;
         let pinned = pins(mesh, options);

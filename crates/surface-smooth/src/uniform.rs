@@ -36,9 +36,14 @@ use glam::DVec3;
 use rayon::prelude::*;
 use surface_core::Mesh;
 
+mod kernel;
 mod lanes;
 mod wavefront;
 
+#[cfg(target_arch = "x86_64")]
+use kernel::Avx2;
+pub(crate) use kernel::MAX_VERTICES;
+use kernel::{Kernel, Portable, below, slot, twice_area_squared, vertex};
 pub(crate) use lanes::P4;
 use lanes::{Ring, Values, Whole};
 pub(crate) use wavefront::Limits;
@@ -85,15 +90,16 @@ pub(crate) struct Uniform {
     rank: Vec<u32>,
     /// Row starts of `neighbours`, `order.len() + 1` entries.
     offsets: Vec<u32>,
-    /// Distinct neighbours of each vertex, in new indices, ascending, except
-    /// across edges held by collapsed facets alone.
+    /// Distinct neighbours of each vertex, as slots of new indices
+    /// ([`slot`]), ascending, except across edges held by collapsed facets
+    /// alone.
     neighbours: Vec<u32>,
     /// Whether each vertex (new index) moves.
     moving: Vec<bool>,
     /// Row starts of `owned`, `order.len() + 1` entries.
     owned_offsets: Vec<u32>,
     /// For each vertex, the non-collapsed facets it owns (it is their lowest
-    /// corner), as `[owner, b, c]` (new indices) in winding order.
+    /// corner), as `[owner, b, c]` (slots of new indices) in winding order.
     owned: Vec<[u32; 3]>,
     /// Original facet index of each entry of `owned`.
     owned_origin: Vec<u32>,
@@ -161,8 +167,8 @@ impl Uniform {
                 let mut at = 0;
                 for &old in &order[start..end] {
                     let row = &mut out[at..at + graph.row_len(old as usize)];
-                    for (slot, &j) in row.iter_mut().zip(graph.row(old as usize)) {
-                        *slot = rank[j as usize];
+                    for (s, &j) in row.iter_mut().zip(graph.row(old as usize)) {
+                        *s = slot(rank[j as usize]);
                     }
                     row.sort_unstable();
                     at += row.len();
@@ -188,7 +194,8 @@ impl Uniform {
             starts.push(0u32);
             for i in 0..n {
                 for &j in &neighbours[offsets[i] as usize..offsets[i + 1] as usize] {
-                    let key = ((i as u32).min(j), (i as u32).max(j));
+                    let w = vertex(j) as u32;
+                    let key = ((i as u32).min(w), (i as u32).max(w));
                     if lone.binary_search(&key).is_err() {
                         kept.push(j);
                     }
@@ -218,10 +225,10 @@ impl Uniform {
             let Some(r) = r else { continue };
             let o = owner(r);
             let at = r.iter().position(|&v| v == o).expect("the owner is a corner");
-            let slot = &mut cursor[o as usize];
-            owned[*slot as usize] = [o, r[(at + 1) % 3], r[(at + 2) % 3]];
-            owned_origin[*slot as usize] = k as u32;
-            *slot += 1;
+            let next = &mut cursor[o as usize];
+            owned[*next as usize] = [o, r[(at + 1) % 3], r[(at + 2) % 3]].map(slot);
+            owned_origin[*next as usize] = k as u32;
+            *next += 1;
         }
         let tiles = wavefront::Tiles::new(&offsets, &neighbours);
         let built = Self {
@@ -361,7 +368,7 @@ impl Uniform {
                     return unsafe { self.step_chunk_avx2(k * CHUNK, out, src, &scale, limit) };
                 }
                 // SAFETY: as above.
-                unsafe { self.step_chunk(k * CHUNK, out, src, &scale, limit) }
+                unsafe { self.step_chunk::<Portable>(k * CHUNK, out, src, &scale, limit) }
             })
             .collect();
         let mut degenerate: Vec<u32> = found
@@ -391,7 +398,7 @@ impl Uniform {
     /// # Safety
     /// The chunk's vertices are vertices and `src` covers them all.
     #[inline(always)]
-    unsafe fn step_chunk(
+    unsafe fn step_chunk<K: Kernel>(
         &self,
         start: usize,
         out: &mut [P4],
@@ -401,19 +408,18 @@ impl Uniform {
     ) -> Vec<u32> {
         let mut degenerate = Vec::new();
         // SAFETY (all three): the caller's promise.
-        if unsafe { self.run_degenerate(start..start + out.len(), src, limit) } {
+        if unsafe { self.run_degenerate::<K>(start..start + out.len(), src, limit) } {
             for i in start..start + out.len() {
                 unsafe { self.owned_degenerate(i, src, limit, |at| degenerate.push(at as u32)) };
             }
         }
         for (i, o) in (start..).zip(out.iter_mut()) {
-            *o = unsafe { self.update(i, src, scale) };
+            *o = unsafe { self.update::<K>(i, src, scale) };
         }
         degenerate
     }
 
-    /// [`Uniform::step_chunk`] compiled for AVX2 (no FMA: the same
-    /// operations, four lanes at a time, so the same bits).
+    /// [`Uniform::step_chunk`] with the [`Avx2`] kernels (the same bits).
     ///
     /// # Safety
     /// The CPU has AVX2, and `step_chunk`'s own condition.
@@ -428,7 +434,7 @@ impl Uniform {
         limit: f64,
     ) -> Vec<u32> {
         // SAFETY: the caller's promise.
-        unsafe { self.step_chunk(start, out, src, scale, limit) }
+        unsafe { self.step_chunk::<Avx2>(start, out, src, scale, limit) }
     }
 
     /// The facets collapsed to an edge or a point: degenerate in every step.
@@ -449,17 +455,14 @@ impl Uniform {
         // and its corners are vertices, all by construction in `new` (and
         // checked by `validate` in debug builds); `src` covers them.
         unsafe {
-            let p = src.at(i as u32);
+            let p = src.at(slot(i as u32));
             let (from, to) = (
                 *self.owned_offsets.get_unchecked(i) as usize,
                 *self.owned_offsets.get_unchecked(i + 1) as usize,
             );
             for k in from..to {
                 let [_, a, b] = *self.owned.get_unchecked(k);
-                let area2 = (src.at(a) - p).cross(src.at(b) - p).length_squared();
-                // Below the limit, or NaN: one comparison for both.
-                #[expect(clippy::neg_cmp_op_on_partial_ord, reason = "NaN must count as degenerate")]
-                if !(area2 >= limit) {
+                if below(twice_area_squared(p, src.at(a), src.at(b)), limit) {
                     found(k);
                 }
             }
@@ -470,38 +473,32 @@ impl Uniform {
     /// [`Uniform::owned_degenerate`] over a run of vertices, as one flat loop.
     ///
     /// # Safety
-    /// `vertices.end` is at most the vertex count and `src.covers()` at least.
+    /// `vertices.end` is at most the vertex count and `src.covers()` at least;
+    /// with [`Avx2`], the CPU has AVX2.
     #[inline(always)]
-    unsafe fn run_degenerate(&self, vertices: Range<usize>, src: impl Values, limit: f64) -> bool {
+    unsafe fn run_degenerate<K: Kernel>(&self, vertices: Range<usize>, src: impl Values, limit: f64) -> bool {
         // SAFETY: as in `owned_degenerate`, for every vertex of the run.
         unsafe {
             let from = *self.owned_offsets.get_unchecked(vertices.start) as usize;
             let to = *self.owned_offsets.get_unchecked(vertices.end) as usize;
-            let mut bad = false;
-            for k in from..to {
-                let [o, a, b] = *self.owned.get_unchecked(k);
-                let p = src.at(o);
-                let area2 = (src.at(a) - p).cross(src.at(b) - p).length_squared();
-                #[expect(clippy::neg_cmp_op_on_partial_ord, reason = "NaN must count as degenerate")]
-                let below = !(area2 >= limit);
-                bad |= below;
-            }
-            bad
+            K::any_degenerate(self.owned.get_unchecked(from..to), src, limit)
         }
     }
 
     /// Vertex `i`'s new position at `src`.
     ///
     /// # Safety
-    /// `i` is a vertex and `src.covers()` is at least the vertex count.
+    /// `i` is a vertex and `src.covers()` is at least the vertex count; with
+    /// [`Avx2`], the CPU has AVX2.
     #[inline(always)]
-    unsafe fn update(&self, i: usize, src: impl Values, factor: &Factor) -> P4 {
+    unsafe fn update<K: Kernel>(&self, i: usize, src: impl Values, factor: &Factor) -> P4 {
         debug_assert!(i < self.order.len() && src.covers() >= self.order.len());
         // SAFETY: `i + 1 < offsets.len()`, the offsets delimit `neighbours`,
-        // which holds vertices, all by construction in `new` (and checked by
-        // `validate` in debug builds); `src` covers them.
+        // which holds slots of vertices, all by construction in `new` (and
+        // checked by `validate` in debug builds); `src` covers them. A moving
+        // vertex has a neighbour.
         unsafe {
-            let p = src.at(i as u32);
+            let p = src.at(slot(i as u32));
             if !*self.moving.get_unchecked(i) {
                 return p;
             }
@@ -509,31 +506,12 @@ impl Uniform {
                 *self.offsets.get_unchecked(i) as usize,
                 *self.offsets.get_unchecked(i + 1) as usize,
             );
-            let at = |k: usize| src.at(*self.neighbours.get_unchecked(k)) - p;
-            // Two accumulators, `even` over the neighbours 0, 2, 4, … of the
-            // row and `odd` over 1, 3, 5, …, halve the chain of dependent
-            // additions; the order is fixed, so the result is the same on
-            // every run. Degree 6, the most common, is written out (the same
-            // additions in the same order, without the loop).
-            let (even, odd) = if to - from == 6 {
-                (
-                    ((P4::ZERO + at(from)) + at(from + 2)) + at(from + 4),
-                    ((P4::ZERO + at(from + 1)) + at(from + 3)) + at(from + 5),
-                )
-            } else {
-                let (mut even, mut odd) = (P4::ZERO, P4::ZERO);
-                let mut k = from;
-                while k + 1 < to {
-                    even += at(k);
-                    odd += at(k + 1);
-                    k += 2;
-                }
-                if k < to {
-                    even += at(k);
-                }
-                (even, odd)
-            };
-            p + (even + odd) * factor.over(to - from)
+            K::update(
+                p,
+                self.neighbours.get_unchecked(from..to),
+                src,
+                factor.over(to - from),
+            )
         }
     }
 
@@ -561,7 +539,10 @@ impl Uniform {
         }
         for i in 0..n {
             let row = &self.neighbours[self.offsets[i] as usize..self.offsets[i + 1] as usize];
-            if row.windows(2).any(|w| w[0] >= w[1]) || row.iter().any(|&j| j as usize >= n || j as usize == i)
+            if row.windows(2).any(|w| w[0] >= w[1])
+                || row
+                    .iter()
+                    .any(|&j| j % 4 != 0 || vertex(j) >= n || vertex(j) == i)
             {
                 return Err(format!(
                     "vertex {i}: its neighbours are not distinct vertices in ascending order"
@@ -569,10 +550,10 @@ impl Uniform {
             }
             let owned = &self.owned[self.owned_offsets[i] as usize..self.owned_offsets[i + 1] as usize];
             if owned.iter().any(|&[o, a, b]| {
-                o as usize != i
+                o != slot(i as u32)
                     || [a, b]
                         .iter()
-                        .any(|&c| c as usize <= i || row.binary_search(&c).is_err())
+                        .any(|&c| vertex(c) <= i || row.binary_search(&c).is_err())
             }) {
                 return Err(format!(
                     "vertex {i}: a facet it owns has a corner that is not a higher neighbour"
@@ -593,6 +574,7 @@ impl Uniform {
             .iter()
             .copied()
             .filter(|&j| {
+                let j = vertex(j) as u32;
                 invalid
                     .binary_search(&((i as u32).min(j), (i as u32).max(j)))
                     .is_err()
@@ -601,17 +583,9 @@ impl Uniform {
         if kept.is_empty() {
             return p;
         }
-        // `update`'s order of additions: with no edge left out, the same bits.
-        let (mut even, mut odd) = (P4::ZERO, P4::ZERO);
-        let mut pairs = kept.chunks_exact(2);
-        for pair in &mut pairs {
-            even += cur[pair[0] as usize] - p;
-            odd += cur[pair[1] as usize] - p;
-        }
-        if let [last] = pairs.remainder() {
-            even += cur[*last as usize] - p;
-        }
-        p + (even + odd) * factor.over(kept.len())
+        // `update`'s kernel: with no edge left out, the same bits.
+        // SAFETY: the row holds slots of vertices, which `cur` covers.
+        unsafe { Portable::update(p, &kept, Whole(cur), factor.over(kept.len())) }
     }
 }
 

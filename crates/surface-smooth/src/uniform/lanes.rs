@@ -3,9 +3,9 @@
 //!
 //! Every operation works lane by lane in a fixed order, as the `f64` operations
 //! of [`DVec3`] do, so a result is the same bits whether the compiler emits
-//! vector or scalar instructions: the engine compiles its sweeps twice (for
-//! AVX2 and for the baseline) and picks one at run time without changing any
-//! result; plain applications use the baseline build.
+//! vector or scalar instructions. The portable kernels are written with them;
+//! the AVX2 kernels make the same operations with intrinsics (see
+//! [`kernel`](super::kernel)).
 
 use std::ops::{Add, AddAssign, Mul, Sub};
 
@@ -28,29 +28,10 @@ impl P4 {
 
     /// The lanes rotated one step: `[y, z, x, w]`.
     #[inline(always)]
-    fn yzx(self) -> Self {
+    #[must_use]
+    pub(crate) fn yzx(self) -> Self {
         let a = self.0;
         Self([a[1], a[2], a[0], a[3]])
-    }
-
-    /// The lanes rotated two steps: `[z, x, y, w]`.
-    #[inline(always)]
-    fn zxy(self) -> Self {
-        let a = self.0;
-        Self([a[2], a[0], a[1], a[3]])
-    }
-
-    /// The cross product, with [`DVec3::cross`]'s operations.
-    #[inline(always)]
-    pub(crate) fn cross(self, other: Self) -> Self {
-        self.yzx().map2(other.zxy(), |a, b| a * b) - self.zxy().map2(other.yzx(), |a, b| a * b)
-    }
-
-    /// The squared length of `[x, y, z]`, summed as [`DVec3::length_squared`] does.
-    #[inline(always)]
-    pub(crate) fn length_squared(self) -> f64 {
-        let s = self.map2(self, |a, b| a * b).0;
-        s[0] + s[1] + s[2]
     }
 }
 
@@ -91,6 +72,14 @@ impl Sub for P4 {
     }
 }
 
+impl Mul for P4 {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, other: Self) -> Self {
+        self.map2(other, |a, b| a * b)
+    }
+}
+
 impl Mul<f64> for P4 {
     type Output = Self;
     #[inline(always)]
@@ -100,17 +89,28 @@ impl Mul<f64> for P4 {
 }
 
 /// The positions an application reads: a whole buffer ([`Whole`]) or a ring
-/// of a power-of-two length ([`Ring`]). The kernel is compiled for each, so
-/// that reads from a whole buffer do no masking.
+/// of a power-of-two length ([`Ring`]), addressed by slot (vertex index times
+/// four, [`slot`](super::kernel::slot)). The kernels are compiled for each,
+/// so that reads from a whole buffer do no masking.
 pub(crate) trait Values: Copy {
     /// The number of vertices it can be asked for.
     fn covers(&self) -> usize;
 
-    /// Vertex `j`, unchecked.
+    /// The first lane of the vertex at `slot`, unchecked.
     ///
     /// # Safety
-    /// `j < self.covers()`.
-    unsafe fn at(&self, j: u32) -> P4;
+    /// `slot` is a multiple of four and `slot / 4 < self.covers()`.
+    unsafe fn ptr(&self, slot: u32) -> *const f64;
+
+    /// The vertex at `slot`.
+    ///
+    /// # Safety
+    /// As for [`Values::ptr`].
+    #[inline(always)]
+    unsafe fn at(&self, slot: u32) -> P4 {
+        // SAFETY: the caller's promise: the pointer is the start of a `P4`.
+        unsafe { *self.ptr(slot).cast::<P4>() }
+    }
 }
 
 /// Vertex `j` at `data[j]`.
@@ -123,30 +123,32 @@ impl Values for Whole<'_> {
     }
 
     #[inline(always)]
-    unsafe fn at(&self, j: u32) -> P4 {
-        debug_assert!((j as usize) < self.0.len());
-        // SAFETY: `j < covers() = len`, the caller's promise.
-        unsafe { *self.0.get_unchecked(j as usize) }
+    unsafe fn ptr(&self, slot: u32) -> *const f64 {
+        debug_assert!(slot % 4 == 0 && (slot / 4) < self.0.len() as u32);
+        // SAFETY: `slot / 4 < len`, the caller's promise.
+        unsafe { self.0.as_ptr().cast::<f64>().add(slot as usize) }
     }
 }
 
 /// Vertex `j` at `data[j mod len]`.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Ring<'a> {
-    /// Its length is `mask + 1`.
+    /// Its length is a power of two.
     data: &'a [P4],
-    mask: usize,
+    /// `slot(len − 1)`: a slot's wrap is one `and` with it.
+    mask: u32,
 }
 
 impl<'a> Ring<'a> {
     /// # Panics
-    /// If the length is not a power of two.
+    /// If the length is not a power of two or its slots overflow a `u32`.
     pub(crate) fn new(data: &'a [P4]) -> Self {
         assert!(data.len().is_power_of_two(), "a ring's length is a power of two");
-        Self {
-            data,
-            mask: data.len() - 1,
-        }
+        let mask = u32::try_from(data.len() - 1)
+            .ok()
+            .and_then(|m| m.checked_mul(4))
+            .expect("a ring's slots fit in a u32");
+        Self { data, mask }
     }
 }
 
@@ -156,9 +158,10 @@ impl Values for Ring<'_> {
     }
 
     #[inline(always)]
-    unsafe fn at(&self, j: u32) -> P4 {
-        // SAFETY: `j & mask ≤ mask < len`, whatever `j`.
-        unsafe { *self.data.get_unchecked(j as usize & self.mask) }
+    unsafe fn ptr(&self, slot: u32) -> *const f64 {
+        debug_assert!(slot % 4 == 0);
+        // SAFETY: `(slot & mask) / 4 < len`, whatever the slot.
+        unsafe { self.data.as_ptr().cast::<f64>().add((slot & self.mask) as usize) }
     }
 }
 
@@ -171,9 +174,8 @@ mod tests {
         let a = DVec3::new(0.1, -2.7, 1e-9);
         let b = DVec3::new(3.3, 0.7, -1.1);
         let (pa, pb) = (P4::from(a), P4::from(b));
-        assert_eq!(DVec3::from(pa.cross(pb)), a.cross(b));
-        assert_eq!(pa.cross(pb).0[3], 0.0);
-        assert_eq!(pa.length_squared(), a.length_squared());
+        assert_eq!(pa.yzx().0, [a.y, a.z, a.x, 0.0]);
+        assert_eq!(DVec3::from(pa * pb), a * b);
         assert_eq!(DVec3::from(pa + pb), a + b);
         assert_eq!(DVec3::from(pa - pb), a - b);
         assert_eq!(DVec3::from(pa * 0.3), a * 0.3);

@@ -30,7 +30,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
-use super::{Factor, P4, Ring, Uniform, Values, Whole};
+#[cfg(target_arch = "x86_64")]
+use super::Avx2;
+use super::{Factor, Kernel, P4, Portable, Ring, Uniform, Values, Whole, vertex};
 
 /// Vertices per tile.
 pub(super) const TILE: usize = 128;
@@ -75,7 +77,7 @@ pub(super) struct Tiles {
 }
 
 impl Tiles {
-    /// Reads the tile bounds off ascending neighbour rows.
+    /// Reads the tile bounds off ascending neighbour rows (slots).
     pub(super) fn new(offsets: &[u32], neighbours: &[u32]) -> Self {
         let n = offsets.len() - 1;
         let (lo, hi): (Vec<u32>, Vec<u32>) = (0..n.div_ceil(TILE))
@@ -85,8 +87,8 @@ impl Tiles {
                 for i in t * TILE..((t + 1) * TILE).min(n) {
                     let row = &neighbours[offsets[i] as usize..offsets[i + 1] as usize];
                     if let (Some(&first), Some(&last)) = (row.first(), row.last()) {
-                        lo = lo.min(first / TILE as u32);
-                        hi = hi.max(last / TILE as u32);
+                        lo = lo.min((vertex(first) / TILE) as u32);
+                        hi = hi.max((vertex(last) / TILE) as u32);
                     }
                 }
                 (lo, hi)
@@ -256,15 +258,14 @@ impl Uniform {
                     // SAFETY: the CPU has AVX2, just checked.
                     return unsafe { self.sweep_part_avx2(input, share, factors, limit, &failed) };
                 }
-                self.sweep_part(input, share, factors, limit, &failed)
+                self.sweep_part::<Portable>(input, share, factors, limit, &failed)
             })
             .collect::<Vec<bool>>()
             .into_iter()
             .all(|ok| ok)
     }
 
-    /// [`Uniform::sweep_part`] compiled for AVX2 (no FMA: the same operations,
-    /// four lanes at a time, so the same bits).
+    /// [`Uniform::sweep_part`] with the [`Avx2`] kernels (the same bits).
     ///
     /// # Safety
     /// The CPU has AVX2.
@@ -278,12 +279,14 @@ impl Uniform {
         limit: f64,
         failed: &AtomicBool,
     ) -> bool {
-        self.sweep_part(input, share, factors, limit, failed)
+        self.sweep_part::<Avx2>(input, share, factors, limit, failed)
     }
 
     /// One thread's share of [`Uniform::sweep`].
+    ///
+    /// With [`Avx2`], the CPU must have AVX2 (the callers check).
     #[inline(always)]
-    fn sweep_part(
+    fn sweep_part<K: Kernel>(
         &self,
         input: &[P4],
         share: Share<'_>,
@@ -339,8 +342,8 @@ impl Uniform {
                 // them all (checked above) and a ring covers any index.
                 let ok = unsafe {
                     match src {
-                        None => self.tile(vertices, Whole(input), factor, limit, test, write),
-                        Some(ring) => self.tile(vertices, Ring::new(ring), factor, limit, test, write),
+                        None => self.tile::<K>(vertices, Whole(input), factor, limit, test, write),
+                        Some(ring) => self.tile::<K>(vertices, Ring::new(ring), factor, limit, test, write),
                     }
                 };
                 if !ok {
@@ -357,9 +360,10 @@ impl Uniform {
     /// degenerate), then hands each new position to `write`.
     ///
     /// # Safety
-    /// `vertices` are vertices and `src` covers them all.
+    /// `vertices` are vertices and `src` covers them all; with [`Avx2`], the
+    /// CPU has AVX2.
     #[inline(always)]
-    unsafe fn tile(
+    unsafe fn tile<K: Kernel>(
         &self,
         vertices: Range<usize>,
         src: impl Values,
@@ -370,11 +374,11 @@ impl Uniform {
     ) -> bool {
         // SAFETY: the caller's promise.
         unsafe {
-            if test && self.run_degenerate(vertices.clone(), src, limit) {
+            if test && self.run_degenerate::<K>(vertices.clone(), src, limit) {
                 return false;
             }
             for i in vertices {
-                write(i, self.update(i, src, factor));
+                write(i, self.update::<K>(i, src, factor));
             }
         }
         true
@@ -462,7 +466,7 @@ mod tests {
             // CPU has AVX2 (checked above).
             let (a, b) = unsafe {
                 (
-                    u.step_chunk(0, &mut scalar, src, &scale, 1e-20),
+                    u.step_chunk::<Portable>(0, &mut scalar, src, &scale, 1e-20),
                     u.step_chunk_avx2(0, &mut avx2, src, &scale, 1e-20),
                 )
             };
@@ -481,13 +485,13 @@ mod tests {
     fn a_sweep_gives_up_on_a_degenerate_facet() {
         let (_, u, mut start) = sphere(0);
         // Flatten one facet: its owner moves onto the midpoint of the others.
-        let [_, a, b] = u.owned[u.owned.len() / 2];
+        let [_, a, b] = u.owned[u.owned.len() / 2].map(vertex);
         let owner = (0..start.len())
             .find(|&i| {
                 (u.owned_offsets[i] as usize..u.owned_offsets[i + 1] as usize).contains(&(u.owned.len() / 2))
             })
             .expect("every facet has an owner");
-        start[owner] = (start[a as usize] + start[b as usize]) * 0.5;
+        start[owner] = (start[a] + start[b]) * 0.5;
         let mut plan = u.plan(4, 2, EVERYWHERE);
         let mut out = vec![P4::ZERO; start.len()];
         assert!(!u.sweep(&mut plan, &start, &mut out, &[0.5, -0.53, 0.5, -0.53], 1e-12));

@@ -1,0 +1,325 @@
+//! The two inner loops of an application: a vertex's new position, and the
+//! degenerate test over a run of facets.
+//!
+//! Each is written twice: with [`P4`]'s lane operations ([`Portable`]) and
+//! with AVX2 intrinsics ([`Avx2`]). Both make the same IEEE operations in the
+//! same order, without fused multiply-adds, so they give the same bits (the
+//! engine's tests check it). The AVX2 version exists because the compiler,
+//! left to itself, vectorises the facet test across four facets by gathering
+//! their coordinates one `f64` at a time, and keeps the vertex loop's indices
+//! in memory; written out, an application takes about a third fewer
+//! instructions.
+//!
+//! Both read positions through *slots* ([`slot`]): a vertex index times four,
+//! the offset in `f64`s of its [`P4`] in a buffer, so that an address is one
+//! scaled add and a ring's wrap one `and`.
+
+use super::lanes::{P4, Values};
+
+/// Vertex `v`'s slot.
+#[inline(always)]
+pub(crate) const fn slot(v: u32) -> u32 {
+    v * 4
+}
+
+/// The vertex of slot `s`.
+#[inline(always)]
+pub(crate) const fn vertex(s: u32) -> usize {
+    (s / 4) as usize
+}
+
+/// The most vertices that slots can address (`4 · (n − 1)` fits in a `u32`).
+pub(crate) const MAX_VERTICES: usize = 1 << 30;
+
+/// One implementation of the inner loops.
+pub(crate) trait Kernel {
+    /// `p − (Σ_k (p − V[row[k]])) · q`, the sum taken in two chains, over
+    /// the even and the odd positions of `row`, added at the end. (With
+    /// `q = factor / row.len()` this is `p + factor · ΔV`: negating every
+    /// term of a sum negates it exactly, and writing `p − V` lets the load of
+    /// `V` be an operand of the subtraction.)
+    ///
+    /// # Safety
+    /// `row` (slots) is not empty and `src` covers all its vertices; with
+    /// [`Avx2`], the CPU has AVX2.
+    unsafe fn update(p: P4, row: &[u32], src: impl Values, q: f64) -> P4;
+
+    /// Whether one of `facets` (`[a, b, c]` slots) has a doubled area squared
+    /// ([`twice_area_squared`]) below `limit`, or NaN, at `src`.
+    ///
+    /// # Safety
+    /// `src` covers every corner; with [`Avx2`], the CPU has AVX2.
+    unsafe fn any_degenerate(facets: &[[u32; 3]], src: impl Values, limit: f64) -> bool;
+}
+
+/// `|(a − b) × (a − c)|²`, the doubled area squared of triangle `abc`, with
+/// the cross product's components in the order `z, x, y` (one lane rotation
+/// fewer) and summed `(z² + x²) + y²`.
+#[inline(always)]
+#[must_use]
+pub(crate) fn twice_area_squared(a: P4, b: P4, c: P4) -> f64 {
+    let (u, v) = (a - b, a - c);
+    let w = u * v.yzx() - u.yzx() * v;
+    let s = (w * w).0;
+    (s[0] + s[1]) + s[2]
+}
+
+/// Below `limit`, or NaN: one comparison for both.
+#[inline(always)]
+#[must_use]
+#[expect(clippy::neg_cmp_op_on_partial_ord, reason = "NaN must count as degenerate")]
+pub(crate) fn below(area2: f64, limit: f64) -> bool {
+    !(area2 >= limit)
+}
+
+/// The inner loops in portable lane operations.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Portable;
+
+impl Kernel for Portable {
+    #[inline(always)]
+    unsafe fn update(p: P4, row: &[u32], src: impl Values, q: f64) -> P4 {
+        debug_assert!(!row.is_empty());
+        // SAFETY: `k < row.len()` below, and `src` covers the row (the
+        // caller's promise).
+        let d = |k: usize| p - unsafe { src.at(*row.get_unchecked(k)) };
+        let sum = match row.len() {
+            1 => d(0),
+            // The most common degree, written out: the loop's additions.
+            6 => ((d(0) + d(2)) + d(4)) + ((d(1) + d(3)) + d(5)),
+            n => {
+                let (mut even, mut odd) = (d(0), d(1));
+                let mut k = 2;
+                while k + 1 < n {
+                    even += d(k);
+                    odd += d(k + 1);
+                    k += 2;
+                }
+                if k < n {
+                    even += d(k);
+                }
+                even + odd
+            }
+        };
+        p - sum * q
+    }
+
+    #[inline(always)]
+    unsafe fn any_degenerate(facets: &[[u32; 3]], src: impl Values, limit: f64) -> bool {
+        let mut bad = false;
+        for &[a, b, c] in facets {
+            // SAFETY: the caller's promise.
+            let area2 = unsafe { twice_area_squared(src.at(a), src.at(b), src.at(c)) };
+            bad |= below(area2, limit);
+        }
+        bad
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx2::Avx2;
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use std::arch::x86_64::{
+        __m256d, _CMP_NGE_UQ, _mm256_add_pd, _mm256_cmp_pd, _mm256_load_pd, _mm256_movemask_pd,
+        _mm256_mul_pd, _mm256_or_pd, _mm256_permute2f128_pd, _mm256_permute4x64_pd, _mm256_set1_pd,
+        _mm256_setzero_pd, _mm256_store_pd, _mm256_sub_pd, _mm256_unpackhi_pd, _mm256_unpacklo_pd,
+    };
+
+    use super::{Kernel, P4, Values, below, twice_area_squared};
+
+    /// The inner loops in AVX2 intrinsics.
+    #[derive(Clone, Copy, Debug)]
+    pub(crate) struct Avx2;
+
+    impl Kernel for Avx2 {
+        #[inline(always)]
+        unsafe fn update(p: P4, row: &[u32], src: impl Values, q: f64) -> P4 {
+            // SAFETY: the caller's promise.
+            unsafe { update(p, row, src, q) }
+        }
+
+        #[inline(always)]
+        unsafe fn any_degenerate(facets: &[[u32; 3]], src: impl Values, limit: f64) -> bool {
+            // SAFETY: the caller's promise.
+            unsafe { any_degenerate(facets, src, limit) }
+        }
+    }
+
+    /// The position at `slot`.
+    ///
+    /// # Safety
+    /// `src` covers the slot's vertex; the CPU has AVX2.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn load(src: impl Values, slot: u32) -> __m256d {
+        // SAFETY: a covered slot points at a whole `P4`, aligned to 32 bytes.
+        unsafe { _mm256_load_pd(src.ptr(slot)) }
+    }
+
+    /// [`Portable::update`]'s operations.
+    ///
+    /// # Safety
+    /// As for [`Kernel::update`].
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn update(p: P4, row: &[u32], src: impl Values, q: f64) -> P4 {
+        // SAFETY: `k < row.len()` below, the caller's promises; `P4` is 32
+        // bytes aligned to 32.
+        unsafe {
+            let pv = _mm256_load_pd(p.0.as_ptr());
+            let d = |k: usize| _mm256_sub_pd(pv, load(src, *row.get_unchecked(k)));
+            let add = |a, b| _mm256_add_pd(a, b);
+            let sum = match row.len() {
+                1 => d(0),
+                6 => add(add(add(d(0), d(2)), d(4)), add(add(d(1), d(3)), d(5))),
+                n => {
+                    let (mut even, mut odd) = (d(0), d(1));
+                    let mut k = 2;
+                    while k + 1 < n {
+                        even = add(even, d(k));
+                        odd = add(odd, d(k + 1));
+                        k += 2;
+                    }
+                    if k < n {
+                        even = add(even, d(k));
+                    }
+                    add(even, odd)
+                }
+            };
+            let mut out = P4::ZERO;
+            _mm256_store_pd(
+                out.0.as_mut_ptr(),
+                _mm256_sub_pd(pv, _mm256_mul_pd(sum, _mm256_set1_pd(q))),
+            );
+            out
+        }
+    }
+
+    /// `(a − b) ⊙ (a − c).yzx − (a − b).yzx ⊙ (a − c)`, squared lane by lane.
+    ///
+    /// # Safety
+    /// As for [`load`].
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn squares(src: impl Values, [a, b, c]: [u32; 3]) -> __m256d {
+        // SAFETY: the caller's promise.
+        unsafe {
+            let a = load(src, a);
+            let u = _mm256_sub_pd(a, load(src, b));
+            let v = _mm256_sub_pd(a, load(src, c));
+            // [y, z, x, w]: lanes 1, 2, 0, 3.
+            const YZX: i32 = 0b11_00_10_01;
+            let w = _mm256_sub_pd(
+                _mm256_mul_pd(u, _mm256_permute4x64_pd::<YZX>(v)),
+                _mm256_mul_pd(_mm256_permute4x64_pd::<YZX>(u), v),
+            );
+            _mm256_mul_pd(w, w)
+        }
+    }
+
+    /// [`Portable::any_degenerate`]'s decisions, four facets at a time: the
+    /// lanes of the four squared vectors are summed `(0 + 1) + 2` after a
+    /// transpose (lane 3 is `+0`, and `x + 0 = x` for the non-negative `x`).
+    ///
+    /// # Safety
+    /// As for [`Kernel::any_degenerate`].
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn any_degenerate(facets: &[[u32; 3]], src: impl Values, limit: f64) -> bool {
+        let mut quads = facets.chunks_exact(4);
+        let limits = _mm256_set1_pd(limit);
+        let mut bad = _mm256_setzero_pd();
+        for quad in &mut quads {
+            // SAFETY: the caller's promise.
+            let [s0, s1, s2, s3] = std::array::from_fn(|k| unsafe { squares(src, quad[k]) });
+            // [s0.0 + s0.1, s1.0 + s1.1, s0.2, s1.2] and the same for 2, 3.
+            let h01 = _mm256_add_pd(_mm256_unpacklo_pd(s0, s1), _mm256_unpackhi_pd(s0, s1));
+            let h23 = _mm256_add_pd(_mm256_unpacklo_pd(s2, s3), _mm256_unpackhi_pd(s2, s3));
+            let area2 = _mm256_add_pd(
+                _mm256_permute2f128_pd::<0x20>(h01, h23),
+                _mm256_permute2f128_pd::<0x31>(h01, h23),
+            );
+            bad = _mm256_or_pd(bad, _mm256_cmp_pd::<_CMP_NGE_UQ>(area2, limits));
+        }
+        let mut found = _mm256_movemask_pd(bad) != 0;
+        for &[a, b, c] in quads.remainder() {
+            // SAFETY: the caller's promise.
+            let area2 = unsafe { twice_area_squared(src.at(a), src.at(b), src.at(c)) };
+            found |= below(area2, limit);
+        }
+        found
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::super::Portable;
+        use super::*;
+        use crate::uniform::lanes::Whole;
+
+        #[test]
+        fn avx2_kernels_give_the_portable_bits() {
+            if !std::arch::is_x86_feature_detected!("avx2") {
+                eprintln!("no AVX2: skipped");
+                return;
+            }
+            let mut rng = surface_testkit::Rng::new(41);
+            for round in 0..500 {
+                let scale = 10f64.powi(round % 9 - 4);
+                let n = 1 + (round % 13) as usize;
+                let mut points: Vec<P4> = (0..=n.max(3))
+                    .map(|_| P4([rng.unit() * scale, rng.unit() * scale, rng.unit() * scale, 0.0]))
+                    .collect();
+                // Some exactly flat and some repeated corners.
+                if round % 5 == 0 {
+                    points[1] = points[0];
+                }
+                if round % 7 == 0 {
+                    points[2] = (points[0] + points[3]) * 0.5;
+                }
+                let src = Whole(&points);
+                let row: Vec<u32> = (1..=n as u32).map(super::super::slot).collect();
+                let q = (rng.unit() - 0.5) / n as f64;
+                // SAFETY: every slot is a point's; the CPU has AVX2 (checked).
+                let (a, b) = unsafe {
+                    (
+                        Portable::update(points[0], &row, src, q),
+                        Avx2::update(points[0], &row, src, q),
+                    )
+                };
+                assert_eq!(a.0.map(f64::to_bits), b.0.map(f64::to_bits), "round {round}");
+                // Each facet's decision in each lane of a quad, at its own
+                // area (not below) and just above it (below).
+                let m = points.len();
+                let facets: Vec<[u32; 3]> = (0..n)
+                    .map(|k| [k, (k + 1) % m, (k + 2) % m].map(|v| super::super::slot(v as u32)))
+                    .collect();
+                let mut big = points.clone();
+                big.extend([P4([0.0; 4]), P4([1e50, 0.0, 0.0, 0.0]), P4([0.0, 1e50, 0.0, 0.0])]);
+                let good = [m, m + 1, m + 2].map(|v| super::super::slot(v as u32));
+                let src = Whole(&big);
+                for &f in &facets {
+                    let [a, b, c] = f.map(|s| big[s as usize / 4]);
+                    let area2 = twice_area_squared(a, b, c);
+                    let above = f64::from_bits(area2.to_bits() + 1);
+                    for limit in [area2, above, 0.0] {
+                        for lane in 0..4 {
+                            let mut quad = [good; 4];
+                            quad[lane] = f;
+                            // SAFETY: as above.
+                            let (a, b) = unsafe {
+                                (
+                                    Portable::any_degenerate(&quad, src, limit),
+                                    Avx2::any_degenerate(&quad, src, limit),
+                                )
+                            };
+                            assert_eq!(a, b, "round {round}, limit {limit}, lane {lane}");
+                            assert_eq!(a, below(area2, limit));
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
