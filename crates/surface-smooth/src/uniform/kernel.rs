@@ -158,7 +158,7 @@ mod avx2 {
         unsafe { _mm256_load_pd(src.ptr(slot)) }
     }
 
-    /// [`Portable::update`]'s operations.
+    /// [`Portable::update`](super::Portable::update)'s operations.
     ///
     /// # Safety
     /// As for [`Kernel::update`].
@@ -219,7 +219,7 @@ mod avx2 {
         }
     }
 
-    /// [`Portable::any_degenerate`]'s decisions, four facets at a time: the
+    /// [`Portable::any_degenerate`](super::Portable::any_degenerate)'s decisions, four facets at a time: the
     /// lanes of the four squared vectors are summed `(0 + 1) + 2` after a
     /// transpose (lane 3 is `+0`, and `x + 0 = x` for the non-negative `x`).
     ///
