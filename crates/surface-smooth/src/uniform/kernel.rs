@@ -83,23 +83,24 @@ impl Kernel for Portable {
         // SAFETY: `k < row.len()` below, and `src` covers the row (the
         // caller's promise).
         let d = |k: usize| p - unsafe { src.at(*row.get_unchecked(k)) };
-        let sum = match row.len() {
-            1 => d(0),
-            // The most common degree, written out: the loop's additions.
-            6 => ((d(0) + d(2)) + d(4)) + ((d(1) + d(3)) + d(5)),
-            n => {
-                let (mut even, mut odd) = (d(0), d(1));
-                let mut k = 2;
-                while k + 1 < n {
-                    even += d(k);
-                    odd += d(k + 1);
-                    k += 2;
-                }
-                if k < n {
-                    even += d(k);
-                }
-                even + odd
+        let n = row.len();
+        // The most common degree, written out first: the loop's additions.
+        let sum = if n == 6 {
+            ((d(0) + d(2)) + d(4)) + ((d(1) + d(3)) + d(5))
+        } else if n == 1 {
+            d(0)
+        } else {
+            let (mut even, mut odd) = (d(0), d(1));
+            let mut k = 2;
+            while k + 1 < n {
+                even += d(k);
+                odd += d(k + 1);
+                k += 2;
             }
+            if k < n {
+                even += d(k);
+            }
+            even + odd
         };
         p - sum * q
     }
@@ -171,22 +172,23 @@ mod avx2 {
             let pv = _mm256_load_pd(p.0.as_ptr());
             let d = |k: usize| _mm256_sub_pd(pv, load(src, *row.get_unchecked(k)));
             let add = |a, b| _mm256_add_pd(a, b);
-            let sum = match row.len() {
-                1 => d(0),
-                6 => add(add(add(d(0), d(2)), d(4)), add(add(d(1), d(3)), d(5))),
-                n => {
-                    let (mut even, mut odd) = (d(0), d(1));
-                    let mut k = 2;
-                    while k + 1 < n {
-                        even = add(even, d(k));
-                        odd = add(odd, d(k + 1));
-                        k += 2;
-                    }
-                    if k < n {
-                        even = add(even, d(k));
-                    }
-                    add(even, odd)
+            let n = row.len();
+            let sum = if n == 6 {
+                add(add(add(d(0), d(2)), d(4)), add(add(d(1), d(3)), d(5)))
+            } else if n == 1 {
+                d(0)
+            } else {
+                let (mut even, mut odd) = (d(0), d(1));
+                let mut k = 2;
+                while k + 1 < n {
+                    even = add(even, d(k));
+                    odd = add(odd, d(k + 1));
+                    k += 2;
                 }
+                if k < n {
+                    even = add(even, d(k));
+                }
+                add(even, odd)
             };
             let mut out = P4::ZERO;
             _mm256_store_pd(
@@ -203,7 +205,8 @@ mod avx2 {
     /// As for [`load`].
     #[inline]
     #[target_feature(enable = "avx2")]
-    unsafe fn squares(src: impl Values, [a, b, c]: [u32; 3]) -> __m256d {
+    unsafe fn squares(src: impl Values, corners: [u32; 3]) -> __m256d {
+        let [a, b, c] = corners.map(opaque);
         // SAFETY: the caller's promise.
         unsafe {
             let a = load(src, a);
@@ -217,6 +220,20 @@ mod avx2 {
             );
             _mm256_mul_pd(w, w)
         }
+    }
+
+    /// `s`, from a register the compiler cannot see into. Without it, the
+    /// compiler may load the slots of four facets as one vector, wrap them
+    /// with one vector `and` and take them out lane by lane: the extractions
+    /// compete with the cross products' lane rotations for the one port that
+    /// shuffles, and the test got 7% slower than with plain loads.
+    #[inline(always)]
+    fn opaque(mut s: u32) -> u32 {
+        // SAFETY: an empty template: the register is left as it is.
+        unsafe {
+            std::arch::asm!("/* {0:e} */", inout(reg) s, options(pure, nomem, nostack, preserves_flags));
+        }
+        s
     }
 
     /// [`Portable::any_degenerate`](super::Portable::any_degenerate)'s decisions, four facets at a time: the

@@ -322,7 +322,8 @@ impl Uniform {
                     continue;
                 }
                 let vertices = tile * TILE..((tile + 1) * TILE).min(n);
-                let test = own.contains(&tile);
+                // Each facet is tested once, by its owner's thread.
+                let test = own.contains(&tile).then_some(limit);
                 let factor = &scales[a];
                 let [even, odd] = &mut *rings;
                 let last = a + 1 == k;
@@ -331,19 +332,24 @@ impl Uniform {
                     (false, 1) => (Some(even), odd),
                     _ => (Some(odd), even),
                 };
-                let write = |i: usize, p: P4| {
-                    if last {
-                        out[i - base] = p;
-                    } else {
-                        dst[i & mask] = p;
-                    }
-                };
+                // The last application writes the thread's own tiles, the
+                // others their ring.
+                let into_out = |i: usize| i - base;
+                let into_ring = |i: usize| i & mask;
                 // SAFETY: the tile's vertices are vertices; `input` covers
-                // them all (checked above) and a ring covers any index.
+                // them all (checked above) and a ring covers any index. The
+                // last application's tiles are the thread's own, which `out`
+                // holds from `base` on, and `i & mask` is inside a ring.
                 let ok = unsafe {
-                    match src {
-                        None => self.tile::<K>(vertices, Whole(input), factor, limit, test, write),
-                        Some(ring) => self.tile::<K>(vertices, Ring::new(ring), factor, limit, test, write),
+                    match (src, last) {
+                        (None, true) => self.tile::<K>(vertices, Whole(input), factor, test, out, into_out),
+                        (None, false) => self.tile::<K>(vertices, Whole(input), factor, test, dst, into_ring),
+                        (Some(r), true) => {
+                            self.tile::<K>(vertices, Ring::new(r), factor, test, out, into_out)
+                        }
+                        (Some(r), false) => {
+                            self.tile::<K>(vertices, Ring::new(r), factor, test, dst, into_ring)
+                        }
                     }
                 };
                 if !ok {
@@ -356,29 +362,32 @@ impl Uniform {
     }
 
     /// One application on the vertices of a tile: tests the facets they own
-    /// when `test` (and returns `false`, writing nothing, if one is
-    /// degenerate), then hands each new position to `write`.
+    /// against `test`'s limit, if any (and returns `false`, writing nothing,
+    /// if one is degenerate), then writes each vertex `i`'s new position to
+    /// `dst[index(i)]`.
     ///
     /// # Safety
-    /// `vertices` are vertices and `src` covers them all; with [`Avx2`], the
-    /// CPU has AVX2.
+    /// `vertices` are vertices, `src` covers them all and `index(i) <
+    /// dst.len()` for each; with [`Avx2`], the CPU has AVX2.
     #[inline(always)]
     unsafe fn tile<K: Kernel>(
         &self,
         vertices: Range<usize>,
         src: impl Values,
         factor: &Factor,
-        limit: f64,
-        test: bool,
-        mut write: impl FnMut(usize, P4),
+        test: Option<f64>,
+        dst: &mut [P4],
+        index: impl Fn(usize) -> usize,
     ) -> bool {
         // SAFETY: the caller's promise.
         unsafe {
-            if test && self.run_degenerate::<K>(vertices.clone(), src, limit) {
+            if test.is_some_and(|limit| self.run_degenerate::<K>(vertices.clone(), src, limit)) {
                 return false;
             }
             for i in vertices {
-                write(i, self.update::<K>(i, src, factor));
+                let at = index(i);
+                debug_assert!(at < dst.len());
+                *dst.get_unchecked_mut(at) = self.update::<K>(i, src, factor);
             }
         }
         true
