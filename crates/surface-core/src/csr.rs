@@ -46,6 +46,7 @@ impl Csr {
 
     /// The number of rows.
     #[must_use]
+    #[inline]
     pub fn rows(&self) -> usize {
         self.offsets.len() - 1
     }
@@ -55,12 +56,14 @@ impl Csr {
     /// # Panics
     /// Panics when `i >= self.rows()`.
     #[must_use]
+    #[inline]
     pub fn row(&self, i: usize) -> &[u32] {
         &self.values[self.offsets[i] as usize..self.offsets[i + 1] as usize]
     }
 
     /// The length of row `i`.
     #[must_use]
+    #[inline]
     pub fn row_len(&self, i: usize) -> usize {
         (self.offsets[i + 1] - self.offsets[i]) as usize
     }
@@ -73,6 +76,7 @@ impl Csr {
 
     /// All rows concatenated.
     #[must_use]
+    #[inline]
     pub fn values(&self) -> &[u32] {
         &self.values
     }

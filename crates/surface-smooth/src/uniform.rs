@@ -109,6 +109,16 @@ pub(crate) struct Uniform {
     tiles: wavefront::Tiles,
 }
 
+/// The facets owned by a run of vertices, while [`Uniform::new`] builds.
+struct OwnedPiece {
+    /// Facets owned by each vertex of the run.
+    counts: Vec<u32>,
+    /// Their entries of [`Uniform::owned`], vertex after vertex.
+    owned: Vec<[u32; 3]>,
+    /// Their original indices.
+    origin: Vec<u32>,
+}
+
 /// Breadth-first order over the neighbour graph, each component from its
 /// lowest vertex.
 fn breadth_first_order(mesh: &Mesh) -> Vec<u32> {
@@ -125,6 +135,11 @@ fn breadth_first_order(mesh: &Mesh) -> Vec<u32> {
         order.push(seed as u32);
         while head < order.len() {
             let v = order[head] as usize;
+            // The rows are read in an order unrelated to their place in
+            // memory: ask for the one a few vertices ahead in the queue.
+            if let Some(&ahead) = order.get(head + 8) {
+                prefetch_row(graph, ahead);
+            }
             head += 1;
             for &w in graph.row(v) {
                 if !seen[w as usize] {
@@ -165,7 +180,11 @@ impl Uniform {
             }
             pieces.into_par_iter().for_each(|(start, end, out)| {
                 let mut at = 0;
-                for &old in &order[start..end] {
+                let olds = &order[start..end];
+                for (k, &old) in olds.iter().enumerate() {
+                    if let Some(&ahead) = olds.get(k + PREFETCH) {
+                        prefetch_row(graph, ahead);
+                    }
                     let row = &mut out[at..at + graph.row_len(old as usize)];
                     for (s, &j) in row.iter_mut().zip(graph.row(old as usize)) {
                         *s = slot(rank[j as usize]);
@@ -175,17 +194,19 @@ impl Uniform {
                 }
             });
         }
-        let mut collapsed = Vec::new();
-        let mut owner_of = Vec::with_capacity(mesh.facets().len());
-        for (k, f) in mesh.facets().iter().enumerate() {
-            let r = f.map(|v| rank[v as usize]);
-            if r[0] == r[1] || r[1] == r[2] || r[0] == r[2] {
-                collapsed.push(k as u32);
-                owner_of.push(None);
-            } else {
-                owner_of.push(Some(r));
-            }
-        }
+        // The facets in new indices; those with a repeated corner apart.
+        let ranked: Vec<[u32; 3]> = mesh
+            .facets()
+            .par_iter()
+            .map(|f| f.map(|v| rank[v as usize]))
+            .collect();
+        let is_collapsed = |r: &[u32; 3]| r[0] == r[1] || r[1] == r[2] || r[0] == r[2];
+        let collapsed: Vec<u32> = ranked
+            .par_iter()
+            .enumerate()
+            .filter(|(_, r)| is_collapsed(r))
+            .map(|(k, _)| k as u32)
+            .collect();
         // The edges that only collapsed facets hold leave the rows once.
         let lone = Self::edges_within(mesh, &collapsed, &rank);
         if !lone.is_empty() {
@@ -207,28 +228,56 @@ impl Uniform {
         let moving: Vec<bool> = (0..n)
             .map(|i| !pinned[order[i] as usize] && offsets[i + 1] > offsets[i])
             .collect();
-        // Each facet goes to its lowest new corner (a stable counting sort),
-        // with its other two corners, which are in that corner's row.
-        let owner = |r: &[u32; 3]| r[0].min(r[1]).min(r[2]);
-        let mut owned_offsets = vec![0u32; n + 1];
-        for r in owner_of.iter().flatten() {
-            owned_offsets[owner(r) as usize + 1] += 1;
-        }
-        for i in 0..n {
-            owned_offsets[i + 1] += owned_offsets[i];
-        }
-        let total = owned_offsets[n] as usize;
-        let mut cursor = owned_offsets[..n].to_vec();
-        let mut owned = vec![[0u32; 3]; total];
-        let mut owned_origin = vec![0u32; total];
-        for (k, r) in owner_of.iter().enumerate() {
-            let Some(r) = r else { continue };
-            let o = owner(r);
-            let at = r.iter().position(|&v| v == o).expect("the owner is a corner");
-            let next = &mut cursor[o as usize];
-            owned[*next as usize] = [o, r[(at + 1) % 3], r[(at + 2) % 3]].map(slot);
-            owned_origin[*next as usize] = k as u32;
-            *next += 1;
+        // Each vertex owns the facets of which it is the lowest corner, in
+        // ascending facet order, with its other two corners (in its row) in
+        // winding order.
+        let facets_of = mesh.connectivity().vertex_facets();
+        let pieces: Vec<OwnedPiece> = order
+            .par_chunks(CHUNK)
+            .enumerate()
+            .map(|(c, olds)| {
+                let mut piece = OwnedPiece {
+                    counts: Vec::with_capacity(olds.len()),
+                    owned: Vec::with_capacity(2 * olds.len()),
+                    origin: Vec::with_capacity(2 * olds.len()),
+                };
+                for (k, &old) in olds.iter().enumerate() {
+                    // Two steps of random reads: the facet rows, then the facets.
+                    if let Some(&far) = olds.get(k + 2 * PREFETCH) {
+                        prefetch_row(facets_of, far);
+                    }
+                    if let Some(&near) = olds.get(k + PREFETCH) {
+                        for &f in facets_of.row(near as usize) {
+                            prefetch(&ranked[f as usize]);
+                        }
+                    }
+                    let i = (c * CHUNK + k) as u32;
+                    let before = piece.owned.len();
+                    for &f in facets_of.row(old as usize) {
+                        let r = ranked[f as usize];
+                        if is_collapsed(&r) || r[0].min(r[1]).min(r[2]) != i {
+                            continue;
+                        }
+                        let at = r.iter().position(|&v| v == i).expect("the owner is a corner");
+                        piece.owned.push([i, r[(at + 1) % 3], r[(at + 2) % 3]].map(slot));
+                        piece.origin.push(f);
+                    }
+                    piece.counts.push((piece.owned.len() - before) as u32);
+                }
+                piece
+            })
+            .collect();
+        let mut owned_offsets = Vec::with_capacity(n + 1);
+        owned_offsets.push(0u32);
+        let total = pieces.iter().map(|p| p.owned.len()).sum();
+        let (mut owned, mut owned_origin) = (Vec::with_capacity(total), Vec::with_capacity(total));
+        for piece in pieces {
+            for c in piece.counts {
+                let last = *owned_offsets.last().expect("starts with 0");
+                owned_offsets.push(last + c);
+            }
+            owned.extend_from_slice(&piece.owned);
+            owned_origin.extend_from_slice(&piece.origin);
         }
         let tiles = wavefront::Tiles::new(&offsets, &neighbours);
         let built = Self {
@@ -592,6 +641,14 @@ impl Uniform {
 /// How far ahead the permutations ask for the positions they will read: they
 /// are random reads, each a cache miss.
 const PREFETCH: usize = 16;
+
+/// Asks the cache for the start of row `v` of `graph`.
+#[inline(always)]
+fn prefetch_row(graph: &surface_core::Csr, v: u32) {
+    if let Some(first) = graph.row(v as usize).first() {
+        prefetch(first);
+    }
+}
 
 /// Asks the cache for the line holding `x`.
 #[inline(always)]
