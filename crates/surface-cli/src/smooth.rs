@@ -47,9 +47,14 @@ pub(crate) struct Args {
     /// Pin vertices on edges sharper than DEG degrees.
     #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     feature_angle: Option<f64>,
-    /// Rescale afterwards to the volume before (closed surfaces).
-    #[arg(long)]
+    /// Rescale afterwards to the volume before; an error if the surface
+    /// encloses no volume. Without this flag or --no-preserve-volume, closed
+    /// and consistently oriented surfaces are rescaled and others are not.
+    #[arg(long, conflicts_with = "no_preserve_volume")]
     preserve_volume: bool,
+    /// Leave the volume as the filter leaves it, even on a closed surface.
+    #[arg(long)]
+    no_preserve_volume: bool,
     /// Write ASCII STL instead of binary.
     #[arg(long)]
     ascii: bool,
@@ -113,7 +118,6 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             Boundary::Free
         },
         feature_angle: args.feature_angle,
-        preserve_volume: args.preserve_volume,
         ..SmoothOptions::NONE
     };
     let phase = crate::progress::Phase::start("reading");
@@ -124,6 +128,12 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     drop(stl);
     drop(phase);
     let before = mesh.measures();
+    let c = mesh.connectivity();
+    let options = SmoothOptions {
+        preserve_volume: args.preserve_volume
+            || (!args.no_preserve_volume && c.is_closed() && c.is_oriented() && before.volume != 0.0),
+        ..options
+    };
     let phase = crate::progress::Phase::start(method.name());
     let t0 = Instant::now();
     let smoother = Smoother::new(&mesh, &options).map_err(|e| explain(args, &e))?;
@@ -164,6 +174,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
                 "laplacian_applications": report.laplacian_applications,
                 "solves": report.solves,
                 "pinned_vertices": report.pinned_vertices,
+                "volume_preserved": options.preserve_volume,
                 "volume_scale": report.volume_scale,
                 "closed": mesh.connectivity().is_closed(),
                 "setup_seconds": setup,
@@ -177,7 +188,15 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             args.output.display(),
             method.name()
         );
-        println!("  volume  {} -> {}  ({drift:+.4}%)", before.volume, after.volume);
+        let rescaled = if options.preserve_volume {
+            "  (rescaled to the volume before)"
+        } else {
+            ""
+        };
+        println!(
+            "  volume  {} -> {}  ({drift:+.4}%){rescaled}",
+            before.volume, after.volume
+        );
         println!("  area    {} -> {}  (-{drop:.4}%)", before.area, after.area);
         println!(
             "  status  {} ({} degenerate triangles), {} Laplacian applications, {} solves, {} pinned vertices",

@@ -85,10 +85,11 @@ fn a_band_pass_violation_exits_2_and_writes_nothing() {
 }
 
 /// The densely sampled closed meshes of the corpus (scans, subdivision and
-/// fine CAD surfaces), for which the band-pass filter is meant. On coarse
-/// meshes (a 12-facet cube, 100-facet CAD parts) every vertex is "high
-/// frequency" and any Laplacian filter rounds the shape off: those are
-/// checked with `--preserve-volume` below.
+/// fine CAD surfaces), for which the band-pass filter is meant: it keeps
+/// their volume within 1% by itself. On coarse meshes (a 12-facet cube,
+/// 100-facet CAD parts) every vertex is "high frequency" and any Laplacian
+/// filter rounds the shape off, which is why the command rescales closed
+/// surfaces unless `--no-preserve-volume` is given.
 const DENSE: &[&str] = &[
     "bunny-npm",
     "c3d-horse",
@@ -115,7 +116,7 @@ const DENSE: &[&str] = &[
 ];
 
 #[test]
-fn defaults_keep_the_volume_of_dense_closed_corpus_meshes_within_one_percent() {
+fn defaults_keep_the_volume_of_closed_corpus_meshes() {
     let Some(corpus) = surface_testkit::Corpus::open() else {
         return;
     };
@@ -145,17 +146,78 @@ fn defaults_keep_the_volume_of_dense_closed_corpus_meshes_within_one_percent() {
                 String::from_utf8_lossy(&run.stderr)
             );
             let r: Value = serde_json::from_slice(&run.stdout).unwrap();
+            assert_eq!(r["volume_preserved"], !extra.contains(&"--no-preserve-volume"));
             r["volume_drift_percent"].as_f64().unwrap()
         };
         if DENSE.contains(&e["name"].as_str().unwrap()) {
-            let d = drift(&[]);
-            assert!(d.abs() < 1.0, "{}: volume drift {d}%", e["name"]);
+            let d = drift(&["--no-preserve-volume"]);
+            assert!(
+                d.abs() < 1.0,
+                "{}: volume drift {d}% of the filter alone",
+                e["name"]
+            );
             dense += 1;
         }
-        let d = drift(&["--preserve-volume"]);
-        assert!(d.abs() < 1e-9, "{}: drift {d}% with --preserve-volume", e["name"]);
+        let d = drift(&[]);
+        assert!(d.abs() < 1e-9, "{}: drift {d}% with the defaults", e["name"]);
         all += 1;
     }
     assert_eq!(dense, DENSE.len());
     assert!(all > 50, "{all}");
+}
+
+#[test]
+fn open_surfaces_are_not_rescaled_unless_asked_and_then_refused() {
+    // A unit square of two facets, with a raised centre: open, no volume.
+    let input = scratch("open.stl");
+    let facets = [
+        [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.5, 0.5, 0.2]],
+        [[1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.5, 0.5, 0.2]],
+        [[1.0, 1.0, 0.0], [0.0, 1.0, 0.0], [0.5, 0.5, 0.2]],
+        [[0.0, 1.0, 0.0], [0.0, 0.0, 0.0], [0.5, 0.5, 0.2]],
+    ];
+    let mut text = String::from("solid open\n");
+    for f in facets {
+        text.push_str(" facet normal 0 0 1\n  outer loop\n");
+        for [x, y, z] in f {
+            text.push_str(&format!("   vertex {x} {y} {z}\n"));
+        }
+        text.push_str("  endloop\n endfacet\n");
+    }
+    text.push_str("endsolid open\n");
+    std::fs::write(&input, text).unwrap();
+    let out = scratch("open-smooth.stl");
+    let run = surface(&[
+        "smooth",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let r: Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(r["volume_preserved"], false);
+    assert!(r["volume_scale"].is_null());
+    std::fs::remove_file(&out).unwrap();
+    let run = surface(&[
+        "smooth",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--preserve-volume",
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("--preserve-volume"), "{stderr}");
+    assert!(!out.exists());
+    let both = surface(&[
+        "smooth",
+        BUNNY,
+        "-o",
+        out.to_str().unwrap(),
+        "--preserve-volume",
+        "--no-preserve-volume",
+    ]);
+    assert_eq!(both.status.code(), Some(2));
+    assert!(!out.exists());
 }
