@@ -462,9 +462,8 @@ impl Uniform {
                 unsafe { self.owned_degenerate(i, src, limit, |at| degenerate.push(at as u32)) };
             }
         }
-        for (i, o) in (start..).zip(out.iter_mut()) {
-            *o = unsafe { self.update::<K>(i, src, scale) };
-        }
+        // SAFETY: as above; `out` holds the chunk's vertices from `start` on.
+        unsafe { self.updates::<K>(start..start + out.len(), src, scale, out, |i| i - start) };
         degenerate
     }
 
@@ -534,33 +533,47 @@ impl Uniform {
         }
     }
 
-    /// Vertex `i`'s new position at `src`.
+    /// The new positions of a run of vertices at `src`: vertex `i`'s goes to
+    /// `dst[index(i)]`.
     ///
     /// # Safety
-    /// `i` is a vertex and `src.covers()` is at least the vertex count; with
-    /// [`Avx2`], the CPU has AVX2.
+    /// `vertices.end` is at most the vertex count, `src` covers them all and
+    /// `index(i) < dst.len()` for each; with [`Avx2`], the CPU has AVX2.
     #[inline(always)]
-    unsafe fn update<K: Kernel>(&self, i: usize, src: impl Values, factor: &Factor) -> P4 {
-        debug_assert!(i < self.order.len() && src.covers() >= self.order.len());
-        // SAFETY: `i + 1 < offsets.len()`, the offsets delimit `neighbours`,
-        // which holds slots of vertices, all by construction in `new` (and
-        // checked by `validate` in debug builds); `src` covers them. A moving
-        // vertex has a neighbour.
+    unsafe fn updates<K: Kernel>(
+        &self,
+        vertices: Range<usize>,
+        src: impl Values,
+        factor: &Factor,
+        dst: &mut [P4],
+        index: impl Fn(usize) -> usize,
+    ) {
+        debug_assert!(vertices.end <= self.order.len() && src.covers() >= vertices.end);
+        // SAFETY: `vertices.end < offsets.len()`, the offsets delimit
+        // `neighbours`, which holds slots of vertices, all by construction in
+        // `new` (and checked by `validate` in debug builds); `src` covers
+        // them. A moving vertex has a neighbour. The caller vouches for
+        // `index`.
         unsafe {
-            let p = src.at(slot(i as u32));
-            if !*self.moving.get_unchecked(i) {
-                return p;
+            let mut from = *self.offsets.get_unchecked(vertices.start) as usize;
+            for i in vertices {
+                let to = *self.offsets.get_unchecked(i + 1) as usize;
+                let p = src.at(slot(i as u32));
+                let new = if *self.moving.get_unchecked(i) {
+                    K::update(
+                        p,
+                        self.neighbours.get_unchecked(from..to),
+                        src,
+                        factor.over(to - from),
+                    )
+                } else {
+                    p
+                };
+                let at = index(i);
+                debug_assert!(at < dst.len());
+                *dst.get_unchecked_mut(at) = new;
+                from = to;
             }
-            let (from, to) = (
-                *self.offsets.get_unchecked(i) as usize,
-                *self.offsets.get_unchecked(i + 1) as usize,
-            );
-            K::update(
-                p,
-                self.neighbours.get_unchecked(from..to),
-                src,
-                factor.over(to - from),
-            )
         }
     }
 

@@ -384,11 +384,7 @@ impl Uniform {
             if test.is_some_and(|limit| self.run_degenerate::<K>(vertices.clone(), src, limit)) {
                 return false;
             }
-            for i in vertices {
-                let at = index(i);
-                debug_assert!(at < dst.len());
-                *dst.get_unchecked_mut(at) = self.update::<K>(i, src, factor);
-            }
+            self.updates::<K>(vertices, src, factor, dst, index);
         }
         true
     }
