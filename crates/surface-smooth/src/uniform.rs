@@ -463,7 +463,7 @@ impl Uniform {
             }
         }
         // SAFETY: as above; `out` holds the chunk's vertices from `start` on.
-        unsafe { self.updates::<K>(start..start + out.len(), src, scale, out, |i| i - start) };
+        unsafe { K::updates(self, start..start + out.len(), src, scale, out, |i| i - start) };
         degenerate
     }
 

@@ -14,7 +14,10 @@
 //! the offset in `f64`s of its [`P4`] in a buffer, so that an address is one
 //! scaled add and a ring's wrap one `and`.
 
+use std::ops::Range;
+
 use super::lanes::{P4, Values};
+use super::{Factor, Uniform};
 
 /// Vertex `v`'s slot.
 #[inline(always)]
@@ -50,6 +53,25 @@ pub(crate) trait Kernel {
     /// # Safety
     /// `src` covers every corner; with [`Avx2`], the CPU has AVX2.
     unsafe fn any_degenerate(facets: &[[u32; 3]], src: impl Values, limit: f64) -> bool;
+
+    /// [`Uniform::updates`] with this kernel.
+    ///
+    /// # Safety
+    /// As for [`Uniform::updates`].
+    #[inline(always)]
+    unsafe fn updates(
+        u: &Uniform,
+        vertices: Range<usize>,
+        src: impl Values,
+        factor: &Factor,
+        dst: &mut [P4],
+        index: impl Fn(usize) -> usize,
+    ) where
+        Self: Sized,
+    {
+        // SAFETY: the caller's promise.
+        unsafe { u.updates::<Self>(vertices, src, factor, dst, index) }
+    }
 }
 
 /// `|(a − b) × (a − c)|²`, the doubled area squared of triangle `abc`, with
@@ -128,7 +150,9 @@ mod avx2 {
         _mm256_setzero_pd, _mm256_store_pd, _mm256_sub_pd, _mm256_unpackhi_pd, _mm256_unpacklo_pd,
     };
 
-    use super::{Kernel, P4, Values, below, twice_area_squared};
+    use std::ops::Range;
+
+    use super::{Factor, Kernel, P4, Uniform, Values, below, twice_area_squared};
 
     /// The inner loops in AVX2 intrinsics.
     #[derive(Clone, Copy, Debug)]
@@ -146,6 +170,38 @@ mod avx2 {
             // SAFETY: the caller's promise.
             unsafe { any_degenerate(facets, src, limit) }
         }
+
+        #[inline(always)]
+        unsafe fn updates(
+            u: &Uniform,
+            vertices: Range<usize>,
+            src: impl Values,
+            factor: &Factor,
+            dst: &mut [P4],
+            index: impl Fn(usize) -> usize,
+        ) {
+            // SAFETY: the caller's promise.
+            unsafe { updates(u, vertices, src, factor, dst, index) }
+        }
+    }
+
+    /// The loop of updates as a function of its own, so that its few values
+    /// stay in registers (inlined into a sweep, they were spilled).
+    ///
+    /// # Safety
+    /// As for [`Uniform::updates`].
+    #[inline(never)]
+    #[target_feature(enable = "avx2")]
+    unsafe fn updates(
+        u: &Uniform,
+        vertices: Range<usize>,
+        src: impl Values,
+        factor: &Factor,
+        dst: &mut [P4],
+        index: impl Fn(usize) -> usize,
+    ) {
+        // SAFETY: the caller's promise.
+        unsafe { u.updates::<Avx2>(vertices, src, factor, dst, index) }
     }
 
     /// The position at `slot`.

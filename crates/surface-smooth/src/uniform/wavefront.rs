@@ -384,7 +384,7 @@ impl Uniform {
             if test.is_some_and(|limit| self.run_degenerate::<K>(vertices.clone(), src, limit)) {
                 return false;
             }
-            self.updates::<K>(vertices, src, factor, dst, index);
+            K::updates(self, vertices, src, factor, dst, index);
         }
         true
     }
