@@ -7,7 +7,7 @@
 //! engine's tests check it). The AVX2 version exists because the compiler,
 //! left to itself, vectorises the facet test across four facets by gathering
 //! their coordinates one `f64` at a time, and keeps the vertex loop's indices
-//! in memory; written out, an application takes about a third fewer
+//! in memory; written out, an application takes about a quarter fewer
 //! instructions.
 //!
 //! Both read positions through *slots* ([`slot`]): a vertex index times four,
