@@ -292,9 +292,10 @@ mod avx2 {
         s
     }
 
-    /// [`Portable::any_degenerate`](super::Portable::any_degenerate)'s decisions, four facets at a time: the
-    /// lanes of the four squared vectors are summed `(0 + 1) + 2` after a
-    /// transpose (lane 3 is `+0`, and `x + 0 = x` for the non-negative `x`).
+    /// [`Portable::any_degenerate`](super::Portable::any_degenerate)'s
+    /// decisions, four facets at a time: the lanes of the four squared vectors
+    /// are summed `(0 + 1) + 2` after a transpose (lane 3 is `+0`, as every
+    /// position's fourth lane is, and `x + 0 = x` for the non-negative `x`).
     ///
     /// # Safety
     /// As for [`Kernel::any_degenerate`].
