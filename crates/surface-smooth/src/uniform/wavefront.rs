@@ -262,7 +262,8 @@ impl Uniform {
                     // SAFETY: the CPU has AVX2, just checked.
                     return unsafe { self.sweep_part_avx2(input, share, factors, limit, &failed) };
                 }
-                self.sweep_part::<Portable>(input, share, factors, limit, &failed)
+                // SAFETY: the portable kernels have no requirement.
+                unsafe { self.sweep_part::<Portable>(input, share, factors, limit, &failed) }
             })
             .collect::<Vec<bool>>()
             .into_iter()
@@ -283,14 +284,16 @@ impl Uniform {
         limit: f64,
         failed: &AtomicBool,
     ) -> bool {
-        self.sweep_part::<Avx2>(input, share, factors, limit, failed)
+        // SAFETY: the caller's promise.
+        unsafe { self.sweep_part::<Avx2>(input, share, factors, limit, failed) }
     }
 
     /// One thread's share of [`Uniform::sweep`].
     ///
-    /// With [`Avx2`], the CPU must have AVX2 (the callers check).
+    /// # Safety
+    /// With [`Avx2`], the CPU has AVX2.
     #[inline(always)]
-    fn sweep_part<K: Kernel>(
+    unsafe fn sweep_part<K: Kernel>(
         &self,
         input: &[P4],
         share: Share<'_>,
