@@ -17,13 +17,14 @@
 //! writing the other; every vertex sums its neighbours in a fixed order, so the
 //! result is bit-identical for any number of threads.
 //!
-//! Degenerate triangles are found in the same pass: each facet is owned by its
-//! lowest vertex, and each block of vertices first tests the facets it owns
-//! (one flat loop over a contiguous slice; their corners are neighbours, so
-//! the block's reads are in cache afterwards). The pass assumes no facet is
-//! degenerate; when some are, the few vertices on the edges they invalidate
-//! are recomputed from the same input buffer, which gives exactly the result
-//! of a pass that knew beforehand.
+//! Degenerate triangles are found in the same pass: each facet is owned by
+//! its lowest vertex, which tests it inside its own update from the
+//! differences `p − V_j` it has just computed (its row starts with the
+//! facet's other corners; see [`build`]); the few it cannot take that way
+//! are tested by each block of vertices in one flat loop over a contiguous
+//! slice. The pass assumes no facet is degenerate; when some are, the few
+//! vertices on the edges they invalidate are recomputed from the same input
+//! buffer, which gives exactly the result of a pass that knew beforehand.
 //! Collapsed facets (a repeated vertex) are degenerate in every step; the
 //! edges that only they hold are left out of the neighbour arrays once.
 //!
@@ -36,6 +37,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 use surface_core::Mesh;
 
+mod build;
 mod kernel;
 mod lanes;
 mod wavefront;
@@ -43,13 +45,16 @@ mod wavefront;
 #[cfg(target_arch = "x86_64")]
 use kernel::Avx2;
 pub(crate) use kernel::MAX_VERTICES;
-use kernel::{Kernel, Portable, below, slot, twice_area_squared, vertex};
+use kernel::{Fused, Kernel, Portable, below, slot, twice_area_squared, vertex};
 pub(crate) use lanes::P4;
 use lanes::{Ring, Values, Whole};
 pub(crate) use wavefront::Limits;
 
 /// Vertices per parallel task.
 const CHUNK: usize = 8192;
+
+/// The bit of [`Uniform::flags`] telling that a vertex moves.
+const MOVES: u8 = 4;
 
 /// Degrees below which [`Factor`] holds the quotient.
 const SMALL_DEGREE: usize = 16;
@@ -91,211 +96,36 @@ pub(crate) struct Uniform {
     /// Row starts of `neighbours`, `order.len() + 1` entries.
     offsets: Vec<u32>,
     /// Distinct neighbours of each vertex, as slots of new indices
-    /// ([`slot`]), ascending, except across edges held by collapsed facets
-    /// alone.
+    /// ([`slot`]): first the other corners of the facets it tests in its
+    /// update (its [`Fused`] bits), then the rest in ascending order; except
+    /// across edges held by collapsed facets alone.
     neighbours: Vec<u32>,
-    /// Whether each vertex (new index) moves.
-    moving: Vec<bool>,
+    /// Per vertex: its [`Fused`] bits (bit 0 needs two entries in its row,
+    /// bit 1 also bit 0 and three entries), and [`MOVES`] if it moves (it
+    /// has a neighbour and is not pinned). A vertex that does not move tests
+    /// nothing in its update.
+    flags: Vec<u8>,
+    /// Per vertex: the original index of the facet of each of its fused bits
+    /// (meaningless where the bit is clear).
+    fused_origin: Vec<[u32; 2]>,
     /// Row starts of `owned`, `order.len() + 1` entries.
     owned_offsets: Vec<u32>,
-    /// For each vertex, the non-collapsed facets it owns (it is their lowest
-    /// corner), as `[owner, b, c]` (slots of new indices) in winding order.
+    /// For each vertex, the other non-collapsed facets it owns (it is their
+    /// lowest corner), as `[owner, b, c]` (slots of new indices) in winding
+    /// order: its fallback list, tested apart from its update.
     owned: Vec<[u32; 3]>,
     /// Original facet index of each entry of `owned`.
     owned_origin: Vec<u32>,
     /// Collapsed facets (original indices, ascending): degenerate in every step.
     collapsed: Vec<u32>,
+    /// The mesh's facet count: each facet is fused, in `owned` or collapsed,
+    /// exactly once.
+    facet_count: usize,
     /// The tiles of the neighbour rows, for sweeps.
     tiles: wavefront::Tiles,
 }
 
-/// The facets owned by a run of vertices, while [`Uniform::new`] builds.
-struct OwnedPiece {
-    /// Facets owned by each vertex of the run.
-    counts: Vec<u32>,
-    /// Their entries of [`Uniform::owned`], vertex after vertex.
-    owned: Vec<[u32; 3]>,
-    /// Their original indices.
-    origin: Vec<u32>,
-}
-
-/// Breadth-first order over the neighbour graph, each component from its
-/// lowest vertex.
-fn breadth_first_order(mesh: &Mesh) -> Vec<u32> {
-    let graph = mesh.connectivity().vertex_neighbours();
-    let n = graph.rows();
-    let mut seen = vec![false; n];
-    let mut order = Vec::with_capacity(n);
-    for seed in 0..n {
-        if seen[seed] {
-            continue;
-        }
-        seen[seed] = true;
-        let mut head = order.len();
-        order.push(seed as u32);
-        while head < order.len() {
-            let v = order[head] as usize;
-            // The rows are read in an order unrelated to their place in
-            // memory: ask for the one a few vertices ahead in the queue.
-            if let Some(&ahead) = order.get(head + 8) {
-                prefetch_row(graph, ahead);
-            }
-            head += 1;
-            for &w in graph.row(v) {
-                if !seen[w as usize] {
-                    seen[w as usize] = true;
-                    order.push(w);
-                }
-            }
-        }
-    }
-    order
-}
-
 impl Uniform {
-    /// Builds the arrays; `pinned[v]` (original indices) keeps `v` in place.
-    pub(crate) fn new(mesh: &Mesh, pinned: &[bool]) -> Self {
-        let n = mesh.positions().len();
-        let order = breadth_first_order(mesh);
-        let mut rank = vec![0u32; n];
-        for (new, &old) in order.iter().enumerate() {
-            rank[old as usize] = new as u32;
-        }
-        let graph = mesh.connectivity().vertex_neighbours();
-        let mut offsets: Vec<u32> = Vec::with_capacity(n + 1);
-        offsets.push(0);
-        for &old in &order {
-            let last = *offsets.last().expect("starts with 0");
-            offsets.push(last + graph.row_len(old as usize) as u32);
-        }
-        let mut neighbours = vec![0u32; graph.values().len()];
-        {
-            let mut pieces = Vec::with_capacity(n.div_ceil(CHUNK));
-            let mut rest: &mut [u32] = &mut neighbours;
-            for start in (0..n).step_by(CHUNK) {
-                let end = (start + CHUNK).min(n);
-                let (head, tail) = rest.split_at_mut((offsets[end] - offsets[start]) as usize);
-                pieces.push((start, end, head));
-                rest = tail;
-            }
-            pieces.into_par_iter().for_each(|(start, end, out)| {
-                let mut at = 0;
-                let olds = &order[start..end];
-                for (k, &old) in olds.iter().enumerate() {
-                    if let Some(&ahead) = olds.get(k + PREFETCH) {
-                        prefetch_row(graph, ahead);
-                    }
-                    let row = &mut out[at..at + graph.row_len(old as usize)];
-                    for (s, &j) in row.iter_mut().zip(graph.row(old as usize)) {
-                        *s = slot(rank[j as usize]);
-                    }
-                    row.sort_unstable();
-                    at += row.len();
-                }
-            });
-        }
-        // The facets in new indices; those with a repeated corner apart.
-        let ranked: Vec<[u32; 3]> = mesh
-            .facets()
-            .par_iter()
-            .map(|f| f.map(|v| rank[v as usize]))
-            .collect();
-        let is_collapsed = |r: &[u32; 3]| r[0] == r[1] || r[1] == r[2] || r[0] == r[2];
-        let collapsed: Vec<u32> = ranked
-            .par_iter()
-            .enumerate()
-            .filter(|(_, r)| is_collapsed(r))
-            .map(|(k, _)| k as u32)
-            .collect();
-        // The edges that only collapsed facets hold leave the rows once.
-        let lone = Self::edges_within(mesh, &collapsed, &rank);
-        if !lone.is_empty() {
-            let mut kept = Vec::with_capacity(neighbours.len());
-            let mut starts = Vec::with_capacity(n + 1);
-            starts.push(0u32);
-            for i in 0..n {
-                for &j in &neighbours[offsets[i] as usize..offsets[i + 1] as usize] {
-                    let w = vertex(j) as u32;
-                    let key = ((i as u32).min(w), (i as u32).max(w));
-                    if lone.binary_search(&key).is_err() {
-                        kept.push(j);
-                    }
-                }
-                starts.push(kept.len() as u32);
-            }
-            (offsets, neighbours) = (starts, kept);
-        }
-        let moving: Vec<bool> = (0..n)
-            .map(|i| !pinned[order[i] as usize] && offsets[i + 1] > offsets[i])
-            .collect();
-        // Each vertex owns the facets of which it is the lowest corner, in
-        // ascending facet order, with its other two corners (in its row) in
-        // winding order.
-        let facets_of = mesh.connectivity().vertex_facets();
-        let pieces: Vec<OwnedPiece> = order
-            .par_chunks(CHUNK)
-            .enumerate()
-            .map(|(c, olds)| {
-                let mut piece = OwnedPiece {
-                    counts: Vec::with_capacity(olds.len()),
-                    owned: Vec::with_capacity(2 * olds.len()),
-                    origin: Vec::with_capacity(2 * olds.len()),
-                };
-                for (k, &old) in olds.iter().enumerate() {
-                    // Two steps of random reads: the facet rows, then the facets.
-                    if let Some(&far) = olds.get(k + 2 * PREFETCH) {
-                        prefetch_row(facets_of, far);
-                    }
-                    if let Some(&near) = olds.get(k + PREFETCH) {
-                        for &f in facets_of.row(near as usize) {
-                            prefetch(&ranked[f as usize]);
-                        }
-                    }
-                    let i = (c * CHUNK + k) as u32;
-                    let before = piece.owned.len();
-                    for &f in facets_of.row(old as usize) {
-                        let r = ranked[f as usize];
-                        if is_collapsed(&r) || r[0].min(r[1]).min(r[2]) != i {
-                            continue;
-                        }
-                        let at = r.iter().position(|&v| v == i).expect("the owner is a corner");
-                        piece.owned.push([i, r[(at + 1) % 3], r[(at + 2) % 3]].map(slot));
-                        piece.origin.push(f);
-                    }
-                    piece.counts.push((piece.owned.len() - before) as u32);
-                }
-                piece
-            })
-            .collect();
-        let mut owned_offsets = Vec::with_capacity(n + 1);
-        owned_offsets.push(0u32);
-        let total = pieces.iter().map(|p| p.owned.len()).sum();
-        let (mut owned, mut owned_origin) = (Vec::with_capacity(total), Vec::with_capacity(total));
-        for piece in pieces {
-            for c in piece.counts {
-                let last = *owned_offsets.last().expect("starts with 0");
-                owned_offsets.push(last + c);
-            }
-            owned.extend_from_slice(&piece.owned);
-            owned_origin.extend_from_slice(&piece.origin);
-        }
-        let tiles = wavefront::Tiles::new(&offsets, &neighbours);
-        let built = Self {
-            order,
-            rank,
-            offsets,
-            neighbours,
-            moving,
-            owned_offsets,
-            owned,
-            owned_origin,
-            collapsed,
-            tiles,
-        };
-        debug_assert_eq!(built.validate(), Ok(()));
-        built
-    }
-
     /// The edges (new indices, `lo < hi`, sorted) all of whose facets are in
     /// `facets` (original indices, ascending).
     fn edges_within(mesh: &Mesh, facets: &[u32], rank: &[u32]) -> Vec<(u32, u32)> {
@@ -324,7 +154,7 @@ impl Uniform {
 
     /// Vertices that do not move (pinned or without neighbours).
     pub(crate) fn pinned_count(&self) -> usize {
-        self.moving.iter().filter(|&&m| !m).count()
+        self.flags.iter().filter(|&&f| f & MOVES == 0).count()
     }
 
     /// Copies `positions` into `ordered` in the engine's order; returns
@@ -420,11 +250,7 @@ impl Uniform {
                 unsafe { self.step_chunk::<Portable>(k * CHUNK, out, src, &scale, limit) }
             })
             .collect();
-        let mut degenerate: Vec<u32> = found
-            .into_iter()
-            .flatten()
-            .map(|at| self.owned_origin[at as usize])
-            .collect();
+        let mut degenerate: Vec<u32> = found.into_iter().flatten().collect();
         if degenerate.is_empty() {
             // The edges of collapsed facets alone are out of the rows already.
             return self.collapsed.clone();
@@ -433,7 +259,7 @@ impl Uniform {
         degenerate.sort_unstable();
         let (invalid, affected) = self.invalid_edges(mesh, &degenerate);
         for (i, &hit) in affected.iter().enumerate() {
-            if hit && self.moving[i] {
+            if hit && self.moves(i) {
                 next[i] = self.without(i, cur, &scale, &invalid);
             }
         }
@@ -442,7 +268,7 @@ impl Uniform {
 
     /// One chunk of [`Uniform::step`]: the new positions of vertices
     /// `start .. start + out.len()` into `out`, and the facets they own that
-    /// are degenerate at `src` (indices into `owned`).
+    /// are degenerate at `src` (original indices).
     ///
     /// # Safety
     /// The chunk's vertices are vertices and `src` covers them all.
@@ -455,15 +281,16 @@ impl Uniform {
         scale: &Factor,
         limit: f64,
     ) -> Vec<u32> {
+        let vertices = start..start + out.len();
+        // SAFETY (all three): the caller's promise; `out` holds the chunk's
+        // vertices from `start` on.
+        let fused = unsafe { K::updates(self, vertices.clone(), src, scale, limit, out, |i| i - start) };
         let mut degenerate = Vec::new();
-        // SAFETY (all three): the caller's promise.
-        if unsafe { self.run_degenerate::<K>(start..start + out.len(), src, limit) } {
-            for i in start..start + out.len() {
-                unsafe { self.owned_degenerate(i, src, limit, |at| degenerate.push(at as u32)) };
+        if fused || unsafe { self.run_degenerate::<K>(vertices.clone(), src, limit) } {
+            for i in vertices {
+                unsafe { self.owned_degenerate(i, src, limit, |f| degenerate.push(f)) };
             }
         }
-        // SAFETY: as above; `out` holds the chunk's vertices from `start` on.
-        unsafe { K::updates(self, start..start + out.len(), src, scale, out, |i| i - start) };
         degenerate
     }
 
@@ -490,20 +317,32 @@ impl Uniform {
         &self.collapsed
     }
 
-    /// Calls `found` with the index (into `owned`) of each facet owned by
-    /// vertex `i` whose doubled area squared is below `limit` (or NaN) at
-    /// `src`. Its corners are neighbours of `i`, so their positions are in
-    /// cache.
+    /// Calls `found` with the original index of each facet owned by vertex
+    /// `i` (fused or in its fallback list) whose doubled area squared is
+    /// below `limit` (or NaN) at `src`. Its corners are neighbours of `i`, so
+    /// their positions are in cache.
     ///
     /// # Safety
     /// `i` is a vertex and `src.covers()` is at least the vertex count.
     #[inline(always)]
-    unsafe fn owned_degenerate(&self, i: usize, src: impl Values, limit: f64, mut found: impl FnMut(usize)) {
+    unsafe fn owned_degenerate(&self, i: usize, src: impl Values, limit: f64, mut found: impl FnMut(u32)) {
         // SAFETY: `i + 1 < owned_offsets.len()`, the offsets delimit `owned`
-        // and its corners are vertices, all by construction in `new` (and
-        // checked by `validate` in debug builds); `src` covers them.
+        // and its corners are vertices, and the fused bits have their corners
+        // in the row, all by construction in `new` (and checked by `validate`
+        // in debug builds); `src` covers them.
         unsafe {
             let p = src.at(slot(i as u32));
+            let fused = Fused::from(*self.flags.get_unchecked(i) & 3);
+            let row = *self.offsets.get_unchecked(i) as usize;
+            for bit in 0..2 {
+                if fused & (1 << bit) != 0 {
+                    let [b, c] =
+                        [row + bit, row + bit + 1].map(|k| src.at(*self.neighbours.get_unchecked(k)));
+                    if below(twice_area_squared(p, b, c), limit) {
+                        found(self.fused_origin.get_unchecked(i)[bit]);
+                    }
+                }
+            }
             let (from, to) = (
                 *self.owned_offsets.get_unchecked(i) as usize,
                 *self.owned_offsets.get_unchecked(i + 1) as usize,
@@ -511,14 +350,19 @@ impl Uniform {
             for k in from..to {
                 let [_, a, b] = *self.owned.get_unchecked(k);
                 if below(twice_area_squared(p, src.at(a), src.at(b)), limit) {
-                    found(k);
+                    found(*self.owned_origin.get_unchecked(k));
                 }
             }
         }
     }
 
-    /// Whether a facet owned by one of `vertices` is degenerate at `src`:
-    /// [`Uniform::owned_degenerate`] over a run of vertices, as one flat loop.
+    /// Whether vertex `i` moves.
+    fn moves(&self, i: usize) -> bool {
+        self.flags[i] & MOVES != 0
+    }
+
+    /// Whether a facet in the fallback list of one of `vertices` is
+    /// degenerate at `src`, as one flat loop.
     ///
     /// # Safety
     /// `vertices.end` is at most the vertex count and `src.covers()` at least;
@@ -534,7 +378,8 @@ impl Uniform {
     }
 
     /// The new positions of a run of vertices at `src`: vertex `i`'s goes to
-    /// `dst[index(i)]`.
+    /// `dst[index(i)]`. Returns whether one of their fused facets has a
+    /// doubled area squared below `limit`, or NaN, at `src`.
     ///
     /// # Safety
     /// `vertices.end` is at most the vertex count, `src` covers them all and
@@ -545,27 +390,29 @@ impl Uniform {
         vertices: Range<usize>,
         src: impl Values,
         factor: &Factor,
+        limit: f64,
         dst: &mut [P4],
         index: impl Fn(usize) -> usize,
-    ) {
+    ) -> bool {
         debug_assert!(vertices.end <= self.order.len() && src.covers() >= vertices.end);
+        let mut bad: Fused = 0;
         // SAFETY: `vertices.end < offsets.len()`, the offsets delimit
-        // `neighbours`, which holds slots of vertices, all by construction in
-        // `new` (and checked by `validate` in debug builds); `src` covers
-        // them. A moving vertex has a neighbour. The caller vouches for
-        // `index`.
+        // `neighbours`, which holds slots of vertices, and a vertex's fused
+        // bits fit its row, all by construction in `new` (and checked by
+        // `validate` in debug builds); `src` covers them. A moving vertex has
+        // a neighbour. The caller vouches for `index`.
         unsafe {
             let mut from = *self.offsets.get_unchecked(vertices.start) as usize;
             for i in vertices {
                 let to = *self.offsets.get_unchecked(i + 1) as usize;
                 let p = src.at(slot(i as u32));
-                let new = if *self.moving.get_unchecked(i) {
-                    K::update(
-                        p,
-                        self.neighbours.get_unchecked(from..to),
-                        src,
-                        factor.over(to - from),
-                    )
+                let flags = *self.flags.get_unchecked(i);
+                let new = if flags & MOVES != 0 {
+                    let row = self.neighbours.get_unchecked(from..to);
+                    let (new, found) =
+                        K::update(p, row, src, factor.over(to - from), Fused::from(flags & 3), limit);
+                    bad |= found;
+                    new
                 } else {
                     p
                 };
@@ -575,6 +422,7 @@ impl Uniform {
                 from = to;
             }
         }
+        bad != 0
     }
 
     /// Checks the invariants of the arrays that the unchecked reads of
@@ -599,31 +447,57 @@ impl Uniform {
         {
             return Err("order and rank are not inverse permutations".into());
         }
+        if self.flags.len() != n
+            || self.fused_origin.len() != n
+            || self.owned_origin.len() != self.owned.len()
+        {
+            return Err("per-vertex or per-facet arrays have the wrong length".into());
+        }
+        let mut tested: Vec<u32> = self.owned_origin.iter().chain(&self.collapsed).copied().collect();
         for i in 0..n {
             let row = &self.neighbours[self.offsets[i] as usize..self.offsets[i + 1] as usize];
-            if row.windows(2).any(|w| w[0] >= w[1])
+            let flags = self.flags[i];
+            let fused = Fused::from(flags & 3);
+            let higher = |c: &u32| vertex(*c) > i;
+            let mut sorted = row.to_vec();
+            sorted.sort_unstable();
+            if sorted.windows(2).any(|w| w[0] == w[1])
                 || row
                     .iter()
                     .any(|&j| j % 4 != 0 || vertex(j) >= n || vertex(j) == i)
             {
                 return Err(format!(
-                    "vertex {i}: its neighbours are not distinct vertices in ascending order"
+                    "vertex {i}: its neighbours are not distinct other vertices"
                 ));
+            }
+            // Entries at the front of the row for each value of the bits.
+            let front = [0, 2, usize::MAX, 3][fused as usize];
+            if flags & !(MOVES | 3) != 0
+                || (fused != 0 && flags & MOVES == 0)
+                || row.len() < front
+                || !row[..front].iter().all(higher)
+                || !row[front..].is_sorted()
+                || (flags & MOVES != 0 && row.is_empty())
+            {
+                return Err(format!("vertex {i}: its flags do not fit its row"));
+            }
+            for bit in 0..2 {
+                if fused & (1 << bit) != 0 {
+                    tested.push(self.fused_origin[i][bit]);
+                }
             }
             let owned = &self.owned[self.owned_offsets[i] as usize..self.owned_offsets[i + 1] as usize];
             if owned.iter().any(|&[o, a, b]| {
-                o != slot(i as u32)
-                    || [a, b]
-                        .iter()
-                        .any(|&c| vertex(c) <= i || row.binary_search(&c).is_err())
+                o != slot(i as u32) || [a, b].iter().any(|c| !higher(c) || !row.contains(c))
             }) {
                 return Err(format!(
                     "vertex {i}: a facet it owns has a corner that is not a higher neighbour"
                 ));
             }
         }
-        if self.moving.len() != n || self.owned_origin.len() != self.owned.len() {
-            return Err("per-vertex or per-facet arrays have the wrong length".into());
+        tested.sort_unstable();
+        if tested.len() != self.facet_count || tested.iter().enumerate().any(|(k, &f)| f as usize != k) {
+            return Err("facets are not each tested exactly once".into());
         }
         self.tiles.validate(&self.offsets, &self.neighbours)
     }
@@ -646,8 +520,9 @@ impl Uniform {
             return p;
         }
         // `update`'s kernel: with no edge left out, the same bits.
-        // SAFETY: the row holds slots of vertices, which `cur` covers.
-        unsafe { Portable::update(p, &kept, Whole(cur), factor.over(kept.len())) }
+        // SAFETY: the row holds slots of vertices, which `cur` covers; no
+        // facet is tested.
+        unsafe { Portable::update(p, &kept, Whole(cur), factor.over(kept.len()), 0, 0.0).0 }
     }
 }
 

@@ -1,5 +1,12 @@
-//! The two inner loops of an application: a vertex's new position, and the
-//! degenerate test over a run of facets.
+//! The two inner loops of an application: a vertex's new position, with the
+//! degenerate test of the facets it tests in passing, and the degenerate test
+//! over a run of facets.
+//!
+//! A vertex's update computes `p − V_j` for each neighbour `j`; when its row
+//! starts with the other corners of facets it owns ([`Fused`]), those
+//! differences are the edge vectors of the facets, and their areas cost a
+//! cross product each, without reading anything more. The facets that cannot
+//! be tested that way go through the flat loop.
 //!
 //! Each is written twice: with [`P4`]'s lane operations ([`Portable`]) and
 //! with AVX2 intrinsics ([`Avx2`]). Both make the same IEEE operations in the
@@ -34,6 +41,10 @@ pub(crate) const fn vertex(s: u32) -> usize {
 /// The most vertices that slots can address (`4 · (n − 1)` fits in a `u32`).
 pub(crate) const MAX_VERTICES: usize = 1 << 30;
 
+/// Which of the facets `(p, row[0], row[1])` and `(p, row[1], row[2])` a
+/// vertex's update tests: bit 0 for the first, bit 1 for the second.
+pub(crate) type Fused = u32;
+
 /// One implementation of the inner loops.
 pub(crate) trait Kernel {
     /// `p − (Σ_k (p − V[row[k]])) · q`, the sum taken in two chains, over
@@ -42,10 +53,14 @@ pub(crate) trait Kernel {
     /// term of a sum negates it exactly, and writing `p − V` lets the load of
     /// `V` be an operand of the subtraction.)
     ///
+    /// Also returns the bits of `fused` whose facet has a doubled area squared
+    /// ([`twice_area_squared`]) below `limit`, or NaN, at `src`.
+    ///
     /// # Safety
-    /// `row` (slots) is not empty and `src` covers all its vertices; with
-    /// [`Avx2`], the CPU has AVX2.
-    unsafe fn update(p: P4, row: &[u32], src: impl Values, q: f64) -> P4;
+    /// `row` (slots) is not empty and `src` covers all its vertices; bit 0 of
+    /// `fused` needs two entries in `row`, bit 1 three, and `row.len() == 1`
+    /// none; with [`Avx2`], the CPU has AVX2.
+    unsafe fn update(p: P4, row: &[u32], src: impl Values, q: f64, fused: Fused, limit: f64) -> (P4, Fused);
 
     /// Whether one of `facets` (`[a, b, c]` slots) has a doubled area squared
     /// ([`twice_area_squared`]) below `limit`, or NaN, at `src`.
@@ -64,23 +79,31 @@ pub(crate) trait Kernel {
         vertices: Range<usize>,
         src: impl Values,
         factor: &Factor,
+        limit: f64,
         dst: &mut [P4],
         index: impl Fn(usize) -> usize,
-    ) where
+    ) -> bool
+    where
         Self: Sized,
     {
         // SAFETY: the caller's promise.
-        unsafe { u.updates::<Self>(vertices, src, factor, dst, index) }
+        unsafe { u.updates::<Self>(vertices, src, factor, limit, dst, index) }
     }
 }
 
-/// `|(a − b) × (a − c)|²`, the doubled area squared of triangle `abc`, with
-/// the cross product's components in the order `z, x, y` (one lane rotation
-/// fewer) and summed `(z² + x²) + y²`.
+/// `|(a − b) × (a − c)|²`, the doubled area squared of triangle `abc`:
+/// [`cross_squared`] of its edge vectors from `a`.
 #[inline(always)]
 #[must_use]
 pub(crate) fn twice_area_squared(a: P4, b: P4, c: P4) -> f64 {
-    let (u, v) = (a - b, a - c);
+    cross_squared(a - b, a - c)
+}
+
+/// `|u × v|²`, with the cross product's components in the order `z, x, y`
+/// (one lane rotation fewer) and summed `(z² + x²) + y²`.
+#[inline(always)]
+#[must_use]
+pub(crate) fn cross_squared(u: P4, v: P4) -> f64 {
     let w = u * v.yzx() - u.yzx() * v;
     let s = (w * w).0;
     (s[0] + s[1]) + s[2]
@@ -100,31 +123,41 @@ pub(crate) struct Portable;
 
 impl Kernel for Portable {
     #[inline(always)]
-    unsafe fn update(p: P4, row: &[u32], src: impl Values, q: f64) -> P4 {
+    unsafe fn update(p: P4, row: &[u32], src: impl Values, q: f64, fused: Fused, limit: f64) -> (P4, Fused) {
         debug_assert!(!row.is_empty());
         // SAFETY: `k < row.len()` below, and `src` covers the row (the
         // caller's promise).
         let d = |k: usize| p - unsafe { src.at(*row.get_unchecked(k)) };
         let n = row.len();
+        let test = |d0: P4, d1: P4, d2: P4| {
+            let bit = |u, v| Fused::from(below(cross_squared(u, v), limit));
+            (bit(d0, d1) | bit(d1, d2) << 1) & fused
+        };
         // The most common degree, written out first: the loop's additions.
-        let sum = if n == 6 {
-            ((d(0) + d(2)) + d(4)) + ((d(1) + d(3)) + d(5))
+        let (sum, bad) = if n == 6 {
+            let [d0, d1, d2, d3, d4, d5] = std::array::from_fn(d);
+            (((d0 + d2) + d4) + ((d1 + d3) + d5), test(d0, d1, d2))
         } else if n == 1 {
-            d(0)
+            (d(0), 0)
         } else {
-            let (mut even, mut odd) = (d(0), d(1));
-            let mut k = 2;
+            let (d0, d1) = (d(0), d(1));
+            let (mut even, mut odd) = (d0, d1);
+            // Position 2 is an even one; with fewer entries, bit 1 is clear.
+            let (d2, mut k) = if n > 2 { (d(2), 3) } else { (d1, 2) };
+            if n > 2 {
+                even += d2;
+            }
             while k + 1 < n {
-                even += d(k);
-                odd += d(k + 1);
+                odd += d(k);
+                even += d(k + 1);
                 k += 2;
             }
             if k < n {
-                even += d(k);
+                odd += d(k);
             }
-            even + odd
+            (even + odd, test(d0, d1, d2))
         };
-        p - sum * q
+        (p - sum * q, bad)
     }
 
     #[inline(always)]
@@ -152,7 +185,7 @@ mod avx2 {
 
     use std::ops::Range;
 
-    use super::{Factor, Kernel, P4, Uniform, Values, below, twice_area_squared};
+    use super::{Factor, Fused, Kernel, P4, Uniform, Values, below, twice_area_squared};
 
     /// The inner loops in AVX2 intrinsics.
     #[derive(Clone, Copy, Debug)]
@@ -160,9 +193,16 @@ mod avx2 {
 
     impl Kernel for Avx2 {
         #[inline(always)]
-        unsafe fn update(p: P4, row: &[u32], src: impl Values, q: f64) -> P4 {
+        unsafe fn update(
+            p: P4,
+            row: &[u32],
+            src: impl Values,
+            q: f64,
+            fused: Fused,
+            limit: f64,
+        ) -> (P4, Fused) {
             // SAFETY: the caller's promise.
-            unsafe { update(p, row, src, q) }
+            unsafe { update(p, row, src, q, fused, limit) }
         }
 
         #[inline(always)]
@@ -177,11 +217,12 @@ mod avx2 {
             vertices: Range<usize>,
             src: impl Values,
             factor: &Factor,
+            limit: f64,
             dst: &mut [P4],
             index: impl Fn(usize) -> usize,
-        ) {
+        ) -> bool {
             // SAFETY: the caller's promise.
-            unsafe { updates(u, vertices, src, factor, dst, index) }
+            unsafe { updates(u, vertices, src, factor, limit, dst, index) }
         }
     }
 
@@ -197,11 +238,12 @@ mod avx2 {
         vertices: Range<usize>,
         src: impl Values,
         factor: &Factor,
+        limit: f64,
         dst: &mut [P4],
         index: impl Fn(usize) -> usize,
-    ) {
+    ) -> bool {
         // SAFETY: the caller's promise.
-        unsafe { u.updates::<Avx2>(vertices, src, factor, dst, index) }
+        unsafe { u.updates::<Avx2>(vertices, src, factor, limit, dst, index) }
     }
 
     /// The position at `slot`.
@@ -221,7 +263,7 @@ mod avx2 {
     /// As for [`Kernel::update`].
     #[inline]
     #[target_feature(enable = "avx2")]
-    unsafe fn update(p: P4, row: &[u32], src: impl Values, q: f64) -> P4 {
+    unsafe fn update(p: P4, row: &[u32], src: impl Values, q: f64, fused: Fused, limit: f64) -> (P4, Fused) {
         // SAFETY: `k < row.len()` below, the caller's promises; `P4` is 32
         // bytes aligned to 32.
         unsafe {
@@ -229,30 +271,64 @@ mod avx2 {
             let d = |k: usize| _mm256_sub_pd(pv, load(src, *row.get_unchecked(k)));
             let add = |a, b| _mm256_add_pd(a, b);
             let n = row.len();
-            let sum = if n == 6 {
-                add(add(add(d(0), d(2)), d(4)), add(add(d(1), d(3)), d(5)))
+            let (sum, bad) = if n == 6 {
+                let [d0, d1, d2, d3, d4, d5] = std::array::from_fn(d);
+                let sum = add(add(add(d0, d2), d4), add(add(d1, d3), d5));
+                (sum, fused_test(d0, d1, d2, fused, limit))
             } else if n == 1 {
-                d(0)
+                (d(0), 0)
             } else {
-                let (mut even, mut odd) = (d(0), d(1));
-                let mut k = 2;
+                let (d0, d1) = (d(0), d(1));
+                let (mut even, mut odd) = (d0, d1);
+                let (d2, mut k) = if n > 2 { (d(2), 3) } else { (d1, 2) };
+                if n > 2 {
+                    even = add(even, d2);
+                }
                 while k + 1 < n {
-                    even = add(even, d(k));
-                    odd = add(odd, d(k + 1));
+                    odd = add(odd, d(k));
+                    even = add(even, d(k + 1));
                     k += 2;
                 }
                 if k < n {
-                    even = add(even, d(k));
+                    odd = add(odd, d(k));
                 }
-                add(even, odd)
+                (add(even, odd), fused_test(d0, d1, d2, fused, limit))
             };
             let mut out = P4::ZERO;
             _mm256_store_pd(
                 out.0.as_mut_ptr(),
                 _mm256_sub_pd(pv, _mm256_mul_pd(sum, _mm256_set1_pd(q))),
             );
-            out
+            (out, bad)
         }
+    }
+
+    /// `u ⊙ v.yzx − u.yzx ⊙ v`, squared lane by lane, with the rotations
+    /// given.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn cross_lanes(u: __m256d, uy: __m256d, v: __m256d, vy: __m256d) -> __m256d {
+        let w = _mm256_sub_pd(_mm256_mul_pd(u, vy), _mm256_mul_pd(uy, v));
+        _mm256_mul_pd(w, w)
+    }
+
+    /// `[y, z, x, w]`: lanes 1, 2, 0, 3.
+    const YZX: i32 = 0b11_00_10_01;
+
+    /// [`Portable::update`](super::Portable::update)'s test of the facets
+    /// with edge vectors `(d0, d1)` and `(d1, d2)`: both squared cross
+    /// products summed `(0 + 1) + 2` side by side (lane 3 is `+0`, as in
+    /// [`any_degenerate`]).
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn fused_test(d0: __m256d, d1: __m256d, d2: __m256d, fused: Fused, limit: f64) -> Fused {
+        let [y0, y1, y2] = [d0, d1, d2].map(|d| _mm256_permute4x64_pd::<YZX>(d));
+        let (s01, s12) = (cross_lanes(d0, y0, d1, y1), cross_lanes(d1, y1, d2, y2));
+        // [s01.0 + s01.1, s12.0 + s12.1, s01.2, s12.2].
+        let h = _mm256_add_pd(_mm256_unpacklo_pd(s01, s12), _mm256_unpackhi_pd(s01, s12));
+        let area2 = _mm256_add_pd(h, _mm256_permute2f128_pd::<0x01>(h, h));
+        let below = _mm256_cmp_pd::<_CMP_NGE_UQ>(area2, _mm256_set1_pd(limit));
+        _mm256_movemask_pd(below) as Fused & fused
     }
 
     /// `(a − b) ⊙ (a − c).yzx − (a − b).yzx ⊙ (a − c)`, squared lane by lane.
@@ -268,13 +344,12 @@ mod avx2 {
             let a = load(src, a);
             let u = _mm256_sub_pd(a, load(src, b));
             let v = _mm256_sub_pd(a, load(src, c));
-            // [y, z, x, w]: lanes 1, 2, 0, 3.
-            const YZX: i32 = 0b11_00_10_01;
-            let w = _mm256_sub_pd(
-                _mm256_mul_pd(u, _mm256_permute4x64_pd::<YZX>(v)),
-                _mm256_mul_pd(_mm256_permute4x64_pd::<YZX>(u), v),
-            );
-            _mm256_mul_pd(w, w)
+            cross_lanes(
+                u,
+                _mm256_permute4x64_pd::<YZX>(u),
+                v,
+                _mm256_permute4x64_pd::<YZX>(v),
+            )
         }
     }
 
@@ -355,14 +430,27 @@ mod avx2 {
                 let src = Whole(&points);
                 let row: Vec<u32> = (1..=n as u32).map(super::super::slot).collect();
                 let q = (rng.unit() - 0.5) / n as f64;
-                // SAFETY: every slot is a point's; the CPU has AVX2 (checked).
-                let (a, b) = unsafe {
-                    (
-                        Portable::update(points[0], &row, src, q),
-                        Avx2::update(points[0], &row, src, q),
-                    )
-                };
-                assert_eq!(a.0.map(f64::to_bits), b.0.map(f64::to_bits), "round {round}");
+                // The fused facets' decisions, against the facet test's own
+                // arithmetic, at limits on either side of their areas.
+                let area = |k: usize| twice_area_squared(points[0], points[k + 1], points[(k + 2).min(n)]);
+                let all: Fused = [0, 0, 1, 3][n.min(3)];
+                for limit in [area(0), f64::from_bits(area(0).to_bits() + 1), area(1), 0.0] {
+                    for fused in [0, 1, 3].into_iter().filter(|&f| f & all == f) {
+                        // SAFETY: every slot is a point's; `fused` fits the
+                        // row; the CPU has AVX2 (checked).
+                        let (a, b) = unsafe {
+                            (
+                                Portable::update(points[0], &row, src, q, fused, limit),
+                                Avx2::update(points[0], &row, src, q, fused, limit),
+                            )
+                        };
+                        assert_eq!(a.0.0.map(f64::to_bits), b.0.0.map(f64::to_bits), "round {round}");
+                        let expected = (0..2)
+                            .filter(|&bit| fused & (1 << bit) != 0 && below(area(bit), limit))
+                            .fold(0, |bits, bit| bits | 1 << bit);
+                        assert_eq!((a.1, b.1), (expected, expected), "round {round}, limit {limit}");
+                    }
+                }
                 // Each facet's decision in each lane of a quad, at its own
                 // area (not below) and just above it (below).
                 let m = points.len();

@@ -20,10 +20,12 @@
 //! same expression from the same inputs as in a plain application, so the
 //! result is bit-identical to `K` plain applications, for any thread count.
 //!
-//! The sweep assumes that no facet is degenerate. Each facet is tested, by the
-//! thread that owns its owner vertex, at every application; if one is found,
-//! the sweep gives up and the caller redoes the block one plain application
-//! at a time, which handles degenerate facets exactly.
+//! The sweep assumes that no facet is degenerate. Each facet is tested at
+//! every application: inside its owner's update (also in halos, where it
+//! costs nothing more and finds only what the owning thread finds too), or
+//! in the fallback loop by the thread that owns its owner vertex. If one is
+//! found, the sweep gives up and the caller redoes the block one plain
+//! application at a time, which handles degenerate facets exactly.
 
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -81,7 +83,7 @@ pub(super) struct Tiles {
 }
 
 impl Tiles {
-    /// Reads the tile bounds off ascending neighbour rows (slots).
+    /// Reads the tile bounds off the neighbour rows (slots).
     pub(super) fn new(offsets: &[u32], neighbours: &[u32]) -> Self {
         let n = offsets.len() - 1;
         let (lo, hi): (Vec<u32>, Vec<u32>) = (0..n.div_ceil(TILE))
@@ -89,10 +91,9 @@ impl Tiles {
             .map(|t| {
                 let (mut lo, mut hi) = (t as u32, t as u32);
                 for i in t * TILE..((t + 1) * TILE).min(n) {
-                    let row = &neighbours[offsets[i] as usize..offsets[i + 1] as usize];
-                    if let (Some(&first), Some(&last)) = (row.first(), row.last()) {
-                        lo = lo.min((vertex(first) / TILE) as u32);
-                        hi = hi.max((vertex(last) / TILE) as u32);
+                    for &j in &neighbours[offsets[i] as usize..offsets[i + 1] as usize] {
+                        lo = lo.min((vertex(j) / TILE) as u32);
+                        hi = hi.max((vertex(j) / TILE) as u32);
                     }
                 }
                 (lo, hi)
@@ -181,7 +182,7 @@ impl Uniform {
     pub(crate) fn plan(&self, applications: usize, threads: usize, limits: Limits) -> Plan {
         let tiles = &self.tiles;
         let n = self.order.len();
-        let bytes = n * 2 * size_of::<P4>() + self.neighbours.len() * 4 + self.owned.len() * 12;
+        let bytes = n * (2 * size_of::<P4>() + 1) + self.neighbours.len() * 4 + self.owned.len() * 12;
         let plain = Plan {
             block: 1,
             parts: Vec::new(),
@@ -329,8 +330,8 @@ impl Uniform {
                     continue;
                 }
                 let vertices = tile * TILE..((tile + 1) * TILE).min(n);
-                // Each facet is tested once, by its owner's thread.
-                let test = own.contains(&tile).then_some(limit);
+                // Each fallback facet is tested once, by its owner's thread.
+                let test = own.contains(&tile);
                 let factor = &scales[a];
                 let [even, odd] = &mut *rings;
                 let last = a + 1 == k;
@@ -349,13 +350,17 @@ impl Uniform {
                 // holds from `base` on, and `i & mask` is inside a ring.
                 let ok = unsafe {
                     match (src, last) {
-                        (None, true) => self.tile::<K>(vertices, Whole(input), factor, test, out, into_out),
-                        (None, false) => self.tile::<K>(vertices, Whole(input), factor, test, dst, into_ring),
+                        (None, true) => {
+                            self.tile::<K>(vertices, Whole(input), factor, limit, test, out, into_out)
+                        }
+                        (None, false) => {
+                            self.tile::<K>(vertices, Whole(input), factor, limit, test, dst, into_ring)
+                        }
                         (Some(r), true) => {
-                            self.tile::<K>(vertices, Ring::new(r), factor, test, out, into_out)
+                            self.tile::<K>(vertices, Ring::new(r), factor, limit, test, out, into_out)
                         }
                         (Some(r), false) => {
-                            self.tile::<K>(vertices, Ring::new(r), factor, test, dst, into_ring)
+                            self.tile::<K>(vertices, Ring::new(r), factor, limit, test, dst, into_ring)
                         }
                     }
                 };
@@ -368,32 +373,36 @@ impl Uniform {
         true
     }
 
-    /// One application on the vertices of a tile: tests the facets they own
-    /// against `test`'s limit, if any (and returns `false`, writing nothing,
-    /// if one is degenerate), then writes each vertex `i`'s new position to
-    /// `dst[index(i)]`.
+    /// One application on the vertices of a tile: writes each vertex `i`'s
+    /// new position to `dst[index(i)]`, testing their fused facets and, if
+    /// `test`, their fallback facets against `limit`. Returns `false` if one
+    /// is degenerate.
     ///
     /// # Safety
     /// `vertices` are vertices, `src` covers them all and `index(i) <
     /// dst.len()` for each; with [`Avx2`], the CPU has AVX2.
     #[inline(always)]
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "one call site per pairing of source and destination"
+    )]
     unsafe fn tile<K: Kernel>(
         &self,
         vertices: Range<usize>,
         src: impl Values,
         factor: &Factor,
-        test: Option<f64>,
+        limit: f64,
+        test: bool,
         dst: &mut [P4],
         index: impl Fn(usize) -> usize,
     ) -> bool {
         // SAFETY: the caller's promise.
         unsafe {
-            if test.is_some_and(|limit| self.run_degenerate::<K>(vertices.clone(), src, limit)) {
+            if test && self.run_degenerate::<K>(vertices.clone(), src, limit) {
                 return false;
             }
-            K::updates(self, vertices, src, factor, dst, index);
+            !K::updates(self, vertices, src, factor, limit, dst, index)
         }
-        true
     }
 }
 
@@ -495,18 +504,31 @@ mod tests {
 
     #[test]
     fn a_sweep_gives_up_on_a_degenerate_facet() {
-        let (_, u, mut start) = sphere(0);
+        let (_, u, start) = sphere(0);
         // Flatten one facet: its owner moves onto the midpoint of the others.
-        let [_, a, b] = u.owned[u.owned.len() / 2].map(vertex);
-        let owner = (0..start.len())
-            .find(|&i| {
-                (u.owned_offsets[i] as usize..u.owned_offsets[i + 1] as usize).contains(&(u.owned.len() / 2))
-            })
-            .expect("every facet has an owner");
-        start[owner] = (start[a] + start[b]) * 0.5;
-        let mut plan = u.plan(4, 2, EVERYWHERE);
-        let mut out = vec![P4::ZERO; start.len()];
-        assert!(!u.sweep(&mut plan, &start, &mut out, &[0.5, -0.53, 0.5, -0.53], 1e-12));
+        let fused = |i: usize| u.flags[i] & 1 != 0;
+        let fallback = |i: usize| u.owned_offsets[i] < u.owned_offsets[i + 1];
+        for in_update in [true, false] {
+            let Some(owner) =
+                (start.len() / 2..start.len()).find(|&i| if in_update { fused(i) } else { fallback(i) })
+            else {
+                assert!(!in_update, "most facets are fused");
+                continue;
+            };
+            let [a, b] = if in_update {
+                let row = u.offsets[owner] as usize;
+                [u.neighbours[row], u.neighbours[row + 1]].map(vertex)
+            } else {
+                let [_, a, b] = u.owned[u.owned_offsets[owner] as usize];
+                [a, b].map(vertex)
+            };
+            let mut flat = start.clone();
+            flat[owner] = (start[a] + start[b]) * 0.5;
+            let mut plan = u.plan(4, 2, EVERYWHERE);
+            let mut out = vec![P4::ZERO; start.len()];
+            assert!(!u.sweep(&mut plan, &flat, &mut out, &[0.5, -0.53, 0.5, -0.53], 1e-12));
+            assert!(u.sweep(&mut plan, &start, &mut out, &[0.5, -0.53, 0.5, -0.53], 1e-12));
+        }
     }
 
     #[test]
