@@ -63,10 +63,21 @@ fn breadth_first_order(mesh: &Mesh) -> Vec<u32> {
     order
 }
 
-/// The facets a moving vertex tests in its update, among those it owns
-/// (`[b, c]`, slots): their indices in `owned`, and the corners its row
-/// starts with. A wedge if two share exactly one corner, else the first.
-fn choose_fused(owned: &[[u32; 2]]) -> Option<(Vec<usize>, Vec<u32>)> {
+/// The facets a moving vertex tests in its update, chosen among those it
+/// owns.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Choice {
+    /// Their indices among the owned facets: one, or two for a wedge.
+    which: [usize; 2],
+    /// The corners its row starts with (slots): two, or three for a wedge.
+    front: [u32; 3],
+    /// 1 or 2 facets.
+    count: usize,
+}
+
+/// [`Choice`] among the owned facets `[b, c]` (slots): a wedge if two share
+/// exactly one corner, else the first facet.
+fn choose_fused(owned: &[[u32; 2]]) -> Option<Choice> {
     for (x, &[b1, c1]) in owned.iter().enumerate() {
         for (y, &[b2, c2]) in owned.iter().enumerate().skip(x + 1) {
             let wedge = match () {
@@ -77,11 +88,19 @@ fn choose_fused(owned: &[[u32; 2]]) -> Option<(Vec<usize>, Vec<u32>)> {
                 () => None,
             };
             if let Some(front) = wedge {
-                return Some((vec![x, y], front.to_vec()));
+                return Some(Choice {
+                    which: [x, y],
+                    front,
+                    count: 2,
+                });
             }
         }
     }
-    owned.first().map(|&[b, c]| (vec![0], vec![b, c]))
+    owned.first().map(|&[b, c]| Choice {
+        which: [0, 0],
+        front: [b, c, 0],
+        count: 1,
+    })
 }
 
 /// Moves `front` (entries of `row`) to its start, in that order, keeping the
@@ -93,7 +112,11 @@ fn move_to_front(row: &mut [u32], front: &[u32]) {
                 .iter()
                 .position(|&r| r == s)
                 .expect("a fused corner is a neighbour");
-        row[at..=k].rotate_right(1);
+        // Rows are short: a plain loop, not a call to `memmove`.
+        for m in (at..k).rev() {
+            row[m + 1] = row[m];
+        }
+        row[at] = s;
     }
 }
 
@@ -208,13 +231,13 @@ impl Uniform {
                     let (mut fused, mut origin) = (0 as Fused, [0u32; 2]);
                     let mut taken: &[usize] = &[];
                     let chosen = if moves { choose_fused(&mine) } else { None };
-                    if let Some((which, front)) = &chosen {
-                        move_to_front(row, front);
-                        for (bit, &x) in which.iter().enumerate() {
+                    if let Some(c) = &chosen {
+                        move_to_front(row, &c.front[..c.count + 1]);
+                        taken = &c.which[..c.count];
+                        for (bit, &x) in taken.iter().enumerate() {
                             fused |= 1 << bit;
                             origin[bit] = from[x];
                         }
-                        taken = which;
                     }
                     piece.flags.push(fused as u8 | if moves { MOVES } else { 0 });
                     piece.fused_origin.push(origin);
@@ -286,10 +309,11 @@ mod tests {
     #[test]
     fn wedges_are_found_in_any_winding() {
         // Facets (i, 4, 8) and (i, 12, 8) share corner 8: a wedge 4, 8, 12.
-        let (which, front) = choose_fused(&[[16, 20], [4, 8], [12, 8]]).unwrap();
-        assert_eq!((which, front), (vec![1, 2], vec![4, 8, 12]));
+        let c = choose_fused(&[[16, 20], [4, 8], [12, 8]]).unwrap();
+        assert_eq!((c.which, c.front, c.count), ([1, 2], [4, 8, 12], 2));
         // Two facets on the same corners are not a wedge; no share, the first.
-        assert_eq!(choose_fused(&[[4, 8], [8, 4]]).unwrap(), (vec![0], vec![4, 8]));
+        let c = choose_fused(&[[4, 8], [8, 4]]).unwrap();
+        assert_eq!((c.which[0], &c.front[..2], c.count), (0, &[4, 8][..], 1));
         assert_eq!(choose_fused(&[]), None);
         let mut row = [4, 8, 12, 16, 20];
         move_to_front(&mut row, &[16, 4, 20]);
