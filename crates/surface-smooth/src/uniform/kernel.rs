@@ -135,7 +135,7 @@ impl Kernel for Portable {
         };
         // The most common degree, written out first: the loop's additions.
         let (sum, bad) = if n == 6 {
-            let [d0, d1, d2, d3, d4, d5] = std::array::from_fn(d);
+            let [d0, d1, d2, d3, d4, d5] = [d(0), d(1), d(2), d(3), d(4), d(5)];
             (((d0 + d2) + d4) + ((d1 + d3) + d5), test(d0, d1, d2))
         } else if n == 1 {
             (d(0), 0)
@@ -261,8 +261,7 @@ mod avx2 {
     ///
     /// # Safety
     /// As for [`Kernel::update`].
-    #[inline]
-    #[target_feature(enable = "avx2")]
+    #[inline(always)]
     unsafe fn update(p: P4, row: &[u32], src: impl Values, q: f64, fused: Fused, limit: f64) -> (P4, Fused) {
         // SAFETY: `k < row.len()` below, the caller's promises; `P4` is 32
         // bytes aligned to 32.
@@ -272,7 +271,7 @@ mod avx2 {
             let add = |a, b| _mm256_add_pd(a, b);
             let n = row.len();
             let (sum, bad) = if n == 6 {
-                let [d0, d1, d2, d3, d4, d5] = std::array::from_fn(d);
+                let [d0, d1, d2, d3, d4, d5] = [d(0), d(1), d(2), d(3), d(4), d(5)];
                 let sum = add(add(add(d0, d2), d4), add(add(d1, d3), d5));
                 (sum, fused_test(d0, d1, d2, fused, limit))
             } else if n == 1 {
