@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use surface_core::{Aabb, Mesh};
 
 use crate::cotangent::min_area;
-use crate::uniform::{Limits, MAX_VERTICES, P4, Uniform};
+use crate::uniform::{Limits, MAX_VERTICES, P4, Target, Uniform};
 use crate::{Boundary, Method, SmoothError, SmoothOptions, SmoothReport, Status, implicit};
 
 /// A smoother for one mesh and one set of options.
@@ -179,10 +179,13 @@ impl<'m> Smoother<'m> {
         let kept = self.buffers.try_lock().ok().and_then(|mut b| b.take());
         let [mut cur, mut next] = kept.unwrap_or_else(|| u.buffers());
         let finite = u.gather(positions, &mut cur);
-        let report = finite.then(|| self.apply(u, applications, &factor, &mut cur, &mut next));
-        if report.is_some() {
-            u.scatter(&cur, positions);
-        }
+        let report = finite.then(|| {
+            let (report, written) = self.apply(u, applications, &factor, [&mut cur, &mut next], positions);
+            if !written {
+                u.scatter(&cur, positions);
+            }
+            report
+        });
         if let Ok(mut b) = self.buffers.try_lock() {
             *b = Some([cur, next]);
         }
@@ -190,14 +193,16 @@ impl<'m> Smoother<'m> {
     }
 
     /// Makes the applications on `cur` (engine order), `next` being scratch.
+    /// Returns whether the result went straight to `positions` (a final sweep
+    /// writes there); if not, it is in `cur`.
     fn apply(
         &self,
         u: &Uniform,
         applications: usize,
         factor: &dyn Fn(usize) -> f64,
-        cur: &mut Vec<P4>,
-        next: &mut Vec<P4>,
-    ) -> SmoothReport {
+        [cur, next]: [&mut Vec<P4>; 2],
+        positions: &mut [DVec3],
+    ) -> (SmoothReport, bool) {
         let twice_min_area = self.twice_min_area;
         let (mut worst, mut steps) = (0usize, 0usize);
         let mut plan = u.plan(applications, rayon::current_num_threads(), self.limits);
@@ -206,13 +211,25 @@ impl<'m> Smoother<'m> {
         // time (such facets tend to stay).
         let blocks = applications.div_ceil(plan.block);
         let mut block = applications.div_ceil(blocks.max(1));
-        let mut k = 0;
+        let (mut k, mut written) = (0, false);
         while k < applications {
             let len = block.min(applications - k);
             if len >= 2 {
                 let factors: Vec<f64> = (k..k + len).map(factor).collect();
-                if u.sweep(&mut plan, cur, next, &factors, twice_min_area) {
-                    std::mem::swap(cur, next);
+                // The last sweep writes the caller's positions; if it meets a
+                // degenerate facet, they are all written again at the end.
+                let end = k + len == applications;
+                let target = if end {
+                    Target::Caller(&mut *positions)
+                } else {
+                    Target::Engine(next)
+                };
+                if u.sweep(&mut plan, cur, target, &factors, twice_min_area) {
+                    if end {
+                        written = true;
+                    } else {
+                        std::mem::swap(cur, next);
+                    }
                     if !u.collapsed().is_empty() {
                         worst = worst.max(u.collapsed().len());
                         steps += len;
@@ -232,7 +249,7 @@ impl<'m> Smoother<'m> {
             }
             k += len;
         }
-        SmoothReport {
+        let report = SmoothReport {
             status: if steps == 0 {
                 Status::Ok
             } else {
@@ -245,7 +262,8 @@ impl<'m> Smoother<'m> {
             solves: 0,
             pinned_vertices: u.pinned_count(),
             volume_scale: None,
-        }
+        };
+        (report, written)
     }
 }
 

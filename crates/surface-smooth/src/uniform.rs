@@ -47,8 +47,8 @@ use kernel::Avx2;
 pub(crate) use kernel::MAX_VERTICES;
 use kernel::{Fused, Kernel, Portable, below, slot, twice_area_squared, vertex};
 pub(crate) use lanes::P4;
-use lanes::{Ring, Values, Whole};
-pub(crate) use wavefront::Limits;
+use lanes::{Ring, RingSink, Run, Scatter, Sink, Values, Whole};
+pub(crate) use wavefront::{Limits, Target};
 
 /// Vertices per parallel task.
 const CHUNK: usize = 8192;
@@ -284,7 +284,19 @@ impl Uniform {
         let vertices = start..start + out.len();
         // SAFETY (all three): the caller's promise; `out` holds the chunk's
         // vertices from `start` on.
-        let fused = unsafe { K::updates(self, vertices.clone(), src, scale, limit, out, |i| i - start) };
+        let fused = unsafe {
+            K::updates(
+                self,
+                vertices.clone(),
+                src,
+                scale,
+                limit,
+                Run {
+                    data: out,
+                    base: start,
+                },
+            )
+        };
         let mut degenerate = Vec::new();
         if fused || unsafe { self.run_degenerate::<K>(vertices.clone(), src, limit) } {
             for i in vertices {
@@ -377,13 +389,12 @@ impl Uniform {
         }
     }
 
-    /// The new positions of a run of vertices at `src`: vertex `i`'s goes to
-    /// `dst[index(i)]`. Returns whether one of their fused facets has a
+    /// The new positions of a run of vertices at `src`, written to `dst`. Returns whether one of their fused facets has a
     /// doubled area squared below `limit`, or NaN, at `src`.
     ///
     /// # Safety
     /// `vertices.end` is at most the vertex count, `src` covers them all and
-    /// `index(i) < dst.len()` for each; with [`Avx2`], the CPU has AVX2.
+    /// `dst` was made for them; with [`Avx2`], the CPU has AVX2.
     #[inline(always)]
     unsafe fn updates<K: Kernel>(
         &self,
@@ -391,8 +402,7 @@ impl Uniform {
         src: impl Values,
         factor: &Factor,
         limit: f64,
-        dst: &mut [P4],
-        index: impl Fn(usize) -> usize,
+        mut dst: impl Sink,
     ) -> bool {
         debug_assert!(vertices.end <= self.order.len() && src.covers() >= vertices.end);
         let mut bad: Fused = 0;
@@ -400,7 +410,7 @@ impl Uniform {
         // `neighbours`, which holds slots of vertices, and a vertex's fused
         // bits fit its row, all by construction in `new` (and checked by
         // `validate` in debug builds); `src` covers them. A moving vertex has
-        // a neighbour. The caller vouches for `index`.
+        // a neighbour. The caller vouches for `dst`.
         unsafe {
             let mut from = *self.offsets.get_unchecked(vertices.start) as usize;
             for i in vertices {
@@ -416,9 +426,7 @@ impl Uniform {
                 } else {
                     p
                 };
-                let at = index(i);
-                debug_assert!(at < dst.len());
-                *dst.get_unchecked_mut(at) = new;
+                dst.put(i, new);
                 from = to;
             }
         }

@@ -23,7 +23,7 @@
 
 use std::ops::Range;
 
-use super::lanes::{P4, Values};
+use super::lanes::{P4, Sink, Values};
 use super::{Factor, Uniform};
 
 /// Vertex `v`'s slot.
@@ -80,14 +80,13 @@ pub(crate) trait Kernel {
         src: impl Values,
         factor: &Factor,
         limit: f64,
-        dst: &mut [P4],
-        index: impl Fn(usize) -> usize,
+        dst: impl Sink,
     ) -> bool
     where
         Self: Sized,
     {
         // SAFETY: the caller's promise.
-        unsafe { u.updates::<Self>(vertices, src, factor, limit, dst, index) }
+        unsafe { u.updates::<Self>(vertices, src, factor, limit, dst) }
     }
 }
 
@@ -185,7 +184,7 @@ mod avx2 {
 
     use std::ops::Range;
 
-    use super::{Factor, Fused, Kernel, P4, Uniform, Values, below, twice_area_squared};
+    use super::{Factor, Fused, Kernel, P4, Sink, Uniform, Values, below, twice_area_squared};
 
     /// The inner loops in AVX2 intrinsics.
     #[derive(Clone, Copy, Debug)]
@@ -218,11 +217,10 @@ mod avx2 {
             src: impl Values,
             factor: &Factor,
             limit: f64,
-            dst: &mut [P4],
-            index: impl Fn(usize) -> usize,
+            dst: impl Sink,
         ) -> bool {
             // SAFETY: the caller's promise.
-            unsafe { updates(u, vertices, src, factor, limit, dst, index) }
+            unsafe { updates(u, vertices, src, factor, limit, dst) }
         }
     }
 
@@ -239,11 +237,10 @@ mod avx2 {
         src: impl Values,
         factor: &Factor,
         limit: f64,
-        dst: &mut [P4],
-        index: impl Fn(usize) -> usize,
+        dst: impl Sink,
     ) -> bool {
         // SAFETY: the caller's promise.
-        unsafe { u.updates::<Avx2>(vertices, src, factor, limit, dst, index) }
+        unsafe { u.updates::<Avx2>(vertices, src, factor, limit, dst) }
     }
 
     /// The position at `slot`.

@@ -7,6 +7,7 @@
 //! the AVX2 kernels make the same operations with intrinsics (see
 //! [`kernel`](super::kernel)).
 
+use std::marker::PhantomData;
 use std::ops::{Add, AddAssign, Mul, Sub};
 
 use glam::DVec3;
@@ -162,6 +163,102 @@ impl Values for Ring<'_> {
         debug_assert!(slot % 4 == 0);
         // SAFETY: `(slot & mask) / 4 < len`, whatever the slot.
         unsafe { self.data.as_ptr().cast::<f64>().add((slot & self.mask) as usize) }
+    }
+}
+
+/// Where an application writes the new positions: a run of engine-order
+/// positions ([`Run`]), a ring ([`RingSink`]), or the caller's positions in
+/// their own order ([`Scatter`]). The kernels are compiled for each.
+pub(crate) trait Sink {
+    /// Writes vertex `i`'s new position.
+    ///
+    /// # Safety
+    /// `i` is one of the vertices the sink was made for.
+    unsafe fn put(&mut self, i: usize, p: P4);
+}
+
+/// Vertices `base ..` at `data[i − base]`.
+#[derive(Debug)]
+pub(crate) struct Run<'a> {
+    pub(crate) data: &'a mut [P4],
+    pub(crate) base: usize,
+}
+
+impl Sink for Run<'_> {
+    #[inline(always)]
+    unsafe fn put(&mut self, i: usize, p: P4) {
+        debug_assert!(i >= self.base && i - self.base < self.data.len());
+        // SAFETY: the caller's promise: `i` is in the run.
+        unsafe { *self.data.get_unchecked_mut(i - self.base) = p };
+    }
+}
+
+/// Vertex `i` at `data[i mod len]`, for a power-of-two length.
+#[derive(Debug)]
+pub(crate) struct RingSink<'a> {
+    data: &'a mut [P4],
+    mask: usize,
+}
+
+impl<'a> RingSink<'a> {
+    /// # Panics
+    /// If the length is not a power of two.
+    pub(crate) fn new(data: &'a mut [P4]) -> Self {
+        assert!(data.len().is_power_of_two(), "a ring's length is a power of two");
+        let mask = data.len() - 1;
+        Self { data, mask }
+    }
+}
+
+impl Sink for RingSink<'_> {
+    #[inline(always)]
+    unsafe fn put(&mut self, i: usize, p: P4) {
+        // SAFETY: `i & mask < len`, whatever `i`.
+        unsafe { *self.data.get_unchecked_mut(i & self.mask) = p };
+    }
+}
+
+/// Vertex `i` at `positions[order[i]]`, in the caller's order: several
+/// threads may each hold one, for distinct vertices.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Scatter<'a> {
+    positions: *mut DVec3,
+    /// A permutation of `0 .. positions.len()`.
+    order: &'a [u32],
+    _positions: PhantomData<&'a mut [DVec3]>,
+}
+
+// SAFETY: a `Scatter` writes `positions[order[i]]` for the vertices `i` its
+// holder was given; the holders of copies are given distinct vertices (the
+// condition of `Scatter::new`), and `order` is a permutation, so no element is
+// written by two threads.
+unsafe impl Send for Scatter<'_> {}
+
+impl<'a> Scatter<'a> {
+    /// # Safety
+    /// `order` is a permutation of `0 .. positions.len()`, and each copy made
+    /// of the result is used for vertices that no other copy is used for.
+    pub(crate) unsafe fn new(positions: &'a mut [DVec3], order: &'a [u32]) -> Self {
+        assert_eq!(positions.len(), order.len(), "one position per vertex");
+        Self {
+            positions: positions.as_mut_ptr(),
+            order,
+            _positions: PhantomData,
+        }
+    }
+}
+
+impl Sink for Scatter<'_> {
+    #[inline(always)]
+    unsafe fn put(&mut self, i: usize, p: P4) {
+        debug_assert!(i < self.order.len());
+        // SAFETY: `i` is a vertex (the caller's promise), `order[i]` an index
+        // of `positions` (a permutation), written by this holder alone.
+        unsafe {
+            self.positions
+                .add(*self.order.get_unchecked(i) as usize)
+                .write(p.into())
+        };
     }
 }
 

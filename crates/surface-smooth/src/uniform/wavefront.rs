@@ -34,7 +34,11 @@ use rayon::prelude::*;
 
 #[cfg(target_arch = "x86_64")]
 use super::Avx2;
-use super::{Factor, Kernel, P4, Portable, Ring, Uniform, Values, Whole, vertex};
+use glam::DVec3;
+
+use super::{
+    Factor, Kernel, P4, Portable, Ring, RingSink, Run, Scatter, Sink, Uniform, Values, Whole, vertex,
+};
 
 /// Vertices per tile.
 pub(super) const TILE: usize = 128;
@@ -166,12 +170,30 @@ pub(crate) struct Plan {
     rings: Vec<[Vec<P4>; 2]>,
 }
 
+/// Where a sweep writes its result.
+#[derive(Debug)]
+pub(crate) enum Target<'a> {
+    /// In engine order.
+    Engine(&'a mut [P4]),
+    /// Straight into the caller's positions, in their order: the last
+    /// application of a run then needs no copy back.
+    Caller(&'a mut [DVec3]),
+}
+
+/// Where one thread of a sweep writes its result.
+enum Out<'a> {
+    /// The engine-order positions of its tiles.
+    Engine(&'a mut [P4]),
+    /// The caller's positions.
+    Caller(Scatter<'a>),
+}
+
 /// What one thread of a sweep owns.
 struct Share<'a> {
     /// Its tiles.
     own: Range<usize>,
     /// The output positions of its tiles.
-    out: &'a mut [P4],
+    out: Out<'a>,
     /// Its ring buffers, at least [`Tiles::ring_len`]`(k)` long for a block
     /// of `k`.
     rings: &'a mut [Vec<P4>; 2],
@@ -223,7 +245,8 @@ impl Uniform {
 
     /// Applies `factors` (one per application) to `input`, writing the result
     /// to `output`, when no facet is degenerate on the way. Returns `false`
-    /// (and `output` holds nothing useful) when some facet is.
+    /// (and `output` holds nothing useful: the caller's positions, if they
+    /// are the target, are partly overwritten) when some facet is.
     ///
     /// # Panics
     /// If `plan` is for plain applications, or `factors` has fewer than two
@@ -232,7 +255,7 @@ impl Uniform {
         &self,
         plan: &mut Plan,
         input: &[P4],
-        output: &mut [P4],
+        output: Target<'_>,
         factors: &[f64],
         twice_min_area: f64,
     ) -> bool {
@@ -243,16 +266,33 @@ impl Uniform {
         let n = self.order.len();
         let limit = twice_min_area * twice_min_area;
         let mut pieces = Vec::with_capacity(plan.parts.len());
-        let mut rest = output;
-        for (own, rings) in plan.parts.iter().zip(&mut plan.rings) {
-            let len = (own.end * TILE).min(n) - own.start * TILE;
-            let (head, tail) = rest.split_at_mut(len);
-            pieces.push(Share {
-                own: own.clone(),
-                out: head,
-                rings,
-            });
-            rest = tail;
+        match output {
+            Target::Engine(output) => {
+                let mut rest = output;
+                for (own, rings) in plan.parts.iter().zip(&mut plan.rings) {
+                    let len = (own.end * TILE).min(n) - own.start * TILE;
+                    let (head, tail) = rest.split_at_mut(len);
+                    pieces.push(Share {
+                        own: own.clone(),
+                        out: Out::Engine(head),
+                        rings,
+                    });
+                    rest = tail;
+                }
+            }
+            Target::Caller(positions) => {
+                // SAFETY: `order` is a permutation of the vertices (checked by
+                // `validate` in debug builds), and each part writes the
+                // vertices of its own tiles alone, which are disjoint.
+                let scatter = unsafe { Scatter::new(positions, &self.order) };
+                for (own, rings) in plan.parts.iter().zip(&mut plan.rings) {
+                    pieces.push(Share {
+                        own: own.clone(),
+                        out: Out::Caller(scatter),
+                        rings,
+                    });
+                }
+            }
         }
         let failed = AtomicBool::new(false);
         pieces
@@ -302,7 +342,7 @@ impl Uniform {
         limit: f64,
         failed: &AtomicBool,
     ) -> bool {
-        let Share { own, out, rings } = share;
+        let Share { own, mut out, rings } = share;
         let n = self.order.len();
         let k = factors.len();
         let scales: Vec<Factor> = factors.iter().map(|&f| Factor::new(f)).collect();
@@ -313,7 +353,6 @@ impl Uniform {
             ring.is_power_of_two() && ring >= self.tiles.ring_len(k) && rings[1].len() == ring,
             "rings long enough for the block"
         );
-        let mask = ring - 1;
         assert_eq!(input.len(), n, "one position per vertex");
         let base = own.start * TILE;
         let (first, last) = (ranges[0].start, ranges[0].end + (k - 1) * lag);
@@ -341,26 +380,29 @@ impl Uniform {
                     _ => (Some(odd), even),
                 };
                 // The last application writes the thread's own tiles, the
-                // others their ring.
-                let into_out = |i: usize| i - base;
-                let into_ring = |i: usize| i & mask;
-                // SAFETY: the tile's vertices are vertices; `input` covers
-                // them all (checked above) and a ring covers any index. The
-                // last application's tiles are the thread's own, which `out`
-                // holds from `base` on, and `i & mask` is inside a ring.
+                // others their ring. SAFETY: the tile's vertices are
+                // vertices; `input` covers them all (checked above) and a ring
+                // covers any index. The last application's tiles are the
+                // thread's own, which `out` holds from `base` on (or the
+                // caller's positions, all of them).
                 let ok = unsafe {
-                    match (src, last) {
-                        (None, true) => {
-                            self.tile::<K>(vertices, Whole(input), factor, limit, test, out, into_out)
+                    let (v, f) = (vertices, factor);
+                    match (src, last, &mut out) {
+                        (None, false, _) => {
+                            self.tile::<K>(v, Whole(input), f, limit, test, RingSink::new(dst))
                         }
-                        (None, false) => {
-                            self.tile::<K>(vertices, Whole(input), factor, limit, test, dst, into_ring)
+                        (Some(r), false, _) => {
+                            self.tile::<K>(v, Ring::new(r), f, limit, test, RingSink::new(dst))
                         }
-                        (Some(r), true) => {
-                            self.tile::<K>(vertices, Ring::new(r), factor, limit, test, out, into_out)
+                        (None, true, Out::Engine(o)) => {
+                            self.tile::<K>(v, Whole(input), f, limit, test, Run { data: o, base })
                         }
-                        (Some(r), false) => {
-                            self.tile::<K>(vertices, Ring::new(r), factor, limit, test, dst, into_ring)
+                        (Some(r), true, Out::Engine(o)) => {
+                            self.tile::<K>(v, Ring::new(r), f, limit, test, Run { data: o, base })
+                        }
+                        (None, true, Out::Caller(c)) => self.tile::<K>(v, Whole(input), f, limit, test, *c),
+                        (Some(r), true, Out::Caller(c)) => {
+                            self.tile::<K>(v, Ring::new(r), f, limit, test, *c)
                         }
                     }
                 };
@@ -373,19 +415,15 @@ impl Uniform {
         true
     }
 
-    /// One application on the vertices of a tile: writes each vertex `i`'s
-    /// new position to `dst[index(i)]`, testing their fused facets and, if
+    /// One application on the vertices of a tile: writes their new positions
+    /// to `dst`, testing their fused facets and, if
     /// `test`, their fallback facets against `limit`. Returns `false` if one
     /// is degenerate.
     ///
     /// # Safety
-    /// `vertices` are vertices, `src` covers them all and `index(i) <
-    /// dst.len()` for each; with [`Avx2`], the CPU has AVX2.
+    /// `vertices` are vertices, `src` covers them all and `dst` was made for
+    /// them; with [`Avx2`], the CPU has AVX2.
     #[inline(always)]
-    #[expect(
-        clippy::too_many_arguments,
-        reason = "one call site per pairing of source and destination"
-    )]
     unsafe fn tile<K: Kernel>(
         &self,
         vertices: Range<usize>,
@@ -393,15 +431,14 @@ impl Uniform {
         factor: &Factor,
         limit: f64,
         test: bool,
-        dst: &mut [P4],
-        index: impl Fn(usize) -> usize,
+        dst: impl Sink,
     ) -> bool {
         // SAFETY: the caller's promise.
         unsafe {
             if test && self.run_degenerate::<K>(vertices.clone(), src, limit) {
                 return false;
             }
-            !K::updates(self, vertices, src, factor, limit, dst, index)
+            !K::updates(self, vertices, src, factor, limit, dst)
         }
     }
 }
@@ -461,10 +498,15 @@ mod tests {
                     let mut plan = u.plan(k, threads, EVERYWHERE);
                     assert_eq!(plan.block, k);
                     let mut out = vec![P4::ZERO; start.len()];
-                    assert!(u.sweep(&mut plan, &start, &mut out, &factors, 1e-20));
+                    assert!(u.sweep(&mut plan, &start, Target::Engine(&mut out), &factors, 1e-20));
+                    let expected = plain(&mesh, &u, &start, &factors);
+                    assert!(out == expected, "{threads} threads, {k} applications");
+                    // Into the caller's order: the same values, permuted.
+                    let mut positions = vec![DVec3::NAN; start.len()];
+                    assert!(u.sweep(&mut plan, &start, Target::Caller(&mut positions), &factors, 1e-20));
                     assert!(
-                        out == plain(&mesh, &u, &start, &factors),
-                        "{threads} threads, {k} applications"
+                        (0..start.len()).all(|i| positions[u.order[i] as usize] == DVec3::from(expected[i])),
+                        "{threads} threads, {k} applications, caller's order"
                     );
                 }
             }
@@ -526,8 +568,20 @@ mod tests {
             flat[owner] = (start[a] + start[b]) * 0.5;
             let mut plan = u.plan(4, 2, EVERYWHERE);
             let mut out = vec![P4::ZERO; start.len()];
-            assert!(!u.sweep(&mut plan, &flat, &mut out, &[0.5, -0.53, 0.5, -0.53], 1e-12));
-            assert!(u.sweep(&mut plan, &start, &mut out, &[0.5, -0.53, 0.5, -0.53], 1e-12));
+            assert!(!u.sweep(
+                &mut plan,
+                &flat,
+                Target::Engine(&mut out),
+                &[0.5, -0.53, 0.5, -0.53],
+                1e-12
+            ));
+            assert!(u.sweep(
+                &mut plan,
+                &start,
+                Target::Engine(&mut out),
+                &[0.5, -0.53, 0.5, -0.53],
+                1e-12
+            ));
         }
     }
 
