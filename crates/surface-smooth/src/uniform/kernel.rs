@@ -177,9 +177,10 @@ pub(crate) use avx2::Avx2;
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use std::arch::x86_64::{
-        __m256d, _CMP_NGE_UQ, _mm256_add_pd, _mm256_cmp_pd, _mm256_load_pd, _mm256_movemask_pd,
-        _mm256_mul_pd, _mm256_or_pd, _mm256_permute2f128_pd, _mm256_permute4x64_pd, _mm256_set1_pd,
-        _mm256_setzero_pd, _mm256_store_pd, _mm256_sub_pd, _mm256_unpackhi_pd, _mm256_unpacklo_pd,
+        __m256d, _CMP_GE_OQ, _CMP_NGE_UQ, _mm256_add_pd, _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_load_pd,
+        _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd, _mm256_permute2f128_pd, _mm256_permute4x64_pd,
+        _mm256_set_epi64x, _mm256_set1_pd, _mm256_setzero_pd, _mm256_store_pd, _mm256_sub_pd,
+        _mm256_testz_pd, _mm256_unpackhi_pd, _mm256_unpacklo_pd,
     };
 
     use std::ops::Range;
@@ -312,18 +313,31 @@ mod avx2 {
     const YZX: i32 = 0b11_00_10_01;
 
     /// [`Portable::update`](super::Portable::update)'s test of the facets
-    /// with edge vectors `(d0, d1)` and `(d1, d2)`: both squared cross
-    /// products summed `(0 + 1) + 2` side by side (lane 3 is `+0`, as in
-    /// [`any_degenerate`]).
+    /// with edge vectors `(d0, d1)` and `(d1, d2)`: the same decisions.
+    ///
+    /// Usually a squared component of each cross product is at or above the
+    /// limit on its own, and then so is the sum that the exact test compares
+    /// (adding a non-negative term never lowers a sum, rounding included), so
+    /// the facets are decided without summing. Otherwise both squared cross
+    /// products are summed `(0 + 1) + 2` side by side (lane 3 is `+0`, as in
+    /// [`any_degenerate`]) and compared. A NaN is never at or above the limit,
+    /// so it takes the exact way, which reports it.
     #[inline]
     #[target_feature(enable = "avx2")]
     fn fused_test(d0: __m256d, d1: __m256d, d2: __m256d, fused: Fused, limit: f64) -> Fused {
         let [y0, y1, y2] = [d0, d1, d2].map(|d| _mm256_permute4x64_pd::<YZX>(d));
         let (s01, s12) = (cross_lanes(d0, y0, d1, y1), cross_lanes(d1, y1, d2, y2));
+        let limits = _mm256_set1_pd(limit);
+        // The sign bits of lanes 0, 1 and 2.
+        let xyz = _mm256_castsi256_pd(_mm256_set_epi64x(0, -1, -1, -1));
+        let large = |s| _mm256_testz_pd(_mm256_cmp_pd::<_CMP_GE_OQ>(s, limits), xyz) == 0;
+        if large(s01) && large(s12) {
+            return 0;
+        }
         // [s01.0 + s01.1, s12.0 + s12.1, s01.2, s12.2].
         let h = _mm256_add_pd(_mm256_unpacklo_pd(s01, s12), _mm256_unpackhi_pd(s01, s12));
         let area2 = _mm256_add_pd(h, _mm256_permute2f128_pd::<0x01>(h, h));
-        let below = _mm256_cmp_pd::<_CMP_NGE_UQ>(area2, _mm256_set1_pd(limit));
+        let below = _mm256_cmp_pd::<_CMP_NGE_UQ>(area2, limits);
         _mm256_movemask_pd(below) as Fused & fused
     }
 
