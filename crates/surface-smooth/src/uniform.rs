@@ -47,7 +47,7 @@ use kernel::Avx2;
 pub(crate) use kernel::MAX_VERTICES;
 use kernel::{Fused, Kernel, Portable, below, slot, twice_area_squared, vertex};
 pub(crate) use lanes::P4;
-use lanes::{Ring, RingSink, Run, Scatter, Sink, Values, Whole};
+use lanes::{Ring, RingSink, Run, Scatter, Sink, Values, Whole, Window};
 pub(crate) use wavefront::{Limits, Target};
 
 /// Vertices per parallel task.

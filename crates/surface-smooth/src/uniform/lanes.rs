@@ -100,7 +100,8 @@ pub(crate) trait Values: Copy {
     /// The first lane of the vertex at `slot`, unchecked.
     ///
     /// # Safety
-    /// `slot` is a multiple of four and `slot / 4 < self.covers()`.
+    /// `slot` is a multiple of four and `slot / 4 < self.covers()`; for a
+    /// [`Window`], its vertex is also in the window's period.
     unsafe fn ptr(&self, slot: u32) -> *const f64;
 
     /// The vertex at `slot`.
@@ -163,6 +164,57 @@ impl Values for Ring<'_> {
         debug_assert!(slot % 4 == 0);
         // SAFETY: `(slot & mask) / 4 < len`, whatever the slot.
         unsafe { self.data.as_ptr().cast::<f64>().add((slot & self.mask) as usize) }
+    }
+}
+
+/// Vertex `j` at `data[j − start]`, for the vertices `start .. start +
+/// len` of one period of a [`Ring`]: the same reads as the ring's for them,
+/// without the wrap. A tile whose neighbours all lie in one period reads
+/// its ring this way.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Window<'a> {
+    /// The ring, whose first element is vertex `start`.
+    data: &'a [P4],
+    /// `slot(start)`.
+    first: u32,
+}
+
+impl<'a> Window<'a> {
+    /// The period of `ring` that starts at vertex `start`.
+    ///
+    /// # Panics
+    /// If `start` is not a multiple of the ring's length or its slot
+    /// overflows a `u32`.
+    pub(crate) fn new(ring: &'a [P4], start: usize) -> Self {
+        assert!(
+            start % ring.len() == 0,
+            "a period starts at a multiple of the ring's length"
+        );
+        let first = u32::try_from(start * 4).expect("slots fit in a u32");
+        Self { data: ring, first }
+    }
+}
+
+impl Values for Window<'_> {
+    fn covers(&self) -> usize {
+        usize::MAX
+    }
+
+    #[inline(always)]
+    unsafe fn ptr(&self, slot: u32) -> *const f64 {
+        debug_assert!(
+            slot % 4 == 0 && slot >= self.first && ((slot - self.first) / 4) < self.data.len() as u32
+        );
+        // SAFETY: the slot's vertex is in the period (the caller's promise),
+        // so the offset is inside the ring. Computed from the slot directly,
+        // the address is one scaled add from a base that is outside the
+        // ring unless the period is the first: `wrapping_sub` keeps that
+        // intermediate pointer free of conditions.
+        self.data
+            .as_ptr()
+            .cast::<f64>()
+            .wrapping_sub(self.first as usize)
+            .wrapping_add(slot as usize)
     }
 }
 
@@ -265,6 +317,19 @@ impl Sink for Scatter<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_window_reads_what_its_ring_reads_in_its_period() {
+        let ring: Vec<P4> = (0..8).map(|k| P4([k as f64, 0.0, 0.0, 0.0])).collect();
+        for start in [0, 8, 24] {
+            let (window, wrapped) = (Window::new(&ring, start), Ring::new(&ring));
+            for v in start..start + 8 {
+                let slot = 4 * v as u32;
+                // SAFETY: every slot's vertex is in the window's period.
+                assert_eq!(unsafe { window.at(slot) }, unsafe { wrapped.at(slot) });
+            }
+        }
+    }
 
     #[test]
     fn operations_match_dvec3_bit_for_bit() {

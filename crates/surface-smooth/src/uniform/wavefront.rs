@@ -37,7 +37,7 @@ use super::Avx2;
 use glam::DVec3;
 
 use super::{
-    Factor, Kernel, P4, Portable, Ring, RingSink, Run, Scatter, Sink, Uniform, Values, Whole, vertex,
+    Factor, Kernel, P4, Portable, Ring, RingSink, Run, Scatter, Sink, Uniform, Values, Whole, Window, vertex,
 };
 
 /// Vertices per tile.
@@ -150,6 +150,15 @@ impl Tiles {
             .max()
             .map_or(tiles.end, |&h| h as usize + 1);
         lo.min(tiles.start)..hi.max(tiles.end)
+    }
+
+    /// The first vertex of the period of a ring of `len` vertices (a
+    /// multiple of [`TILE`]) that holds every neighbour of `tile`'s vertices,
+    /// if one does.
+    fn period(&self, tile: usize, len: usize) -> Option<usize> {
+        let start = tile * TILE / len * len;
+        let (lo, hi) = (self.lo[tile] as usize * TILE, (self.hi[tile] as usize + 1) * TILE);
+        (lo >= start && hi <= start + len).then_some(start)
     }
 
     /// Ring-buffer length (vertices, a power of two) for blocks of `k`.
@@ -385,25 +394,27 @@ impl Uniform {
                 // covers any index. The last application's tiles are the
                 // thread's own, which `out` holds from `base` on (or the
                 // caller's positions, all of them).
+                // A tile whose neighbours lie in one period of the ring reads
+                // it without the wrap.
                 let ok = unsafe {
                     let (v, f) = (vertices, factor);
-                    match (src, last, &mut out) {
-                        (None, false, _) => {
-                            self.tile::<K>(v, Whole(input), f, limit, test, RingSink::new(dst))
-                        }
-                        (Some(r), false, _) => {
-                            self.tile::<K>(v, Ring::new(r), f, limit, test, RingSink::new(dst))
-                        }
-                        (None, true, Out::Engine(o)) => {
-                            self.tile::<K>(v, Whole(input), f, limit, test, Run { data: o, base })
-                        }
-                        (Some(r), true, Out::Engine(o)) => {
-                            self.tile::<K>(v, Ring::new(r), f, limit, test, Run { data: o, base })
-                        }
-                        (None, true, Out::Caller(c)) => self.tile::<K>(v, Whole(input), f, limit, test, *c),
-                        (Some(r), true, Out::Caller(c)) => {
-                            self.tile::<K>(v, Ring::new(r), f, limit, test, *c)
-                        }
+                    macro_rules! into {
+                        ($src:expr) => {
+                            match (last, &mut out) {
+                                (false, _) => self.tile::<K>(v, $src, f, limit, test, RingSink::new(dst)),
+                                (true, Out::Engine(o)) => {
+                                    self.tile::<K>(v, $src, f, limit, test, Run { data: o, base })
+                                }
+                                (true, Out::Caller(c)) => self.tile::<K>(v, $src, f, limit, test, *c),
+                            }
+                        };
+                    }
+                    match src {
+                        None => into!(Whole(input)),
+                        Some(r) => match self.tiles.period(tile, r.len()) {
+                            Some(start) => into!(Window::new(r, start)),
+                            None => into!(Ring::new(r)),
+                        },
                     }
                 };
                 if !ok {
