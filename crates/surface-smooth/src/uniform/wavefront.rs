@@ -60,14 +60,14 @@ pub(crate) struct Limits {
 
 impl Limits {
     /// For caches of 2–4 MiB per core: half of it for the values in flight,
-    /// the rest for the neighbour arrays. Below 1 MiB (about 9k vertices)
-    /// plain applications are as fast: measured here, they won up to 7k
-    /// vertices, and sweeps from 10k on (20k facets: 1.25 → 0.77 ms for ten
-    /// applications), though the mesh is cached either way, by fewer
-    /// parallel dispatches.
+    /// the rest for the neighbour arrays. Below 768 KiB (about 8.5k
+    /// vertices, at some 90 bytes each) plain applications are as fast:
+    /// measured here, they won up to 7k vertices, and sweeps from 10k on
+    /// (20k facets: 1.25 → 0.77 ms for ten applications), though the mesh is
+    /// cached either way, by fewer parallel dispatches.
     pub(crate) const DEFAULT: Self = Self {
         ring_bytes: 1 << 20,
-        cached_bytes: 1 << 20,
+        cached_bytes: 768 << 10,
         max_halo: 0.25,
     };
 }
