@@ -14,7 +14,11 @@
 use rayon::prelude::*;
 use surface_core::Mesh;
 
+use super::wavefront::TILE;
 use super::{CHUNK, Fused, MOVES, PREFETCH, Uniform, prefetch, prefetch_row, slot, vertex, wavefront};
+
+// A run of `CHUNK` vertices is whole tiles.
+const _: () = assert!(CHUNK % TILE == 0);
 
 /// What a run of vertices owns, while [`Uniform::new`] builds.
 struct OwnedPiece {
@@ -28,6 +32,9 @@ struct OwnedPiece {
     owned: Vec<[u32; 3]>,
     /// Their original indices.
     origin: Vec<u32>,
+    /// The bounds of the run's tiles, read off its rows once they are in
+    /// their final order ([`wavefront::bounds`]).
+    tiles: Vec<(u32, u32)>,
 }
 
 /// Breadth-first order over the neighbour graph, each component from its
@@ -200,6 +207,7 @@ impl Uniform {
                     counts: Vec::with_capacity(olds.len()),
                     owned: Vec::new(),
                     origin: Vec::new(),
+                    tiles: Vec::with_capacity(olds.len().div_ceil(TILE)),
                 };
                 let (mut mine, mut from) = (Vec::new(), Vec::new());
                 for (k, &old) in olds.iter().enumerate() {
@@ -250,6 +258,14 @@ impl Uniform {
                     }
                     piece.counts.push((piece.owned.len() - before) as u32);
                 }
+                // The run's tiles, while its rows are in cache.
+                for t in (start..end).step_by(TILE) {
+                    let rows = (t..(t + TILE).min(end)).map(|i| {
+                        let at = (offsets[i] - offsets[start]) as usize;
+                        &rows[at..at + (offsets[i + 1] - offsets[i]) as usize]
+                    });
+                    piece.tiles.push(wavefront::bounds(t / TILE, rows));
+                }
                 piece
             })
             .collect();
@@ -257,7 +273,15 @@ impl Uniform {
         owned_offsets.push(0u32);
         let (mut flags, mut fused_origin) = (Vec::with_capacity(n), Vec::with_capacity(n));
         let (mut owned, mut owned_origin) = (Vec::new(), Vec::new());
+        let (mut lo, mut hi) = (
+            Vec::with_capacity(n.div_ceil(TILE)),
+            Vec::with_capacity(n.div_ceil(TILE)),
+        );
         for piece in pieces {
+            for (l, h) in piece.tiles {
+                lo.push(l);
+                hi.push(h);
+            }
             for c in piece.counts {
                 let last = *owned_offsets.last().expect("starts with 0");
                 owned_offsets.push(last + c);
@@ -267,7 +291,7 @@ impl Uniform {
             owned.extend_from_slice(&piece.owned);
             owned_origin.extend_from_slice(&piece.origin);
         }
-        let tiles = wavefront::Tiles::new(&offsets, &neighbours);
+        let tiles = wavefront::Tiles::from_bounds(lo, hi);
         let built = Self {
             order,
             rank,

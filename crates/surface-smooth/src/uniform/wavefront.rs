@@ -93,16 +93,16 @@ impl Tiles {
         let (lo, hi): (Vec<u32>, Vec<u32>) = (0..n.div_ceil(TILE))
             .into_par_iter()
             .map(|t| {
-                let (mut lo, mut hi) = (t as u32, t as u32);
-                for i in t * TILE..((t + 1) * TILE).min(n) {
-                    for &j in &neighbours[offsets[i] as usize..offsets[i + 1] as usize] {
-                        lo = lo.min((vertex(j) / TILE) as u32);
-                        hi = hi.max((vertex(j) / TILE) as u32);
-                    }
-                }
-                (lo, hi)
+                let rows = (t * TILE..((t + 1) * TILE).min(n))
+                    .map(|i| &neighbours[offsets[i] as usize..offsets[i + 1] as usize]);
+                bounds(t, rows)
             })
             .unzip();
+        Self::from_bounds(lo, hi)
+    }
+
+    /// The tiles with the given bounds, those [`bounds`] gives for each.
+    pub(super) fn from_bounds(lo: Vec<u32>, hi: Vec<u32>) -> Self {
         let lag = lo
             .iter()
             .zip(&hi)
@@ -165,6 +165,19 @@ impl Tiles {
     fn ring_len(&self, k: usize) -> usize {
         ((k + 3) * self.lag + 2).next_power_of_two() * TILE
     }
+}
+
+/// The lowest and the highest tile holding a neighbour of one of the
+/// vertices of `tile`, whose rows (slots) are given, or the tile itself.
+pub(super) fn bounds<'a>(tile: usize, rows: impl Iterator<Item = &'a [u32]>) -> (u32, u32) {
+    let (mut lo, mut hi) = (tile as u32, tile as u32);
+    for row in rows {
+        if let (Some(&first), Some(&last)) = (row.iter().min(), row.iter().max()) {
+            lo = lo.min((vertex(first) / TILE) as u32);
+            hi = hi.max((vertex(last) / TILE) as u32);
+        }
+    }
+    (lo, hi)
 }
 
 /// How the applications of a run are grouped.
