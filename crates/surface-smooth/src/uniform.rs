@@ -47,7 +47,7 @@ use kernel::Avx2;
 pub(crate) use kernel::MAX_VERTICES;
 use kernel::{Fused, Kernel, Portable, below, slot, twice_area_squared, vertex};
 pub(crate) use lanes::P4;
-use lanes::{Ring, RingSink, Run, Scatter, Sink, Values, Whole, Window};
+use lanes::{Ring, Run, Scatter, Sink, Values, Whole, Window};
 pub(crate) use wavefront::{Limits, Target};
 
 /// Vertices per parallel task.
@@ -55,6 +55,11 @@ const CHUNK: usize = 8192;
 
 /// The bit of [`Uniform::flags`] telling that a vertex moves.
 const MOVES: u8 = 4;
+
+/// The bit of [`Uniform::flags`] telling that a vertex moves and has six
+/// neighbours, the most common degree: its update takes a path without the
+/// row length.
+const SIX: u8 = 8;
 
 /// Degrees below which [`Factor`] holds the quotient.
 const SMALL_DEGREE: usize = 16;
@@ -101,9 +106,9 @@ pub(crate) struct Uniform {
     /// across edges held by collapsed facets alone.
     neighbours: Vec<u32>,
     /// Per vertex: its [`Fused`] bits (bit 0 needs two entries in its row,
-    /// bit 1 also bit 0 and three entries), and [`MOVES`] if it moves (it
-    /// has a neighbour and is not pinned). A vertex that does not move tests
-    /// nothing in its update.
+    /// bit 1 also bit 0 and three entries), [`MOVES`] if it moves (it
+    /// has a neighbour and is not pinned), and [`SIX`] if it also has six
+    /// neighbours. A vertex that does not move tests nothing in its update.
     flags: Vec<u8>,
     /// Per vertex: the original index of the facet of each of its fused bits
     /// (meaningless where the bit is clear).
@@ -284,19 +289,7 @@ impl Uniform {
         let vertices = start..start + out.len();
         // SAFETY (all three): the caller's promise; `out` holds the chunk's
         // vertices from `start` on.
-        let fused = unsafe {
-            K::updates(
-                self,
-                vertices.clone(),
-                src,
-                scale,
-                limit,
-                Run {
-                    data: out,
-                    base: start,
-                },
-            )
-        };
+        let fused = unsafe { K::updates(self, vertices.clone(), src, scale, limit, Run::new(out, start)) };
         let mut degenerate = Vec::new();
         if fused || unsafe { self.run_degenerate::<K>(vertices.clone(), src, limit) } {
             for i in vertices {
@@ -413,21 +406,35 @@ impl Uniform {
         // a neighbour. The caller vouches for `dst`.
         unsafe {
             let mut from = *self.offsets.get_unchecked(vertices.start) as usize;
+            let q6 = factor.over(6);
             for i in vertices {
-                let to = *self.offsets.get_unchecked(i + 1) as usize;
                 let p = src.at(slot(i as u32));
                 let flags = *self.flags.get_unchecked(i);
-                let new = if flags & MOVES != 0 {
-                    let row = self.neighbours.get_unchecked(from..to);
-                    let (new, found) =
-                        K::update(p, row, src, factor.over(to - from), Fused::from(flags & 3), limit);
+                let fused = Fused::from(flags & 3);
+                let new = if flags & SIX != 0 {
+                    let row = &*self
+                        .neighbours
+                        .get_unchecked(from..from + 6)
+                        .as_ptr()
+                        .cast::<[u32; 6]>();
+                    from += 6;
+                    let (new, found) = K::update6(p, row, src, q6, fused, limit);
                     bad |= found;
                     new
                 } else {
-                    p
+                    let to = *self.offsets.get_unchecked(i + 1) as usize;
+                    let new = if flags & MOVES != 0 {
+                        let row = self.neighbours.get_unchecked(from..to);
+                        let (new, found) = K::update(p, row, src, factor.over(to - from), fused, limit);
+                        bad |= found;
+                        new
+                    } else {
+                        p
+                    };
+                    from = to;
+                    new
                 };
                 dst.put(i, new);
-                from = to;
             }
         }
         bad != 0
@@ -480,8 +487,9 @@ impl Uniform {
             }
             // Entries at the front of the row for each value of the bits.
             let front = [0, 2, usize::MAX, 3][fused as usize];
-            if flags & !(MOVES | 3) != 0
+            if flags & !(SIX | MOVES | 3) != 0
                 || (fused != 0 && flags & MOVES == 0)
+                || (flags & SIX != 0) != (flags & MOVES != 0 && row.len() == 6)
                 || row.len() < front
                 || !row[..front].iter().all(higher)
                 || !row[front..].is_sorted()

@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use surface_core::Mesh;
 
 use super::wavefront::TILE;
-use super::{CHUNK, Fused, MOVES, PREFETCH, Uniform, prefetch, prefetch_row, slot, vertex, wavefront};
+use super::{CHUNK, Fused, MOVES, PREFETCH, SIX, Uniform, prefetch, prefetch_row, slot, vertex, wavefront};
 
 // A run of `CHUNK` vertices is whole tiles.
 const _: () = assert!(CHUNK % TILE == 0);
@@ -247,7 +247,12 @@ impl Uniform {
                             origin[bit] = from[x];
                         }
                     }
-                    piece.flags.push(fused as u8 | if moves { MOVES } else { 0 });
+                    let kind = match (moves, row.len()) {
+                        (true, 6) => MOVES | SIX,
+                        (true, _) => MOVES,
+                        (false, _) => 0,
+                    };
+                    piece.flags.push(fused as u8 | kind);
                     piece.fused_origin.push(origin);
                     let before = piece.owned.len();
                     for (x, (&[b, c], &f)) in mine.iter().zip(&from).enumerate() {

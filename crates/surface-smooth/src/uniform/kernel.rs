@@ -62,6 +62,20 @@ pub(crate) trait Kernel {
     /// none; with [`Avx2`], the CPU has AVX2.
     unsafe fn update(p: P4, row: &[u32], src: impl Values, q: f64, fused: Fused, limit: f64) -> (P4, Fused);
 
+    /// [`Kernel::update`] for a row of six, the most common length: the same
+    /// operations without the length's branches.
+    ///
+    /// # Safety
+    /// As for [`Kernel::update`].
+    unsafe fn update6(
+        p: P4,
+        row: &[u32; 6],
+        src: impl Values,
+        q: f64,
+        fused: Fused,
+        limit: f64,
+    ) -> (P4, Fused);
+
     /// Whether one of `facets` (`[a, b, c]` slots) has a doubled area squared
     /// ([`twice_area_squared`]) below `limit`, or NaN, at `src`.
     ///
@@ -132,10 +146,9 @@ impl Kernel for Portable {
             let bit = |u, v| Fused::from(below(cross_squared(u, v), limit));
             (bit(d0, d1) | bit(d1, d2) << 1) & fused
         };
-        // The most common degree, written out first: the loop's additions.
         let (sum, bad) = if n == 6 {
-            let [d0, d1, d2, d3, d4, d5] = [d(0), d(1), d(2), d(3), d(4), d(5)];
-            (((d0 + d2) + d4) + ((d1 + d3) + d5), test(d0, d1, d2))
+            // SAFETY: the row has six entries.
+            return unsafe { Self::update6(p, &*row.as_ptr().cast::<[u32; 6]>(), src, q, fused, limit) };
         } else if n == 1 {
             (d(0), 0)
         } else {
@@ -157,6 +170,23 @@ impl Kernel for Portable {
             (even + odd, test(d0, d1, d2))
         };
         (p - sum * q, bad)
+    }
+
+    #[inline(always)]
+    unsafe fn update6(
+        p: P4,
+        row: &[u32; 6],
+        src: impl Values,
+        q: f64,
+        fused: Fused,
+        limit: f64,
+    ) -> (P4, Fused) {
+        // SAFETY: `src` covers the row (the caller's promise).
+        let [d0, d1, d2, d3, d4, d5] = row.map(|s| p - unsafe { src.at(s) });
+        // The loop's additions of `update`, written out.
+        let sum = ((d0 + d2) + d4) + ((d1 + d3) + d5);
+        let bit = |u, v| Fused::from(below(cross_squared(u, v), limit));
+        (p - sum * q, (bit(d0, d1) | bit(d1, d2) << 1) & fused)
     }
 
     #[inline(always)]
@@ -203,6 +233,19 @@ mod avx2 {
         ) -> (P4, Fused) {
             // SAFETY: the caller's promise.
             unsafe { update(p, row, src, q, fused, limit) }
+        }
+
+        #[inline(always)]
+        unsafe fn update6(
+            p: P4,
+            row: &[u32; 6],
+            src: impl Values,
+            q: f64,
+            fused: Fused,
+            limit: f64,
+        ) -> (P4, Fused) {
+            // SAFETY: the caller's promise.
+            unsafe { update6(p, row, src, q, fused, limit) }
         }
 
         #[inline(always)]
@@ -269,9 +312,7 @@ mod avx2 {
             let add = |a, b| _mm256_add_pd(a, b);
             let n = row.len();
             let (sum, bad) = if n == 6 {
-                let [d0, d1, d2, d3, d4, d5] = [d(0), d(1), d(2), d(3), d(4), d(5)];
-                let sum = add(add(add(d0, d2), d4), add(add(d1, d3), d5));
-                (sum, fused_test(d0, d1, d2, fused, limit))
+                return update6(p, &*row.as_ptr().cast::<[u32; 6]>(), src, q, fused, limit);
             } else if n == 1 {
                 (d(0), 0)
             } else {
@@ -291,6 +332,36 @@ mod avx2 {
                 }
                 (add(even, odd), fused_test(d0, d1, d2, fused, limit))
             };
+            let mut out = P4::ZERO;
+            _mm256_store_pd(
+                out.0.as_mut_ptr(),
+                _mm256_sub_pd(pv, _mm256_mul_pd(sum, _mm256_set1_pd(q))),
+            );
+            (out, bad)
+        }
+    }
+
+    /// [`Portable::update6`](super::Portable::update6)'s operations.
+    ///
+    /// # Safety
+    /// As for [`Kernel::update`].
+    #[inline(always)]
+    unsafe fn update6(
+        p: P4,
+        row: &[u32; 6],
+        src: impl Values,
+        q: f64,
+        fused: Fused,
+        limit: f64,
+    ) -> (P4, Fused) {
+        // SAFETY: the caller's promises; `P4` is 32 bytes aligned to 32.
+        unsafe {
+            let pv = _mm256_load_pd(p.0.as_ptr());
+            let d = |k: usize| _mm256_sub_pd(pv, load(src, row[k]));
+            let add = |a, b| _mm256_add_pd(a, b);
+            let [d0, d1, d2, d3, d4, d5] = [d(0), d(1), d(2), d(3), d(4), d(5)];
+            let sum = add(add(add(d0, d2), d4), add(add(d1, d3), d5));
+            let bad = fused_test(d0, d1, d2, fused, limit);
             let mut out = P4::ZERO;
             _mm256_store_pd(
                 out.0.as_mut_ptr(),

@@ -8,9 +8,11 @@
 //! [`kernel`](super::kernel)).
 
 use std::marker::PhantomData;
-use std::ops::{Add, AddAssign, Mul, Sub};
+use std::ops::{Add, AddAssign, Mul, Range, Sub};
 
 use glam::DVec3;
+
+use super::kernel::slot;
 
 /// A point or vector as `[x, y, z, 0]`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -89,10 +91,11 @@ impl Mul<f64> for P4 {
     }
 }
 
-/// The positions an application reads: a whole buffer ([`Whole`]) or a ring
-/// of a power-of-two length ([`Ring`]), addressed by slot (vertex index times
-/// four, [`slot`](super::kernel::slot)). The kernels are compiled for each,
-/// so that reads from a whole buffer do no masking.
+/// The positions an application reads, addressed by slot (vertex index
+/// times four, [`slot`](super::kernel::slot)): a whole buffer ([`Whole`]),
+/// one period of a ring buffer ([`Window`]) or two consecutive periods
+/// ([`Ring`]). The kernels are compiled for each, so that only the last
+/// wraps.
 pub(crate) trait Values: Copy {
     /// The number of vertices it can be asked for.
     fn covers(&self) -> usize;
@@ -132,25 +135,38 @@ impl Values for Whole<'_> {
     }
 }
 
-/// Vertex `j` at `data[j mod len]`.
+/// Vertex `j` at `data[(j − start) mod len]`, for the vertices of two
+/// consecutive periods of a ring, `start .. start + 2 len`: a tile whose
+/// neighbours straddle the end of a period reads its ring this way.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Ring<'a> {
-    /// Its length is a power of two.
+    /// The ring, whose first element is vertex `start` (and `start + len`).
     data: &'a [P4],
-    /// `slot(len − 1)`: a slot's wrap is one `and` with it.
-    mask: u32,
+    /// `slot(start)`.
+    first: u32,
+    /// `slot(len)`.
+    len: u32,
 }
 
 impl<'a> Ring<'a> {
+    /// The periods of `ring` that start at vertex `start`.
+    ///
     /// # Panics
-    /// If the length is not a power of two or its slots overflow a `u32`.
-    pub(crate) fn new(data: &'a [P4]) -> Self {
-        assert!(data.len().is_power_of_two(), "a ring's length is a power of two");
-        let mask = u32::try_from(data.len() - 1)
-            .ok()
-            .and_then(|m| m.checked_mul(4))
-            .expect("a ring's slots fit in a u32");
-        Self { data, mask }
+    /// If `start` is not a multiple of the ring's length or the slots of the
+    /// two periods overflow a `u32`.
+    pub(crate) fn new(ring: &'a [P4], start: usize) -> Self {
+        assert!(
+            start % ring.len() == 0,
+            "a period starts at a multiple of the ring's length"
+        );
+        let slots = |v: usize| u32::try_from(v * 4).expect("the two periods' slots fit in a u32");
+        let (first, len) = (slots(start), slots(ring.len()));
+        slots(start + 2 * ring.len());
+        Self {
+            data: ring,
+            first,
+            len,
+        }
     }
 }
 
@@ -161,9 +177,12 @@ impl Values for Ring<'_> {
 
     #[inline(always)]
     unsafe fn ptr(&self, slot: u32) -> *const f64 {
-        debug_assert!(slot % 4 == 0);
-        // SAFETY: `(slot & mask) / 4 < len`, whatever the slot.
-        unsafe { self.data.as_ptr().cast::<f64>().add((slot & self.mask) as usize) }
+        debug_assert!(slot % 4 == 0 && slot >= self.first && slot - self.first < 2 * self.len);
+        let d = slot.wrapping_sub(self.first);
+        let d = if d >= self.len { d - self.len } else { d };
+        // SAFETY: the slot's vertex is in the two periods (the caller's
+        // promise), so `d / 4 < len`.
+        unsafe { self.data.as_ptr().cast::<f64>().add(d as usize) }
     }
 }
 
@@ -219,7 +238,7 @@ impl Values for Window<'_> {
 }
 
 /// Where an application writes the new positions: a run of engine-order
-/// positions ([`Run`]), a ring ([`RingSink`]), or the caller's positions in
+/// positions or one period of a ring ([`Run`]), or the caller's positions in
 /// their own order ([`Scatter`]). The kernels are compiled for each.
 pub(crate) trait Sink {
     /// Writes vertex `i`'s new position.
@@ -232,41 +251,39 @@ pub(crate) trait Sink {
 /// Vertices `base ..` at `data[i − base]`.
 #[derive(Debug)]
 pub(crate) struct Run<'a> {
-    pub(crate) data: &'a mut [P4],
-    pub(crate) base: usize,
+    /// Where vertex 0 would be: `data` less `base` positions, in `f64`s,
+    /// so that a vertex's address is one scaled add of its slot (the one its
+    /// position was read at). Outside `data` unless `base` is 0: only ever
+    /// offset back into it.
+    origin: *mut f64,
+    /// The vertices of `data`.
+    vertices: Range<usize>,
+    _data: PhantomData<&'a mut [P4]>,
+}
+
+impl<'a> Run<'a> {
+    /// Vertices `base .. base + data.len()`.
+    pub(crate) fn new(data: &'a mut [P4], base: usize) -> Self {
+        Self {
+            origin: data.as_mut_ptr().cast::<f64>().wrapping_sub(base * 4),
+            vertices: base..base + data.len(),
+            _data: PhantomData,
+        }
+    }
 }
 
 impl Sink for Run<'_> {
     #[inline(always)]
     unsafe fn put(&mut self, i: usize, p: P4) {
-        debug_assert!(i >= self.base && i - self.base < self.data.len());
-        // SAFETY: the caller's promise: `i` is in the run.
-        unsafe { *self.data.get_unchecked_mut(i - self.base) = p };
-    }
-}
-
-/// Vertex `i` at `data[i mod len]`, for a power-of-two length.
-#[derive(Debug)]
-pub(crate) struct RingSink<'a> {
-    data: &'a mut [P4],
-    mask: usize,
-}
-
-impl<'a> RingSink<'a> {
-    /// # Panics
-    /// If the length is not a power of two.
-    pub(crate) fn new(data: &'a mut [P4]) -> Self {
-        assert!(data.len().is_power_of_two(), "a ring's length is a power of two");
-        let mask = data.len() - 1;
-        Self { data, mask }
-    }
-}
-
-impl Sink for RingSink<'_> {
-    #[inline(always)]
-    unsafe fn put(&mut self, i: usize, p: P4) {
-        // SAFETY: `i & mask < len`, whatever `i`.
-        unsafe { *self.data.get_unchecked_mut(i & self.mask) = p };
+        debug_assert!(self.vertices.contains(&i));
+        // SAFETY: the caller's promise: `i` is in the run, so the offset
+        // lands on its element of `data`.
+        unsafe {
+            self.origin
+                .wrapping_add(slot(i as u32) as usize)
+                .cast::<P4>()
+                .write(p)
+        };
     }
 }
 
@@ -319,16 +336,37 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_window_reads_what_its_ring_reads_in_its_period() {
-        let ring: Vec<P4> = (0..8).map(|k| P4([k as f64, 0.0, 0.0, 0.0])).collect();
-        for start in [0, 8, 24] {
-            let (window, wrapped) = (Window::new(&ring, start), Ring::new(&ring));
-            for v in start..start + 8 {
+    fn windows_and_rings_read_vertex_j_at_j_modulo_the_length() {
+        // Six elements: not a power of two.
+        let ring: Vec<P4> = (0..6).map(|k| P4([k as f64, 0.0, 0.0, 0.0])).collect();
+        for start in [0, 6, 24] {
+            let (window, wrapped) = (Window::new(&ring, start), Ring::new(&ring, start));
+            for v in start..start + 12 {
                 let slot = 4 * v as u32;
-                // SAFETY: every slot's vertex is in the window's period.
-                assert_eq!(unsafe { window.at(slot) }, unsafe { wrapped.at(slot) });
+                let expected = ring[v % 6];
+                // SAFETY: every slot's vertex is in the ring's two periods,
+                // and in the window's one for the first six.
+                assert_eq!(unsafe { wrapped.at(slot) }, expected);
+                if v < start + 6 {
+                    assert_eq!(unsafe { window.at(slot) }, expected);
+                }
             }
         }
+    }
+
+    #[test]
+    fn a_run_writes_vertex_i_at_i_less_its_base() {
+        let mut data = vec![P4::ZERO; 5];
+        let mut run = Run::new(&mut data, 40);
+        for i in 40..45 {
+            // SAFETY: `i` is one of the run's vertices.
+            unsafe { run.put(i, P4([i as f64; 4])) };
+        }
+        assert!(
+            data.iter()
+                .enumerate()
+                .all(|(k, p)| *p == P4([(40 + k) as f64; 4]))
+        );
     }
 
     #[test]

@@ -36,9 +36,7 @@ use rayon::prelude::*;
 use super::Avx2;
 use glam::DVec3;
 
-use super::{
-    Factor, Kernel, P4, Portable, Ring, RingSink, Run, Scatter, Sink, Uniform, Values, Whole, Window, vertex,
-};
+use super::{Factor, Kernel, P4, Portable, Ring, Run, Scatter, Sink, Uniform, Values, Whole, Window, vertex};
 
 /// Vertices per tile.
 pub(super) const TILE: usize = 128;
@@ -152,18 +150,29 @@ impl Tiles {
         lo.min(tiles.start)..hi.max(tiles.end)
     }
 
-    /// The first vertex of the period of a ring of `len` vertices (a
-    /// multiple of [`TILE`]) that holds every neighbour of `tile`'s vertices,
-    /// if one does.
-    fn period(&self, tile: usize, len: usize) -> Option<usize> {
-        let start = tile * TILE / len * len;
-        let (lo, hi) = (self.lo[tile] as usize * TILE, (self.hi[tile] as usize + 1) * TILE);
-        (lo >= start && hi <= start + len).then_some(start)
+    /// For a ring of `len` vertices (a multiple of [`TILE`]): the first
+    /// vertex of the period that holds the lowest neighbour of `tile`'s
+    /// vertices, and whether that period holds the highest too (else the
+    /// next one does: a tile's neighbours span at most `2 · lag + 1` tiles,
+    /// fewer than a ring's [`Tiles::ring_len`]).
+    fn period(&self, tile: usize, len: usize) -> (usize, bool) {
+        let start = self.lo[tile] as usize * TILE / len * len;
+        let hi = (self.hi[tile] as usize + 1) * TILE;
+        (start, hi <= start + len)
     }
 
-    /// Ring-buffer length (vertices, a power of two) for blocks of `k`.
+    /// Ring-buffer length (vertices) for blocks of `k`: `k · lag + 1` tiles.
+    ///
+    /// Application `a` processes tile `t − a · lag` at step `t`, the
+    /// applications in order. Application `c + 1` reads tile `w` of the ring
+    /// that application `c` writes for the tiles within `lag` of `w`, the
+    /// last time at step `w + (c + 2) · lag`, after application 0 has written
+    /// tile `w + (c + 2) · lag` to the even ring at that step (the odd ring's
+    /// first writer, application 1, trails it). So the ring holds
+    /// `(c + 2) · lag + 1` tiles, most for the last application that writes
+    /// a ring, `c = k − 2`. (The sweep tests fail with one tile fewer.)
     fn ring_len(&self, k: usize) -> usize {
-        ((k + 3) * self.lag + 2).next_power_of_two() * TILE
+        (k * self.lag + 1) * TILE
     }
 }
 
@@ -372,7 +381,7 @@ impl Uniform {
         let ranges = self.tiles.ranges(own.clone(), k);
         let ring = rings[0].len();
         assert!(
-            ring.is_power_of_two() && ring >= self.tiles.ring_len(k) && rings[1].len() == ring,
+            ring % TILE == 0 && ring >= self.tiles.ring_len(k) && rings[1].len() == ring,
             "rings long enough for the block"
         );
         assert_eq!(input.len(), n, "one position per vertex");
@@ -408,15 +417,19 @@ impl Uniform {
                 // thread's own, which `out` holds from `base` on (or the
                 // caller's positions, all of them).
                 // A tile whose neighbours lie in one period of the ring reads
-                // it without the wrap.
+                // it without the wrap; the others straddle two periods.
                 let ok = unsafe {
                     let (v, f) = (vertices, factor);
                     macro_rules! into {
                         ($src:expr) => {
                             match (last, &mut out) {
-                                (false, _) => self.tile::<K>(v, $src, f, limit, test, RingSink::new(dst)),
+                                (false, _) => {
+                                    // The tile lies in one period of the ring.
+                                    let base = tile * TILE / ring * ring;
+                                    self.tile::<K>(v, $src, f, limit, test, Run::new(dst, base))
+                                }
                                 (true, Out::Engine(o)) => {
-                                    self.tile::<K>(v, $src, f, limit, test, Run { data: o, base })
+                                    self.tile::<K>(v, $src, f, limit, test, Run::new(o, base))
                                 }
                                 (true, Out::Caller(c)) => self.tile::<K>(v, $src, f, limit, test, *c),
                             }
@@ -425,8 +438,8 @@ impl Uniform {
                     match src {
                         None => into!(Whole(input)),
                         Some(r) => match self.tiles.period(tile, r.len()) {
-                            Some(start) => into!(Window::new(r, start)),
-                            None => into!(Ring::new(r)),
+                            (start, true) => into!(Window::new(r, start)),
+                            (start, false) => into!(Ring::new(r, start)),
                         },
                     }
                 };
