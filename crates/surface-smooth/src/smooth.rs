@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use surface_core::{Aabb, Mesh};
 
 use crate::cotangent::min_area;
-use crate::uniform::{Limits, MAX_VERTICES, P4, Target, Uniform};
+use crate::uniform::{Limits, MAX_VERTICES, P4, Rings, Target, Uniform};
 use crate::{Boundary, Method, SmoothError, SmoothOptions, SmoothReport, Status, implicit};
 
 /// A smoother for one mesh and one set of options.
@@ -26,7 +26,7 @@ pub struct Smoother<'m> {
     uniform: OnceLock<Uniform>,
     /// Working buffers of the uniform methods, kept between runs (a run that
     /// finds them taken by another thread allocates its own).
-    buffers: Mutex<Option<[Vec<P4>; 2]>>,
+    work: Mutex<Option<Work>>,
     /// When the uniform methods sweep several applications at once.
     limits: Limits,
 }
@@ -55,7 +55,7 @@ impl<'m> Smoother<'m> {
             pinned,
             twice_min_area: 2.0 * min_area(mesh, options.degenerate_area),
             uniform: OnceLock::new(),
-            buffers: Mutex::new(None),
+            work: Mutex::new(None),
             limits: Limits::DEFAULT,
         })
     }
@@ -65,13 +65,25 @@ impl<'m> Smoother<'m> {
     /// that a run measures the smoothing alone. The Smoother keeps both (64
     /// bytes per vertex for the buffers) until it is dropped.
     pub fn prepare(&self, method: &Method) {
-        if !matches!(method, Method::Implicit(_)) {
-            let buffers = self.uniform().buffers();
-            *self
-                .buffers
-                .lock()
-                .unwrap_or_else(std::sync::PoisonError::into_inner) = Some(buffers);
-        }
+        let Some(applications) = applications(method) else {
+            return;
+        };
+        let u = self.uniform();
+        let work = Work {
+            positions: u.buffers(),
+            rings: u
+                .plan(
+                    applications,
+                    rayon::current_num_threads(),
+                    self.limits,
+                    Vec::new(),
+                )
+                .into_rings(),
+        };
+        *self
+            .work
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner) = Some(work);
     }
 
     fn uniform(&self) -> &Uniform {
@@ -167,34 +179,45 @@ impl<'m> Smoother<'m> {
     fn run_uniform(&self, method: &Method, positions: &mut [DVec3]) -> Option<SmoothReport> {
         // The step factors, one per application, without a list: `iterations`
         // may be large.
-        let (applications, factor): (usize, Box<dyn Fn(usize) -> f64>) = match *method {
-            Method::Explicit(e) => (e.iterations as usize, Box::new(move |_| e.lambda)),
-            Method::Taubin(t) => (
-                2 * t.iterations as usize,
-                Box::new(move |k| if k % 2 == 0 { t.lambda } else { t.mu }),
-            ),
+        let factor: Box<dyn Fn(usize) -> f64> = match *method {
+            Method::Explicit(e) => Box::new(move |_| e.lambda),
+            Method::Taubin(t) => Box::new(move |k| if k % 2 == 0 { t.lambda } else { t.mu }),
             Method::Implicit(_) => unreachable!("handled by the caller"),
         };
+        let applications = applications(method).expect("a uniform method");
         let u = self.uniform();
-        let kept = self.buffers.try_lock().ok().and_then(|mut b| b.take());
-        let [mut cur, mut next] = kept.unwrap_or_else(|| u.buffers());
-        let finite = u.gather(positions, &mut cur);
-        let report = finite.then(|| {
-            let (report, written) = self.apply(u, applications, &factor, [&mut cur, &mut next], positions);
+        let kept = self.work.try_lock().ok().and_then(|mut w| w.take());
+        let Work {
+            positions: [mut cur, mut next],
+            mut rings,
+        } = kept.unwrap_or_else(|| Work {
+            positions: u.buffers(),
+            rings: Vec::new(),
+        });
+        let report = if u.gather(positions, &mut cur) {
+            let (report, written, kept) =
+                self.apply(u, applications, &factor, [&mut cur, &mut next], positions, rings);
             if !written {
                 u.scatter(&cur, positions);
             }
-            report
-        });
-        if let Ok(mut b) = self.buffers.try_lock() {
-            *b = Some([cur, next]);
+            rings = kept;
+            Some(report)
+        } else {
+            None
+        };
+        if let Ok(mut w) = self.work.try_lock() {
+            *w = Some(Work {
+                positions: [cur, next],
+                rings,
+            });
         }
         report
     }
 
-    /// Makes the applications on `cur` (engine order), `next` being scratch.
-    /// Returns whether the result went straight to `positions` (a final sweep
-    /// writes there); if not, it is in `cur`.
+    /// Makes the applications on `cur` (engine order), `next` being scratch,
+    /// with the ring buffers of `rings` if they fit. Returns whether the
+    /// result went straight to `positions` (a final sweep writes there; if
+    /// not, it is in `cur`), and the ring buffers.
     fn apply(
         &self,
         u: &Uniform,
@@ -202,10 +225,11 @@ impl<'m> Smoother<'m> {
         factor: &dyn Fn(usize) -> f64,
         [cur, next]: [&mut Vec<P4>; 2],
         positions: &mut [DVec3],
-    ) -> (SmoothReport, bool) {
+        rings: Rings,
+    ) -> (SmoothReport, bool, Rings) {
         let twice_min_area = self.twice_min_area;
         let (mut worst, mut steps) = (0usize, 0usize);
-        let mut plan = u.plan(applications, rayon::current_num_threads(), self.limits);
+        let mut plan = u.plan(applications, rayon::current_num_threads(), self.limits, rings);
         // Blocks of equal length (the last may be shorter); after a sweep
         // meets a degenerate facet, the rest goes one plain application at a
         // time (such facets tend to stay).
@@ -263,7 +287,25 @@ impl<'m> Smoother<'m> {
             pinned_vertices: u.pinned_count(),
             volume_scale: None,
         };
-        (report, written)
+        (report, written, plan.into_rings())
+    }
+}
+
+/// What a run of the uniform methods keeps for the next.
+#[derive(Debug)]
+struct Work {
+    /// Engine-order positions and scratch.
+    positions: [Vec<P4>; 2],
+    /// The sweeps' ring buffers (empty until a run sweeps).
+    rings: Rings,
+}
+
+/// The Laplacian applications of a uniform method; `None` for the implicit one.
+fn applications(method: &Method) -> Option<usize> {
+    match *method {
+        Method::Explicit(e) => Some(e.iterations as usize),
+        Method::Taubin(t) => Some(2 * t.iterations as usize),
+        Method::Implicit(_) => None,
     }
 }
 
@@ -420,7 +462,10 @@ mod tests {
             let pins = vec![false; n];
             for threads in [1, 8] {
                 assert!(
-                    Uniform::new(&mesh, &pins).plan(10, threads, sweep).block >= 2,
+                    Uniform::new(&mesh, &pins)
+                        .plan(10, threads, sweep, Vec::new())
+                        .block
+                        >= 2,
                     "the test sweeps"
                 );
             }

@@ -48,7 +48,7 @@ pub(crate) use kernel::MAX_VERTICES;
 use kernel::{Fused, Kernel, Portable, below, slot, twice_area_squared, vertex};
 pub(crate) use lanes::P4;
 use lanes::{Ring, Run, Scatter, Sink, Values, Whole, Window};
-pub(crate) use wavefront::{Limits, Target};
+pub(crate) use wavefront::{Limits, Rings, Target};
 
 /// Vertices per parallel task.
 const CHUNK: usize = 8192;

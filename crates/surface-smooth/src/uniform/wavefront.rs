@@ -189,6 +189,9 @@ pub(super) fn bounds<'a>(tile: usize, rows: impl Iterator<Item = &'a [u32]>) -> 
     (lo, hi)
 }
 
+/// Each thread's two ring buffers.
+pub(crate) type Rings = Vec<[Vec<P4>; 2]>;
+
 /// How the applications of a run are grouped.
 #[derive(Clone, Debug)]
 pub(crate) struct Plan {
@@ -197,8 +200,15 @@ pub(crate) struct Plan {
     /// The tiles each thread owns (contiguous, in order, covering all).
     parts: Vec<Range<usize>>,
     /// Each thread's two ring buffers, of [`Tiles::ring_len`]`(block)`
-    /// positions: allocated once per run.
-    rings: Vec<[Vec<P4>; 2]>,
+    /// positions.
+    rings: Rings,
+}
+
+impl Plan {
+    /// Its ring buffers, for the next plan to reuse.
+    pub(crate) fn into_rings(self) -> Rings {
+        self.rings
+    }
 }
 
 /// Where a sweep writes its result.
@@ -231,19 +241,21 @@ struct Share<'a> {
 }
 
 impl Uniform {
-    /// The grouping for `applications` applications on `threads` threads.
-    pub(crate) fn plan(&self, applications: usize, threads: usize, limits: Limits) -> Plan {
+    /// The grouping for `applications` applications on `threads` threads,
+    /// with the ring buffers of `spare` if they have the length it needs
+    /// (allocating and mapping them again each run cost 0.5 ms at ico8).
+    pub(crate) fn plan(&self, applications: usize, threads: usize, limits: Limits, spare: Rings) -> Plan {
         let tiles = &self.tiles;
         let n = self.order.len();
         let bytes = n * (2 * size_of::<P4>() + 1) + self.neighbours.len() * 4 + self.owned.len() * 12;
-        let plain = Plan {
+        let t = tiles.count();
+        let plain = |spare| Plan {
             block: 1,
             parts: Vec::new(),
-            rings: Vec::new(),
+            rings: spare,
         };
-        let t = tiles.count();
         if bytes <= limits.cached_bytes || applications < 2 || t == 0 {
-            return plain;
+            return plain(spare);
         }
         let threads = threads.clamp(1, t);
         let parts: Vec<Range<usize>> = (0..threads)
@@ -264,13 +276,18 @@ impl Uniform {
             block = k;
         }
         if block < 2 {
-            return plain;
+            return plain(spare);
         }
         let ring = tiles.ring_len(block);
-        let rings = parts
-            .iter()
-            .map(|_| [vec![P4::ZERO; ring], vec![P4::ZERO; ring]])
-            .collect();
+        let fits = spare.len() == parts.len() && spare.iter().flatten().all(|r| r.len() == ring);
+        let rings = if fits {
+            spare
+        } else {
+            parts
+                .iter()
+                .map(|_| [vec![P4::ZERO; ring], vec![P4::ZERO; ring]])
+                .collect()
+        };
         Plan { block, parts, rings }
     }
 
@@ -532,7 +549,7 @@ mod tests {
             for threads in [1, 2, 3, 8] {
                 for k in [2, 3, 7] {
                     let factors: Vec<f64> = (0..k).map(|a| if a % 2 == 0 { 0.5 } else { -0.53 }).collect();
-                    let mut plan = u.plan(k, threads, EVERYWHERE);
+                    let mut plan = u.plan(k, threads, EVERYWHERE, Vec::new());
                     assert_eq!(plan.block, k);
                     let mut out = vec![P4::ZERO; start.len()];
                     assert!(u.sweep(&mut plan, &start, Target::Engine(&mut out), &factors, 1e-20));
@@ -603,7 +620,7 @@ mod tests {
             };
             let mut flat = start.clone();
             flat[owner] = (start[a] + start[b]) * 0.5;
-            let mut plan = u.plan(4, 2, EVERYWHERE);
+            let mut plan = u.plan(4, 2, EVERYWHERE, Vec::new());
             let mut out = vec![P4::ZERO; start.len()];
             assert!(!u.sweep(
                 &mut plan,
@@ -629,14 +646,18 @@ mod tests {
             cached_bytes: usize::MAX,
             ..EVERYWHERE
         };
-        assert_eq!(u.plan(10, 2, cached).block, 1, "a cached mesh: no sweep");
-        assert_eq!(u.plan(1, 2, EVERYWHERE).block, 1);
+        assert_eq!(
+            u.plan(10, 2, cached, Vec::new()).block,
+            1,
+            "a cached mesh: no sweep"
+        );
+        assert_eq!(u.plan(1, 2, EVERYWHERE, Vec::new()).block, 1);
         let bytes = |k: usize| u.tiles.ring_len(k) * size_of::<P4>() * 2;
         let tight = Limits {
             ring_bytes: bytes(3),
             ..EVERYWHERE
         };
-        let block = u.plan(20, 2, tight).block;
+        let block = u.plan(20, 2, tight, Vec::new()).block;
         assert!(block >= 3 && bytes(block) <= bytes(3) && bytes(block + 1) > bytes(3));
     }
 }
