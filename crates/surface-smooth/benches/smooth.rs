@@ -5,7 +5,9 @@
 //! `SURFACE_BENCH_MESHES` names their folder, else the bundled bunny.
 
 use std::path::PathBuf;
-use std::time::Duration;
+use std::time::{Duration, Instant};
+
+use glam::DVec3;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use surface_core::{Mesh, ReadOptions, WeldOptions, read_stl};
@@ -25,6 +27,21 @@ fn inputs() -> Vec<(String, PathBuf)> {
         "bunny".into(),
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/bunny.stl"),
     )]
+}
+
+/// The time of `iterations` runs of `run` on fresh copies of the mesh's
+/// positions, the copies untimed (as the peers' harness leaves its input
+/// copies out).
+fn timed_runs<R>(iterations: u64, mesh: &Mesh, run: impl Fn(&mut [DVec3]) -> R) -> Duration {
+    let mut p = mesh.positions().to_vec();
+    let mut total = Duration::ZERO;
+    for _ in 0..iterations {
+        p.copy_from_slice(mesh.positions());
+        let start = Instant::now();
+        std::hint::black_box(run(&mut p));
+        total += start.elapsed();
+    }
+    total
 }
 
 fn smooth(c: &mut Criterion) {
@@ -60,22 +77,18 @@ fn smooth(c: &mut Criterion) {
             ),
         ] {
             group.bench_with_input(BenchmarkId::new(label, &name), &mesh, |b, m| {
-                let mut p = m.positions().to_vec();
-                b.iter(|| {
-                    p.copy_from_slice(m.positions());
-                    smoother.smooth(&method, &mut p).unwrap()
+                b.iter_custom(|iterations| {
+                    timed_runs(iterations, m, |p| smoother.smooth(&method, p).unwrap())
                 });
             });
         }
         if facets <= 400_000 {
             group.throughput(Throughput::Elements(facets));
             group.bench_with_input(BenchmarkId::new("implicit_one_step", &name), &mesh, |b, m| {
-                let mut p = m.positions().to_vec();
-                b.iter(|| {
-                    p.copy_from_slice(m.positions());
-                    smoother
-                        .smooth(&Method::Implicit(Implicit::DEFAULT), &mut p)
-                        .unwrap()
+                b.iter_custom(|iterations| {
+                    timed_runs(iterations, m, |p| {
+                        smoother.smooth(&Method::Implicit(Implicit::DEFAULT), p).unwrap()
+                    })
                 });
             });
         }
