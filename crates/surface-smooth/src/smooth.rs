@@ -63,7 +63,8 @@ impl<'m> Smoother<'m> {
     /// Builds what `method` needs before the first run (the neighbour arrays
     /// in locality order and the working buffers for the uniform methods), so
     /// that a run measures the smoothing alone. The Smoother keeps both (64
-    /// bytes per vertex for the buffers) until it is dropped.
+    /// bytes per vertex for the buffers, and up to 1 MiB per thread for the
+    /// rings of multi-application sweeps) until it is dropped.
     pub fn prepare(&self, method: &Method) {
         let Some(applications) = applications(method) else {
             return;

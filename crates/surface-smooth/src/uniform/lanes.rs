@@ -160,8 +160,8 @@ impl<'a> Ring<'a> {
             "a period starts at a multiple of the ring's length"
         );
         let slots = |v: usize| u32::try_from(v * 4).expect("the two periods' slots fit in a u32");
-        let (first, len) = (slots(start), slots(ring.len()));
-        slots(start + 2 * ring.len());
+        // The end of the second period must have a slot too.
+        let (first, len, _end) = (slots(start), slots(ring.len()), slots(start + 2 * ring.len()));
         Self {
             data: ring,
             first,
