@@ -128,13 +128,15 @@ impl<'m> Smoother<'m> {
         if (implicit || self.options.preserve_volume) && !positions.par_iter().all(|p| p.is_finite()) {
             return Err(not_finite(positions));
         }
+        // The volume before, and the reference point its sums were taken about.
         let volume_before = if self.options.preserve_volume {
             let c = self.mesh.connectivity();
-            let (v, _) = volume_and_centroid(self.mesh.facets(), positions);
+            let r = Aabb::of_points(positions).map_or(DVec3::ZERO, |b| b.center());
+            let (v, _) = volume_and_centroid(self.mesh.facets(), positions, r, false);
             if !(c.is_closed() && c.is_oriented()) || v == 0.0 {
                 return Err(SmoothError::NoVolume);
             }
-            Some(v)
+            Some((v, r))
         } else {
             None
         };
@@ -162,8 +164,8 @@ impl<'m> Smoother<'m> {
                 .run_uniform(method, positions)
                 .ok_or_else(|| not_finite(positions))?,
         };
-        if let Some(v0) = volume_before {
-            let (v1, centre) = volume_and_centroid(self.mesh.facets(), positions);
+        if let Some((v0, r)) = volume_before {
+            let (v1, centre) = volume_and_centroid(self.mesh.facets(), positions, r, true);
             if v1 != 0.0 && v1.signum() == v0.signum() {
                 let s = (v0 / v1).cbrt();
                 positions
@@ -368,21 +370,28 @@ fn pins(mesh: &Mesh, options: &SmoothOptions) -> Vec<bool> {
     pinned
 }
 
-/// The signed volume (about the box centre) and the area-weighted centroid,
-/// summed in fixed chunks so that the result does not depend on threads.
-fn volume_and_centroid(facets: &[[u32; 3]], positions: &[DVec3]) -> (f64, DVec3) {
-    let r = Aabb::of_points(positions).map_or(DVec3::ZERO, |b| b.center());
+/// The signed volume enclosed by the facets, summed about the reference
+/// point `r` (near the surface, for precision), and, if `centroid`, the
+/// area-weighted centroid of the surface. Each chunk of facets sums
+/// `p · (q × s)`, the doubled areas and the doubled areas times the corner
+/// sums (relative to `r`), the divisions come once at the end, and the chunks
+/// are fixed, so the result does not depend on threads.
+fn volume_and_centroid(facets: &[[u32; 3]], positions: &[DVec3], r: DVec3, centroid: bool) -> (f64, DVec3) {
     let parts: Vec<(f64, f64, DVec3)> = facets
         .par_chunks(1 << 14)
         .map(|chunk| {
+            let corners = |f: &[u32; 3]| f.map(|i| positions[i as usize] - r);
+            if !centroid {
+                let v = chunk.iter().map(|f| {
+                    let [p, q, s] = corners(f);
+                    p.dot(q.cross(s))
+                });
+                return (v.sum(), 0.0, DVec3::ZERO);
+            }
             chunk.iter().fold((0.0, 0.0, DVec3::ZERO), |(v, a, c), f| {
-                let [p, q, s] = f.map(|i| positions[i as usize] - r);
+                let [p, q, s] = corners(f);
                 let twice = (q - p).cross(s - p).length();
-                (
-                    v + p.dot(q.cross(s)) / 6.0,
-                    a + 0.5 * twice,
-                    c + (p + q + s) / 3.0 * (0.5 * twice),
-                )
+                (v + p.dot(q.cross(s)), a + twice, c + (p + q + s) * twice)
             })
         })
         .collect();
@@ -391,7 +400,7 @@ fn volume_and_centroid(facets: &[[u32; 3]], positions: &[DVec3]) -> (f64, DVec3)
         .fold((0.0, 0.0, DVec3::ZERO), |(v, a, c), (pv, pa, pc)| {
             (v + pv, a + pa, c + pc)
         });
-    (v, if a > 0.0 { r + c / a } else { r })
+    (v / 6.0, if a > 0.0 { r + c / (3.0 * a) } else { r })
 }
 
 #[cfg(test)]
