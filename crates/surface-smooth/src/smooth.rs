@@ -8,7 +8,7 @@ use surface_core::{Aabb, Mesh};
 
 use crate::cotangent::min_area;
 use crate::uniform::{Limits, MAX_VERTICES, P4, Rings, Target, Uniform};
-use crate::{Boundary, Method, SmoothError, SmoothOptions, SmoothReport, Status, implicit};
+use crate::{Boundary, Implicit, Method, SmoothError, SmoothOptions, SmoothReport, Status, implicit};
 
 /// A smoother for one mesh and one set of options.
 ///
@@ -104,82 +104,90 @@ impl<'m> Smoother<'m> {
                 vertices: n,
             });
         }
-        let not_finite = |positions: &[DVec3]| {
-            let bad = positions
-                .iter()
-                .find(|p| !p.is_finite())
-                .copied()
-                .unwrap_or_default();
-            // The component that is not finite.
-            let value = bad
-                .to_array()
-                .into_iter()
-                .find(|c| !c.is_finite())
-                .unwrap_or(f64::NAN);
-            SmoothError::NotFinite {
-                parameter: "positions",
-                value,
-            }
-        };
-        // The uniform methods check while copying the positions into their
-        // order; the others (and volume preservation, whose check comes
-        // next) check first.
-        let implicit = matches!(method, Method::Implicit(_));
-        if (implicit || self.options.preserve_volume) && !positions.par_iter().all(|p| p.is_finite()) {
+        match method {
+            Method::Implicit(imp) => self.run_implicit(imp, positions),
+            _ => self.run_uniform(method, positions),
+        }
+    }
+
+    /// Fails with [`SmoothError::NoVolume`] unless the surface is closed and
+    /// oriented and `volume`, its volume, is not zero.
+    fn enclosed(&self, volume: f64) -> Result<f64, SmoothError> {
+        let c = self.mesh.connectivity();
+        if c.is_closed() && c.is_oriented() && volume != 0.0 {
+            Ok(volume)
+        } else {
+            Err(SmoothError::NoVolume)
+        }
+    }
+
+    /// Runs the implicit method, and the volume rescale if asked, in the
+    /// mesh's order.
+    fn run_implicit(&self, imp: &Implicit, positions: &mut [DVec3]) -> Result<SmoothReport, SmoothError> {
+        if !positions.par_iter().all(|p| p.is_finite()) {
             return Err(not_finite(positions));
         }
         // The volume before, and the reference point its sums were taken about.
-        let volume_before = if self.options.preserve_volume {
-            let c = self.mesh.connectivity();
+        let before = if self.options.preserve_volume {
             let r = Aabb::of_points(positions).map_or(DVec3::ZERO, |b| b.center());
             let (v, _) = volume_and_centroid(self.mesh.facets(), positions, r, false);
-            if !(c.is_closed() && c.is_oriented()) || v == 0.0 {
-                return Err(SmoothError::NoVolume);
-            }
-            Some((v, r))
+            Some((self.enclosed(v)?, r))
         } else {
             None
         };
-        let mut report = match method {
-            Method::Implicit(imp) => {
-                let moving: Vec<bool> = self.pinned.iter().map(|&p| !p).collect();
-                let (degenerate, pinned) =
-                    implicit::run(self.mesh, positions, &moving, imp, self.options.degenerate_area)?;
-                SmoothReport {
-                    status: if degenerate > 0 {
-                        Status::Degenerate {
-                            triangles: degenerate,
-                            steps: 1,
-                        }
-                    } else {
-                        Status::Ok
-                    },
-                    laplacian_applications: 0,
-                    solves: imp.iterations as usize,
-                    pinned_vertices: pinned,
-                    volume_scale: None,
+        let moving: Vec<bool> = self.pinned.iter().map(|&p| !p).collect();
+        let (degenerate, pinned) =
+            implicit::run(self.mesh, positions, &moving, imp, self.options.degenerate_area)?;
+        let mut report = SmoothReport {
+            status: if degenerate > 0 {
+                Status::Degenerate {
+                    triangles: degenerate,
+                    steps: 1,
                 }
-            }
-            _ => self
-                .run_uniform(method, positions)
-                .ok_or_else(|| not_finite(positions))?,
+            } else {
+                Status::Ok
+            },
+            laplacian_applications: 0,
+            solves: imp.iterations as usize,
+            pinned_vertices: pinned,
+            volume_scale: None,
         };
-        if let Some((v0, r)) = volume_before {
+        if let Some((v0, r)) = before {
             let (v1, centre) = volume_and_centroid(self.mesh.facets(), positions, r, true);
-            if v1 != 0.0 && v1.signum() == v0.signum() {
-                let s = (v0 / v1).cbrt();
+            report.volume_scale = rescale_factor(v0, v1);
+            if let Some(s) = report.volume_scale {
                 positions
                     .par_iter_mut()
                     .for_each(|p| *p = centre + s * (*p - centre));
-                report.volume_scale = Some(s);
             }
         }
         Ok(report)
     }
 
-    /// Runs an explicit or Taubin method; `None` (and `positions` untouched)
-    /// when a position is not finite.
-    fn run_uniform(&self, method: &Method, positions: &mut [DVec3]) -> Option<SmoothReport> {
+    /// Runs an explicit or Taubin method, and the volume rescale if asked,
+    /// in the engine's order.
+    fn run_uniform(&self, method: &Method, positions: &mut [DVec3]) -> Result<SmoothReport, SmoothError> {
+        let u = self.uniform();
+        let kept = self.work.try_lock().ok().and_then(|mut w| w.take());
+        let mut work = kept.unwrap_or_else(|| Work {
+            positions: u.buffers(),
+            rings: Vec::new(),
+        });
+        let result = self.run_uniform_with(u, method, positions, &mut work);
+        if let Ok(mut w) = self.work.try_lock() {
+            *w = Some(work);
+        }
+        result
+    }
+
+    /// [`Smoother::run_uniform`] with its working buffers.
+    fn run_uniform_with(
+        &self,
+        u: &Uniform,
+        method: &Method,
+        positions: &mut [DVec3],
+        work: &mut Work,
+    ) -> Result<SmoothReport, SmoothError> {
         // The step factors, one per application, without a list: `iterations`
         // may be large.
         let factor: Box<dyn Fn(usize) -> f64> = match *method {
@@ -188,51 +196,63 @@ impl<'m> Smoother<'m> {
             Method::Implicit(_) => unreachable!("handled by the caller"),
         };
         let applications = applications(method).expect("a uniform method");
-        let u = self.uniform();
-        let kept = self.work.try_lock().ok().and_then(|mut w| w.take());
-        let Work {
-            positions: [mut cur, mut next],
-            mut rings,
-        } = kept.unwrap_or_else(|| Work {
-            positions: u.buffers(),
-            rings: Vec::new(),
-        });
-        let report = if u.gather(positions, &mut cur) {
-            let (report, written, kept) =
-                self.apply(u, applications, &factor, [&mut cur, &mut next], positions, rings);
-            if !written {
-                u.scatter(&cur, positions);
-            }
-            rings = kept;
-            Some(report)
+        let [cur, next] = &mut work.positions;
+        if !u.gather(positions, cur) {
+            return Err(not_finite(positions));
+        }
+        // The volume before, and the reference point its sums were taken about.
+        let before = if self.options.preserve_volume {
+            let r = Aabb::of_points(positions).map_or(DVec3::ZERO, |b| b.center());
+            Some((self.enclosed(u.volume(cur, r, false).0)?, r))
         } else {
             None
         };
-        if let Ok(mut w) = self.work.try_lock() {
-            *w = Some(Work {
-                positions: [cur, next],
-                rings,
-            });
+        let (mut report, written) = self.apply(
+            applications,
+            &factor,
+            [cur, next],
+            positions,
+            &mut work.rings,
+            before.is_none(),
+        );
+        match before {
+            None if written => {}
+            None => u.scatter(cur, positions, |p| p),
+            Some((v0, r)) => {
+                debug_assert!(!written, "the result stays in engine order");
+                let (v1, centre) = u.volume(cur, r, true);
+                report.volume_scale = rescale_factor(v0, v1);
+                match report.volume_scale {
+                    Some(s) => u.scatter(cur, positions, |p| centre + s * (p - centre)),
+                    None => u.scatter(cur, positions, |p| p),
+                }
+            }
         }
-        report
+        Ok(report)
     }
 
     /// Makes the applications on `cur` (engine order), `next` being scratch,
-    /// with the ring buffers of `rings` if they fit. Returns whether the
-    /// result went straight to `positions` (a final sweep writes there; if
-    /// not, it is in `cur`), and the ring buffers.
+    /// with the ring buffers of `rings` if they fit (and leaves the ones it
+    /// used there). Returns whether the result went straight to `positions`
+    /// (a final sweep writes there if `direct`); if not, it is in `cur`.
     fn apply(
         &self,
-        u: &Uniform,
         applications: usize,
         factor: &dyn Fn(usize) -> f64,
         [cur, next]: [&mut Vec<P4>; 2],
         positions: &mut [DVec3],
-        rings: Rings,
-    ) -> (SmoothReport, bool, Rings) {
+        rings: &mut Rings,
+        direct: bool,
+    ) -> (SmoothReport, bool) {
+        let u = self.uniform();
         let twice_min_area = self.twice_min_area;
         let (mut worst, mut steps) = (0usize, 0usize);
-        let mut plan = u.plan(applications, rayon::current_num_threads(), self.limits, rings);
+        let mut plan = u.plan(
+            applications,
+            rayon::current_num_threads(),
+            self.limits,
+            std::mem::take(rings),
+        );
         // Blocks of equal length (the last may be shorter); after a sweep
         // meets a degenerate facet, the rest goes one plain application at a
         // time (such facets tend to stay).
@@ -245,7 +265,7 @@ impl<'m> Smoother<'m> {
                 let factors: Vec<f64> = (k..k + len).map(factor).collect();
                 // The last sweep writes the caller's positions; if it meets a
                 // degenerate facet, they are all written again at the end.
-                let end = k + len == applications;
+                let end = direct && k + len == applications;
                 let target = if end {
                     Target::Caller(&mut *positions)
                 } else {
@@ -290,8 +310,33 @@ impl<'m> Smoother<'m> {
             pinned_vertices: u.pinned_count(),
             volume_scale: None,
         };
-        (report, written, plan.into_rings())
+        *rings = plan.into_rings();
+        (report, written)
     }
+}
+
+/// The error for the first position that is not finite.
+fn not_finite(positions: &[DVec3]) -> SmoothError {
+    let bad = positions
+        .iter()
+        .find(|p| !p.is_finite())
+        .copied()
+        .unwrap_or_default();
+    // The component that is not finite.
+    let value = bad
+        .to_array()
+        .into_iter()
+        .find(|c| !c.is_finite())
+        .unwrap_or(f64::NAN);
+    SmoothError::NotFinite {
+        parameter: "positions",
+        value,
+    }
+}
+
+/// The scale that brings volume `v1` back to `v0`, if they have one sign.
+fn rescale_factor(v0: f64, v1: f64) -> Option<f64> {
+    (v1 != 0.0 && v1.signum() == v0.signum()).then(|| (v0 / v1).cbrt())
 }
 
 /// What a run of the uniform methods keeps for the next.

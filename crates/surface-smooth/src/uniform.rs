@@ -40,6 +40,7 @@ use surface_core::Mesh;
 mod build;
 mod kernel;
 mod lanes;
+mod volume;
 mod wavefront;
 
 #[cfg(target_arch = "x86_64")]
@@ -60,6 +61,10 @@ const MOVES: u8 = 4;
 /// neighbours, the most common degree: its update takes a path without the
 /// row length.
 const SIX: u8 = 8;
+
+/// The bit of [`Uniform::flags`] telling that the facet of fused bit 0 is
+/// taken against its winding (`FLIPPED << 1` for bit 1): the volume needs it.
+const FLIPPED: u8 = 16;
 
 /// Degrees below which [`Factor`] holds the quotient.
 const SMALL_DEGREE: usize = 16;
@@ -107,8 +112,9 @@ pub(crate) struct Uniform {
     neighbours: Vec<u32>,
     /// Per vertex: its [`Fused`] bits (bit 0 needs two entries in its row,
     /// bit 1 also bit 0 and three entries), [`MOVES`] if it moves (it
-    /// has a neighbour and is not pinned), and [`SIX`] if it also has six
-    /// neighbours. A vertex that does not move tests nothing in its update.
+    /// has a neighbour and is not pinned), [`SIX`] if it also has six
+    /// neighbours, and [`FLIPPED`] bits for fused facets taken against their
+    /// winding. A vertex that does not move tests nothing in its update.
     flags: Vec<u8>,
     /// Per vertex: the original index of the facet of each of its fused bits
     /// (meaningless where the bit is clear).
@@ -195,7 +201,12 @@ impl Uniform {
     }
 
     /// Writes engine-order positions back in the original order.
-    pub(crate) fn scatter(&self, ordered: &[P4], positions: &mut [DVec3]) {
+    pub(crate) fn scatter(
+        &self,
+        ordered: &[P4],
+        positions: &mut [DVec3],
+        map: impl Fn(DVec3) -> DVec3 + Sync,
+    ) {
         positions
             .par_chunks_mut(CHUNK)
             .zip(self.rank.par_chunks(CHUNK))
@@ -204,7 +215,7 @@ impl Uniform {
                     if let Some(&ahead) = rank.get(k + PREFETCH) {
                         prefetch(&ordered[ahead as usize]);
                     }
-                    *p = ordered[r as usize].into();
+                    *p = map(ordered[r as usize].into());
                 }
             });
     }
@@ -487,7 +498,8 @@ impl Uniform {
             }
             // Entries at the front of the row for each value of the bits.
             let front = [0, 2, usize::MAX, 3][fused as usize];
-            if flags & !(SIX | MOVES | 3) != 0
+            if flags & !(FLIPPED << 1 | FLIPPED | SIX | MOVES | 3) != 0
+                || Fused::from(flags / FLIPPED) & !fused != 0
                 || (fused != 0 && flags & MOVES == 0)
                 || (flags & SIX != 0) != (flags & MOVES != 0 && row.len() == 6)
                 || row.len() < front

@@ -15,7 +15,9 @@ use rayon::prelude::*;
 use surface_core::Mesh;
 
 use super::wavefront::TILE;
-use super::{CHUNK, Fused, MOVES, PREFETCH, SIX, Uniform, prefetch, prefetch_row, slot, vertex, wavefront};
+use super::{
+    CHUNK, FLIPPED, Fused, MOVES, PREFETCH, SIX, Uniform, prefetch, prefetch_row, slot, vertex, wavefront,
+};
 
 // A run of `CHUNK` vertices is whole tiles.
 const _: () = assert!(CHUNK % TILE == 0);
@@ -236,7 +238,7 @@ impl Uniform {
                     let row =
                         &mut rows[row_at..row_at + (offsets[i as usize + 1] - offsets[i as usize]) as usize];
                     let moves = !pinned[old as usize] && !row.is_empty();
-                    let (mut fused, mut origin) = (0 as Fused, [0u32; 2]);
+                    let (mut fused, mut origin, mut flipped) = (0 as Fused, [0u32; 2], 0u8);
                     let mut taken: &[usize] = &[];
                     let chosen = if moves { choose_fused(&mine) } else { None };
                     if let Some(c) = &chosen {
@@ -245,6 +247,12 @@ impl Uniform {
                         for (bit, &x) in taken.iter().enumerate() {
                             fused |= 1 << bit;
                             origin[bit] = from[x];
+                            // The update takes the facet as `(i, front[bit],
+                            // front[bit + 1])`: against its winding if that
+                            // starts with its last corner.
+                            if c.front[bit] != mine[x][0] {
+                                flipped |= FLIPPED << bit;
+                            }
                         }
                     }
                     let kind = match (moves, row.len()) {
@@ -252,7 +260,7 @@ impl Uniform {
                         (true, _) => MOVES,
                         (false, _) => 0,
                     };
-                    piece.flags.push(fused as u8 | kind);
+                    piece.flags.push(fused as u8 | flipped | kind);
                     piece.fused_origin.push(origin);
                     let before = piece.owned.len();
                     for (x, (&[b, c], &f)) in mine.iter().zip(&from).enumerate() {
