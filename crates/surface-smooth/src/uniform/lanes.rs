@@ -137,13 +137,14 @@ impl Values for Whole<'_> {
 
 /// Vertex `j` at `data[(j − start) mod len]`, for the vertices of two
 /// consecutive periods of a ring, `start .. start + 2 len`: a tile whose
-/// neighbours straddle the end of a period reads its ring this way.
+/// neighbours straddle the end of a period reads its ring this way, as a
+/// [`Window`] on the first period with the second wrapped onto it.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Ring<'a> {
-    /// The ring, whose first element is vertex `start` (and `start + len`).
-    data: &'a [P4],
-    /// `slot(start)`.
-    first: u32,
+    /// The first period.
+    window: Window<'a>,
+    /// `slot(start + len)`: slots from here on are wrapped.
+    wrap: u32,
     /// `slot(len)`.
     len: u32,
 }
@@ -155,18 +156,15 @@ impl<'a> Ring<'a> {
     /// If `start` is not a multiple of the ring's length or the slots of the
     /// two periods overflow a `u32`.
     pub(crate) fn new(ring: &'a [P4], start: usize) -> Self {
-        assert!(
-            start % ring.len() == 0,
-            "a period starts at a multiple of the ring's length"
-        );
+        let window = Window::new(ring, start);
         let slots = |v: usize| u32::try_from(v * 4).expect("the two periods' slots fit in a u32");
         // The end of the second period must have a slot too.
-        let (first, len, _end) = (slots(start), slots(ring.len()), slots(start + 2 * ring.len()));
-        Self {
-            data: ring,
-            first,
-            len,
-        }
+        let (wrap, len, _end) = (
+            slots(start + ring.len()),
+            slots(ring.len()),
+            slots(start + 2 * ring.len()),
+        );
+        Self { window, wrap, len }
     }
 }
 
@@ -177,12 +175,11 @@ impl Values for Ring<'_> {
 
     #[inline(always)]
     unsafe fn ptr(&self, slot: u32) -> *const f64 {
-        debug_assert!(slot % 4 == 0 && slot >= self.first && slot - self.first < 2 * self.len);
-        let d = slot.wrapping_sub(self.first);
-        let d = if d >= self.len { d - self.len } else { d };
+        debug_assert!(slot < self.wrap + self.len);
+        let slot = if slot >= self.wrap { slot - self.len } else { slot };
         // SAFETY: the slot's vertex is in the two periods (the caller's
-        // promise), so `d / 4 < len`.
-        unsafe { self.data.as_ptr().cast::<f64>().add(d as usize) }
+        // promise), so the wrapped one is in the first.
+        unsafe { self.window.ptr(slot) }
     }
 }
 
