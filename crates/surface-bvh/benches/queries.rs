@@ -128,7 +128,11 @@ fn queries(c: &mut Criterion, inputs: &[Input]) {
             });
             let mut signed = vec![None; points.len()];
             group.bench_function(BenchmarkId::new("signed_pseudo_normal", &id), |b| {
-                b.iter(|| pseudo.signed_distances(points, &mut signed).expect("lengths"))
+                b.iter(|| {
+                    pseudo
+                        .signed_closest_points(points, &mut signed)
+                        .expect("lengths")
+                })
             });
             let mut w = vec![0.0; points.len()];
             group.bench_function(BenchmarkId::new("fast_winding_beta2", &id), |b| {

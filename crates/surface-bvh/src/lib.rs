@@ -13,7 +13,7 @@
 //! - [`WindingNumbers`]: exact and fast (Barill et al. 2018) generalized
 //!   winding numbers with [`WindingAccuracy`], and `is_inside`.
 //!
-//! Every batch method (`closest_points`, `signed_distances`,
+//! Every batch method (`closest_points`, `signed_closest_points`,
 //! `winding_numbers`) runs in parallel into a caller's slice, in an order of
 //! its own (points sorted along a Morton curve, so that consecutive queries
 //! share cached nodes), with no allocation per query; results are the same
@@ -33,8 +33,8 @@
 //!
 //! let sdf = SignedDistance::new(&mesh, &SignOptions::AUTO)?;
 //! let centre = DVec3::splat(0.5);
-//! assert_eq!(sdf.signed_distance(centre).unwrap().signed_distance, -0.5);
-//! let outside = sdf.signed_distance(DVec3::new(2.0, 0.5, 0.5)).unwrap();
+//! assert_eq!(sdf.signed_closest_point(centre).unwrap().signed_distance, -0.5);
+//! let outside = sdf.signed_closest_point(DVec3::new(2.0, 0.5, 0.5)).unwrap();
 //! assert_eq!((outside.signed_distance, outside.closest.point), (1.0, DVec3::new(1.0, 0.5, 0.5)));
 //!
 //! let w = WindingNumbers::new(&mesh)?;

@@ -20,6 +20,8 @@
 //! inside one component but nearest to another one from its outside is
 //! inside by the winding number and outside by the pseudo-normal.
 
+use std::sync::Arc;
+
 use glam::DVec3;
 use surface_core::measure::signed_volume_about;
 use surface_core::{Aabb, Mesh};
@@ -39,6 +41,33 @@ pub enum SignMethod {
     /// The pseudo-normal when the mesh is closed, oriented and faces
     /// outward (positive volume), else the winding number.
     Auto,
+}
+
+impl SignMethod {
+    /// The method this one stands for on `mesh`: `Auto` resolved by its rule
+    /// (closed, oriented and a positive signed volume give
+    /// [`PseudoNormal`](Self::PseudoNormal), anything else
+    /// [`WindingNumber`](Self::WindingNumber)); the others as they are.
+    /// Costs one pass over the facets for `Auto` on a closed oriented mesh.
+    #[must_use]
+    pub fn resolve(self, mesh: &Mesh) -> Self {
+        match self {
+            Self::Auto => {
+                let topology = mesh.connectivity();
+                let outward = topology.is_closed() && topology.is_oriented() && {
+                    let pool = mesh.pool();
+                    let centre = Aabb::of_points(pool.positions()).map_or(DVec3::ZERO, |b| b.center());
+                    signed_volume_about(pool, centre) > 0.0
+                };
+                if outward {
+                    Self::PseudoNormal
+                } else {
+                    Self::WindingNumber
+                }
+            }
+            method => method,
+        }
+    }
 }
 
 /// How [`SignedDistance`] decides signs; use a preset.
@@ -84,11 +113,12 @@ pub struct SignedClosestPoint {
     pub closest: ClosestPoint,
 }
 
-/// The sign data: pseudo-normals or winding-number expansions.
+/// The sign data: pseudo-normals or winding-number expansions, shared so
+/// that a holder of the tree (such as a facade) need not build it twice.
 #[derive(Clone, Debug)]
 enum Sign {
-    Pseudo(Bvh, PseudoNormals),
-    Winding(WindingNumbers, WindingAccuracy),
+    Pseudo(Arc<Bvh>, Arc<PseudoNormals>),
+    Winding(Arc<WindingNumbers>, WindingAccuracy),
 }
 
 /// Signed distances to a mesh: a [`Bvh`] and what its [`SignMethod`] needs.
@@ -101,9 +131,9 @@ enum Sign {
 /// let mesh = Mesh::from_indexed(positions, vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])?;
 /// let sdf = SignedDistance::new(&mesh, &SignOptions::AUTO)?;
 /// assert_eq!(sdf.method(), SignMethod::PseudoNormal); // closed and oriented
-/// let inside = sdf.signed_distance(DVec3::new(0.1, 0.2, 0.3)).unwrap();
+/// let inside = sdf.signed_closest_point(DVec3::new(0.1, 0.2, 0.3)).unwrap();
 /// assert!((inside.signed_distance + 0.1).abs() < 1e-15);
-/// assert_eq!(sdf.signed_distance(DVec3::new(-2.0, 0.0, 0.0)).unwrap().signed_distance, 2.0);
+/// assert_eq!(sdf.signed_closest_point(DVec3::new(-2.0, 0.0, 0.0)).unwrap().signed_distance, 2.0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Clone, Debug)]
@@ -133,24 +163,37 @@ impl SignedDistance {
                 mesh: mesh.facets().len(),
             });
         }
-        let topology = mesh.connectivity();
-        let pseudo = match options.method {
-            SignMethod::PseudoNormal => true,
-            SignMethod::WindingNumber => false,
-            SignMethod::Auto => {
-                topology.is_closed() && topology.is_oriented() && {
-                    let pool = mesh.pool();
-                    let centre = Aabb::of_points(pool.positions()).map_or(DVec3::ZERO, |b| b.center());
-                    signed_volume_about(pool, centre) > 0.0
-                }
-            }
-        };
-        let sign = if pseudo {
-            Sign::Pseudo(bvh, PseudoNormals::new(mesh))
+        let sign = if options.method.resolve(mesh) == SignMethod::PseudoNormal {
+            Sign::Pseudo(Arc::new(bvh), Arc::new(PseudoNormals::new(mesh)))
         } else {
-            Sign::Winding(WindingNumbers::from_bvh(bvh), options.winding)
+            Sign::Winding(Arc::new(WindingNumbers::from_bvh(bvh)), options.winding)
         };
         Ok(Self { sign })
+    }
+
+    /// Pseudo-normal signs from a shared tree and the pseudo-normals of the
+    /// same mesh (whatever the mesh's topology: the caller chose the method).
+    ///
+    /// # Errors
+    /// [`BuildError::OtherMesh`] when the two have not as many facets.
+    pub fn with_pseudo_normals(bvh: Arc<Bvh>, normals: Arc<PseudoNormals>) -> Result<Self, BuildError> {
+        if normals.facet_count() != bvh.facet_count() {
+            return Err(BuildError::OtherMesh {
+                tree: bvh.facet_count(),
+                mesh: normals.facet_count(),
+            });
+        }
+        Ok(Self {
+            sign: Sign::Pseudo(bvh, normals),
+        })
+    }
+
+    /// Winding-number signs from shared expansions, at `accuracy`.
+    #[must_use]
+    pub fn with_winding_numbers(winding: Arc<WindingNumbers>, accuracy: WindingAccuracy) -> Self {
+        Self {
+            sign: Sign::Winding(winding, accuracy),
+        }
     }
 
     /// The method in use ([`SignMethod::PseudoNormal`] or
@@ -177,18 +220,18 @@ impl SignedDistance {
     pub fn winding_numbers(&self) -> Option<&WindingNumbers> {
         match &self.sign {
             Sign::Pseudo(..) => None,
-            Sign::Winding(w, _) => Some(w),
+            Sign::Winding(w, _) => Some(w.as_ref()),
         }
     }
 
     /// The signed distance from `p` to the surface with its closest point;
     /// `None` when the mesh has no facets or `p` is not finite.
     #[must_use]
-    pub fn signed_distance(&self, p: DVec3) -> Option<SignedClosestPoint> {
+    pub fn signed_closest_point(&self, p: DVec3) -> Option<SignedClosestPoint> {
         self.signed_seeded(p, &mut Seed::default())
     }
 
-    /// [`signed_distance`](Self::signed_distance) with the closest point
+    /// [`signed_closest_point`](Self::signed_closest_point) with the closest point
     /// seeded (`Bvh::closest_seeded`; the result does not depend on the seed).
     fn signed_seeded(&self, p: DVec3, seed: &mut Seed) -> Option<SignedClosestPoint> {
         let closest = self.bvh().closest_seeded(p, seed)?;
@@ -214,7 +257,7 @@ impl SignedDistance {
     ///
     /// # Errors
     /// [`QueryError::LengthMismatch`] when `out` is not as long as `points`.
-    pub fn signed_distances(
+    pub fn signed_closest_points(
         &self,
         points: &[DVec3],
         out: &mut [Option<SignedClosestPoint>],

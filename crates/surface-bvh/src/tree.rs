@@ -154,7 +154,11 @@ impl Bvh {
                 }
             })
             .collect();
-        let bounds = Aabb::of_points(positions);
+        let bounds = if mesh.facets().is_empty() {
+            None
+        } else {
+            Aabb::of_points(positions)
+        };
         let magnitude = bounds.map_or(0.0, |b| b.min.abs().max(b.max.abs()).max_element());
         let pad = pad_for(magnitude, bounds);
         tree.nodes.par_iter_mut().with_min_len(CHUNK).for_each(|n| {

@@ -20,6 +20,7 @@
 //! branch-free `atan2` (`atan`, the same bits in AVX2 and in scalar code).
 
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 use glam::DVec3;
 use rayon::prelude::*;
@@ -92,8 +93,9 @@ impl Default for WindingAccuracy {
 /// ```
 #[derive(Clone, Debug)]
 pub struct WindingNumbers {
-    /// The tree the expansions belong to.
-    bvh: Bvh,
+    /// The tree the expansions belong to (shared: a facade may hold the same
+    /// tree for closest points).
+    bvh: Arc<Bvh>,
     /// The fast traversal's nodes (see the module documentation).
     nodes: Vec<WindingNode>,
     /// The far fields of the nodes that have one (`WindingNode::far`).
@@ -147,6 +149,12 @@ impl WindingNumbers {
     /// Adds the expansions to a built tree.
     #[must_use]
     pub fn from_bvh(bvh: Bvh) -> Self {
+        Self::from_shared_bvh(Arc::new(bvh))
+    }
+
+    /// Adds the expansions to a built tree that others share.
+    #[must_use]
+    pub fn from_shared_bvh(bvh: Arc<Bvh>) -> Self {
         let (nodes, far) = layout(&bvh);
         Self { bvh, nodes, far }
     }
@@ -157,10 +165,16 @@ impl WindingNumbers {
         &self.bvh
     }
 
-    /// Gives the tree back.
+    /// The shared tree.
+    #[must_use]
+    pub fn shared_bvh(&self) -> &Arc<Bvh> {
+        &self.bvh
+    }
+
+    /// Gives the tree back (a copy when others share it).
     #[must_use]
     pub fn into_bvh(self) -> Bvh {
-        self.bvh
+        Arc::unwrap_or_clone(self.bvh)
     }
 
     /// The winding number at `q`: 1 inside a closed outward surface, 0

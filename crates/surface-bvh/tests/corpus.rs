@@ -37,7 +37,7 @@ fn probe_points_match_the_catalog_on_closed_oriented_meshes() {
             );
             let fast = w.winding_number(p, WindingAccuracy::FAST);
             worst_fast = worst_fast.max((fast - want_w).abs());
-            let s = sdf.signed_distance(p).unwrap();
+            let s = sdf.signed_closest_point(p).unwrap();
             let got_d = s.signed_distance.abs();
             assert!(
                 (got_d - want_d).abs() <= 1e-9 * want_d.max(f64::MIN_POSITIVE),

@@ -22,13 +22,13 @@ fn run(
     let mut a = vec![None; points.len()];
     let mut b = vec![None; points.len()];
     let mut c = vec![0.0; points.len()];
-    pseudo.signed_distances(points, &mut a).unwrap();
-    winding.signed_distances(points, &mut b).unwrap();
+    pseudo.signed_closest_points(points, &mut a).unwrap();
+    winding.signed_closest_points(points, &mut b).unwrap();
     w.winding_numbers(points, WindingAccuracy::FAST, &mut c).unwrap();
     // Batches (sorted, in packets) equal one query at a time.
     for (k, p) in points.iter().enumerate() {
-        assert_eq!(a[k], pseudo.signed_distance(*p), "{p}");
-        assert_eq!(b[k], winding.signed_distance(*p), "{p}");
+        assert_eq!(a[k], pseudo.signed_closest_point(*p), "{p}");
+        assert_eq!(b[k], winding.signed_closest_point(*p), "{p}");
         assert_eq!(
             c[k].to_bits(),
             w.winding_number(*p, WindingAccuracy::FAST).to_bits(),

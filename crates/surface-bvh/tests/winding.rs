@@ -133,8 +133,8 @@ fn pseudo_normal_and_winding_signs_agree_on_closed_oriented_corpus_meshes() {
             if (exact - exact.round()).abs() > 1e-3 || !(exact.round() == 0.0 || exact.round() == 1.0) {
                 continue;
             }
-            let a = pseudo.signed_distance(*p).unwrap();
-            let b = winding.signed_distance(*p).unwrap();
+            let a = pseudo.signed_closest_point(*p).unwrap();
+            let b = winding.signed_closest_point(*p).unwrap();
             assert_eq!(a.closest, b.closest);
             if a.signed_distance != b.signed_distance {
                 eprintln!("{name}: {p} w {exact} {a:?} {b:?}");

@@ -66,7 +66,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         let mut out: Vec<Option<SignedClosestPoint>> = vec![None; points.len()];
         let query = Instant::now();
         crate::progress::batched(points.len(), "signed distances", |r| {
-            sdf.signed_distances(&points[r.clone()], &mut out[r])
+            sdf.signed_closest_points(&points[r.clone()], &mut out[r])
         })
         .map_err(|e| e.to_string())?;
         query_seconds = seconds(query);

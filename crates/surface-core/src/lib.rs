@@ -43,18 +43,20 @@ mod mesh;
 mod par;
 mod sanitize;
 pub mod stl;
+mod vertex_map;
 mod weld;
 
 pub use connectivity::{Connectivity, EdgeKind};
 pub use csr::Csr;
 pub use facet::Facet;
 pub use measure::{Aabb, Measures};
-pub use mesh::Mesh;
-pub use sanitize::{SanitizeError, SanitizeOptions, SanitizeReport, sanitize};
+pub use mesh::{Mesh, TopologyId};
+pub use sanitize::{SanitizeError, SanitizeOptions, SanitizeReport, Sanitized, sanitize};
 pub use stl::{
     ReadOptions, ReadWarning, Recovery, Solid, StlError, StlErrorKind, StlFile, StlFormat, WriteError,
     read_stl, read_stl_as, read_stl_bytes, read_stl_bytes_as, read_stl_from, write_stl,
 };
+pub use vertex_map::VertexMap;
 pub use weld::{PoolError, VertexPool, WeldOptions};
 
 /// Re-exported so that users name the same vector types.

@@ -3,18 +3,48 @@
 //! Building returns the queryable structure: there is no "analyse first" step,
 //! and a mesh's connectivity always describes its pool.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use glam::{DVec3, Vec3};
 
-use crate::{Connectivity, Facet, Measures, PoolError, StlFile, VertexPool, WeldOptions};
+use crate::{Connectivity, Facet, Measures, PoolError, StlFile, VertexMap, VertexPool, WeldOptions};
+
+/// The identity of a mesh's topology (its facets and connectivity): a new
+/// one for every mesh built, kept by clones and by
+/// [`Mesh::set_positions`]. Structures derived from the topology alone
+/// (neighbour orders, smoothing plans) record it to know when they can be
+/// reused.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct TopologyId(u64);
+
+impl TopologyId {
+    /// An identity no other mesh of this process has.
+    fn fresh() -> Self {
+        static NEXT: AtomicU64 = AtomicU64::new(0);
+        Self(NEXT.fetch_add(1, Ordering::Relaxed))
+    }
+}
 
 /// A welded triangle mesh with full connectivity.
-#[derive(Clone, Debug, PartialEq)]
+///
+/// Two meshes compare equal when their pools and connectivities do, whatever
+/// their [`TopologyId`]s.
+#[derive(Clone, Debug)]
 pub struct Mesh {
     /// The vertices and the facet-corner → vertex map.
     pool: VertexPool,
     /// Derived from `pool`, never stale: the fields are private and every
-    /// constructor builds both together.
+    /// constructor builds both together. It depends on the facets alone, so
+    /// a change of positions keeps it.
     connectivity: Connectivity,
+    /// Fresh for every facet list built; kept when only positions change.
+    topology: TopologyId,
+}
+
+impl PartialEq for Mesh {
+    fn eq(&self, other: &Self) -> bool {
+        self.pool == other.pool && self.connectivity == other.connectivity
+    }
 }
 
 impl Mesh {
@@ -56,16 +86,49 @@ impl Mesh {
     #[must_use]
     pub fn from_pool(pool: VertexPool) -> Self {
         let connectivity = Connectivity::new(&pool);
-        Self { pool, connectivity }
+        Self {
+            pool,
+            connectivity,
+            topology: TopologyId::fresh(),
+        }
     }
 
-    /// Re-welds this mesh's facets with `weld` (exactly or with a tolerance).
+    /// Re-welds this mesh's facets with `weld` (exactly or with a
+    /// tolerance): vertices at one position (or within the tolerance) merge,
+    /// vertices used by no facet are dropped, and the rest are numbered in
+    /// order of first use by the facets. The facets keep their order. The
+    /// [`VertexMap`] says where each vertex went.
     ///
     /// # Errors
     /// [`PoolError::BadTolerance`].
-    pub fn weld(&self, weld: &WeldOptions) -> Result<Self, PoolError> {
+    pub fn weld(&self, weld: &WeldOptions) -> Result<(Self, VertexMap), PoolError> {
         let facets: Vec<Facet> = self.pool.iter_facets().collect();
-        Self::adopt_facets(&facets, weld)
+        let welded = Self::adopt_facets(&facets, weld)?;
+        let map = VertexMap::from_corners(
+            self.positions().len(),
+            self.facets(),
+            welded.facets(),
+            welded.positions().len(),
+        );
+        Ok((welded, map))
+    }
+
+    /// Moves the vertices to `positions`, one per vertex in the same order,
+    /// keeping the facets, the connectivity and the [`TopologyId`]. Vertices
+    /// that come to share a position stay distinct.
+    ///
+    /// # Errors
+    /// [`PoolError::PositionCount`] or [`PoolError::NonFiniteVertex`]; the
+    /// mesh is then unchanged.
+    pub fn set_positions(&mut self, positions: &[DVec3]) -> Result<(), PoolError> {
+        self.pool.set_positions(positions)
+    }
+
+    /// The identity of the topology: equal for two meshes only when one is a
+    /// clone of the other or came from it by [`set_positions`](Self::set_positions).
+    #[must_use]
+    pub fn topology_id(&self) -> TopologyId {
+        self.topology
     }
 
     /// The vertex pool.

@@ -12,7 +12,7 @@ use std::collections::VecDeque;
 
 use glam::DVec3;
 
-use crate::{Aabb, Connectivity, Mesh, VertexPool};
+use crate::{Aabb, Connectivity, Mesh, VertexMap, VertexPool};
 
 /// What [`sanitize`] does; use a preset.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -95,11 +95,25 @@ pub enum SanitizeError {
     BadTolerance(f64),
 }
 
+/// What [`sanitize`] returns: the clean mesh, what changed, and where each
+/// vertex went.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sanitized {
+    /// The clean mesh.
+    pub mesh: Mesh,
+    /// What changed.
+    pub report: SanitizeReport,
+    /// Old vertex → new vertex. Vertices left unused by the removals are
+    /// removed; the others keep their relative order (no two merge), and
+    /// flipping facets renumbers nothing.
+    pub vertex_map: VertexMap,
+}
+
 /// Cleans `mesh` as `options` say and reports what changed.
 ///
 /// # Errors
 /// [`SanitizeError`] for bad options; nothing is computed then.
-pub fn sanitize(mesh: &Mesh, options: &SanitizeOptions) -> Result<(Mesh, SanitizeReport), SanitizeError> {
+pub fn sanitize(mesh: &Mesh, options: &SanitizeOptions) -> Result<Sanitized, SanitizeError> {
     let tol = options.degenerate_relative_area;
     if !(tol.is_finite() && tol >= 0.0) {
         return Err(SanitizeError::BadTolerance(tol));
@@ -132,7 +146,7 @@ pub fn sanitize(mesh: &Mesh, options: &SanitizeOptions) -> Result<(Mesh, Sanitiz
         }
         kept.push(*f);
     }
-    let (positions, facets) = compact(pool.positions(), kept, &mut report);
+    let (positions, facets, vertex_map) = compact(pool.positions(), kept, &mut report);
     let mut pool = VertexPool::from_indexed(positions, facets).expect("indices were remapped");
 
     // 2. Consistent orientation.
@@ -153,35 +167,42 @@ pub fn sanitize(mesh: &Mesh, options: &SanitizeOptions) -> Result<(Mesh, Sanitiz
             pool = flipped(pool, |f| turn[comp[f] as usize]);
         }
     }
-    Ok((Mesh::from_pool(pool), report))
+    Ok(Sanitized {
+        mesh: Mesh::from_pool(pool),
+        report,
+        vertex_map,
+    })
 }
 
-/// Drops unused vertices, keeping the order of the rest.
+/// Drops unused vertices, keeping the order of the rest; returns the old →
+/// new map with them.
 fn compact(
     positions: &[DVec3],
     facets: Vec<[u32; 3]>,
     report: &mut SanitizeReport,
-) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+) -> (Vec<DVec3>, Vec<[u32; 3]>, VertexMap) {
     let mut used = vec![false; positions.len()];
     for f in &facets {
         for &v in f {
             used[v as usize] = true;
         }
     }
-    let mut new_index = vec![0u32; positions.len()];
+    let mut new_index = vec![None; positions.len()];
     let mut kept = Vec::with_capacity(positions.len());
     for (v, &p) in positions.iter().enumerate() {
         if used[v] {
-            new_index[v] = kept.len() as u32;
+            new_index[v] = Some(kept.len() as u32);
             kept.push(p);
         }
     }
     report.removed_vertices = positions.len() - kept.len();
     let facets = facets
         .into_iter()
-        .map(|f| f.map(|v| new_index[v as usize]))
+        .map(|f| f.map(|v| new_index[v as usize].expect("a used vertex")))
         .collect();
-    (kept, facets)
+    let map =
+        VertexMap::from_new_indices(new_index, kept.len()).expect("compaction maps onto the kept vertices");
+    (kept, facets, map)
 }
 
 fn flipped(pool: VertexPool, flip: impl Fn(usize) -> bool) -> VertexPool {
@@ -306,11 +327,15 @@ mod tests {
         let good = vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]];
         let mut bad = good.clone();
         bad[2] = [1, 3, 2];
-        let (m, r) = sanitize(&tetra(bad), &SanitizeOptions::ALL).unwrap();
+        let Sanitized {
+            mesh: m, report: r, ..
+        } = sanitize(&tetra(bad), &SanitizeOptions::ALL).unwrap();
         assert_eq!(r.flipped_to_orient, 1);
         assert_eq!(m.facets(), good.as_slice());
         let inward: Vec<[u32; 3]> = good.iter().map(|f| [f[0], f[2], f[1]]).collect();
-        let (m, r) = sanitize(&tetra(inward), &SanitizeOptions::ALL).unwrap();
+        let Sanitized {
+            mesh: m, report: r, ..
+        } = sanitize(&tetra(inward), &SanitizeOptions::ALL).unwrap();
         assert_eq!((r.flipped_to_orient, r.components_turned_outward), (0, 1));
         assert!(m.measures().volume > 0.0);
     }
@@ -318,7 +343,9 @@ mod tests {
     #[test]
     fn removes_collapsed_duplicate_and_unused() {
         let f = vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2], [2, 1, 0], [0, 0, 1]];
-        let (m, r) = sanitize(&tetra(f), &SanitizeOptions::REMOVE_ONLY).unwrap();
+        let Sanitized {
+            mesh: m, report: r, ..
+        } = sanitize(&tetra(f), &SanitizeOptions::REMOVE_ONLY).unwrap();
         assert_eq!((r.removed_collapsed, r.removed_duplicates), (1, 1));
         assert_eq!(m.pool().facet_count(), 4);
         assert!(m.connectivity().is_closed());

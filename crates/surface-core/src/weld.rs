@@ -91,6 +91,14 @@ pub enum PoolError {
     /// The tolerance is negative or not finite.
     #[error("weld tolerance {0} must be finite and non-negative")]
     BadTolerance(f64),
+    /// New positions are not one per vertex.
+    #[error("{positions} positions given for {vertices} vertices")]
+    PositionCount {
+        /// How many positions were given.
+        positions: usize,
+        /// How many vertices the pool has.
+        vertices: usize,
+    },
 }
 
 /// A per-corner welding key: bitwise coordinates with −0.0 mapped to +0.0.
@@ -465,6 +473,26 @@ impl VertexPool {
     /// Every facet with its corner positions, in order.
     pub fn iter_facets(&self) -> impl ExactSizeIterator<Item = Facet> + '_ {
         (0..self.facets.len()).map(|i| self.facet(i))
+    }
+
+    /// Replaces the positions, one per vertex in the same order; the facets
+    /// are kept.
+    ///
+    /// # Errors
+    /// [`PoolError::PositionCount`] or [`PoolError::NonFiniteVertex`]; the
+    /// pool is then unchanged.
+    pub fn set_positions(&mut self, positions: &[DVec3]) -> Result<(), PoolError> {
+        if positions.len() != self.positions.len() {
+            return Err(PoolError::PositionCount {
+                positions: positions.len(),
+                vertices: self.positions.len(),
+            });
+        }
+        if let Some(vertex) = positions.iter().position(|p| !p.is_finite()) {
+            return Err(PoolError::NonFiniteVertex { vertex });
+        }
+        self.positions.copy_from_slice(positions);
+        Ok(())
     }
 
     /// Splits the pool into positions and index triples.

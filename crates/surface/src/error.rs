@@ -29,6 +29,29 @@ pub enum SurfaceError {
         vertex: usize,
     },
     /// A transform parameter is not usable.
-    #[error("{0}")]
-    BadTransform(String),
+    #[error("transform {parameter} must be {requirement}")]
+    BadTransform {
+        /// The parameter's name (`offset`, `rotation`, `centre`, `factors`,
+        /// `normal`, `point`).
+        parameter: &'static str,
+        /// What it must be.
+        requirement: &'static str,
+    },
+    /// A batch's output slice has not one slot per point.
+    #[error("{points} points but room for {out} results")]
+    LengthMismatch {
+        /// Number of query points.
+        points: usize,
+        /// Length of the output slice.
+        out: usize,
+    },
+    /// A distance was asked of a surface without facets.
+    #[error("the surface has no facets, so no point has a distance to it")]
+    EmptySurface,
+    /// A query point is NaN or infinite.
+    #[error("query point {index}: a coordinate is not finite")]
+    NonFinitePoint {
+        /// 0-based index of the point in the batch.
+        index: usize,
+    },
 }

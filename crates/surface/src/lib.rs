@@ -29,9 +29,13 @@
 
 #![deny(missing_docs)]
 
+mod derived;
 mod error;
+mod mutate;
+mod query;
 mod surface;
 
+pub use derived::Prepare;
 pub use error::SurfaceError;
 pub use surface::Surface;
 
@@ -42,9 +46,14 @@ pub use surface_smooth as smooth;
 
 /// The names most programs need.
 pub mod prelude {
-    pub use crate::bvh::{SignMethod, WindingAccuracy};
-    pub use crate::core::{Facet, SanitizeOptions, StlFormat, WeldOptions};
+    pub use crate::bvh::{
+        BuildError, ClosestPoint, QueryError, SignMethod, SignOptions, SignedClosestPoint, WindingAccuracy,
+    };
+    pub use crate::core::{
+        Facet, PoolError, SanitizeError, SanitizeOptions, StlError, StlFormat, VertexMap, WeldOptions,
+        WriteError,
+    };
     pub use crate::glam::{DMat3, DQuat, DVec3};
-    pub use crate::smooth::{Boundary, Explicit, Implicit, Method, SmoothOptions, Taubin};
-    pub use crate::{Surface, SurfaceError};
+    pub use crate::smooth::{Boundary, Explicit, Implicit, Method, SmoothError, SmoothOptions, Taubin};
+    pub use crate::{Prepare, Surface, SurfaceError};
 }

@@ -152,7 +152,9 @@ fn every_mutation_is_seen_by_the_very_next_query() {
         ("sanitize", broken_bunny, |s| {
             s.sanitize(&SanitizeOptions::ALL).unwrap();
         }),
-        ("weld", cracked_bunny, |s| s.weld(1e-6).unwrap()),
+        ("weld", cracked_bunny, |s| {
+            s.weld(1e-6).unwrap();
+        }),
     ];
     let dir = std::env::temp_dir().join(format!("surface-coherence-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

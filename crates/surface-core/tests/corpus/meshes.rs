@@ -131,8 +131,26 @@ fn sanitize_repairs_what_the_catalog_says_is_wrong() {
         let s = &e["stats"];
         let stl = read_stl(path, ReadOptions::STRICT).unwrap();
         let mesh = Mesh::from_stl(&stl, &WeldOptions::EXACT).unwrap();
-        let (clean, report) = sanitize(&mesh, &SanitizeOptions::ALL).unwrap();
+        let surface_core::Sanitized {
+            mesh: clean,
+            report,
+            vertex_map,
+        } = sanitize(&mesh, &SanitizeOptions::ALL).unwrap();
         clean.validate().unwrap();
+        // The vertex map carries every kept vertex to its own position.
+        vertex_map.validate().unwrap();
+        assert_eq!(vertex_map.new_count(), clean.positions().len(), "{name}");
+        let removed = vertex_map.iter().filter(Option::is_none).count();
+        assert_eq!(removed, report.removed_vertices, "{name}");
+        for (old, new) in vertex_map.iter().enumerate() {
+            if let Some(new) = new {
+                assert_eq!(
+                    clean.positions()[new],
+                    mesh.positions()[old],
+                    "{name}: vertex {old}"
+                );
+            }
+        }
         let m = clean.measures();
         let c = clean.connectivity();
         // Nothing degenerate or repeated is left, and the removals add up.

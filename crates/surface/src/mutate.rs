@@ -1,0 +1,236 @@
+//! Mutations of a [`Surface`], in two kinds.
+//!
+//! - **Position-only** ([`Surface::set_positions`] and everything built on
+//!   it: smoothing and the rigid and affine transforms) keep the facets, the
+//!   connectivity and every vertex's index; vertices that come to share a
+//!   position stay distinct. Mirroring transforms ([`Surface::mirror`], a
+//!   [`Surface::scale`] with an odd number of negative factors) also flip
+//!   each facet's winding, in place: the numbering is kept.
+//! - **Topology-changing** ([`Surface::sanitize`], [`Surface::weld`],
+//!   [`Surface::adopt_facets`]) renumber vertices; the first two return a
+//!   [`VertexMap`] saying where each went.
+//!
+//! Either way, everything derived from the old state is dropped, and a
+//! refused call changes nothing.
+
+use glam::{DMat3, DVec3};
+use surface_core::{Facet, Mesh, SanitizeOptions, SanitizeReport, VertexMap, WeldOptions, sanitize};
+use surface_smooth::{Method, Operators, SmoothOptions, SmoothReport, Smoother};
+
+use crate::derived::Derived;
+use crate::surface::out_of_range;
+use crate::{Surface, SurfaceError};
+
+impl Surface {
+    /// Moves the vertices to `positions` (one per vertex, in vertex order),
+    /// keeping the facets, the connectivity and the numbering; drops only
+    /// what depends on positions (measures, tree, pseudo-normals, winding
+    /// expansions, the resolved automatic sign).
+    ///
+    /// # Errors
+    /// [`SurfaceError::Mesh`] for a wrong count or a non-finite coordinate,
+    /// [`SurfaceError::OutOfRange`] beyond ±3.4e38; the surface is then
+    /// unchanged.
+    pub fn set_positions(&mut self, positions: &[DVec3]) -> Result<(), SurfaceError> {
+        if positions.len() == self.vertex_count()
+            && let Some(vertex) = out_of_range(positions)
+        {
+            return Err(SurfaceError::OutOfRange { vertex });
+        }
+        self.mesh.set_positions(positions)?;
+        self.derived = Derived::default();
+        Ok(())
+    }
+
+    /// Moves the vertices to `positions` and flips every facet's winding
+    /// (corners 1 and 2 swap), keeping the numbering.
+    fn set_positions_flipped(&mut self, positions: Vec<DVec3>) -> Result<(), SurfaceError> {
+        if let Some(vertex) = out_of_range(&positions) {
+            return Err(SurfaceError::OutOfRange { vertex });
+        }
+        let facets = self.facets().iter().map(|&[a, b, c]| [a, c, b]).collect();
+        self.mesh = Mesh::from_indexed(positions, facets)?;
+        self.derived = Derived::default();
+        Ok(())
+    }
+
+    /// Replaces the facets, welding them exactly, and numbers the vertices
+    /// afresh in order of first use (FOSSIL's `adopt_facets`): per-vertex
+    /// data kept by the caller does not carry over.
+    ///
+    /// # Errors
+    /// [`SurfaceError::Mesh`] or [`SurfaceError::OutOfRange`]; the surface
+    /// is then unchanged.
+    pub fn adopt_facets(&mut self, facets: &[Facet]) -> Result<(), SurfaceError> {
+        let mesh = Mesh::adopt_facets(facets, &WeldOptions::EXACT)?;
+        *self = Self::from_mesh(self.name.clone(), mesh)?;
+        Ok(())
+    }
+
+    /// Smooths the surface: a position-only mutation.
+    ///
+    /// # Errors
+    /// [`SurfaceError::Smooth`] for bad parameters; the surface is unchanged.
+    pub fn smooth(&mut self, method: &Method, options: &SmoothOptions) -> Result<SmoothReport, SurfaceError> {
+        let smoother = Smoother::new(&self.mesh, options)?;
+        let mut positions = self.positions().to_vec();
+        let report = smoother.smooth(method, &mut positions)?;
+        self.set_positions(&positions)?;
+        Ok(report)
+    }
+
+    /// Moves every vertex by `offset`: a position-only mutation.
+    ///
+    /// # Errors
+    /// [`SurfaceError::BadTransform`] for a non-finite offset.
+    pub fn translate(&mut self, offset: DVec3) -> Result<(), SurfaceError> {
+        if !offset.is_finite() {
+            return Err(SurfaceError::BadTransform {
+                parameter: "offset",
+                requirement: "finite",
+            });
+        }
+        let p: Vec<DVec3> = self.positions().iter().map(|&q| q + offset).collect();
+        self.set_positions(&p)
+    }
+
+    /// Rotates about `centre` by `rotation` (a rotation matrix: orthonormal,
+    /// determinant +1, to 1e-9): a position-only mutation.
+    ///
+    /// # Errors
+    /// [`SurfaceError::BadTransform`] when `rotation` is not a rotation or
+    /// `centre` is not finite.
+    pub fn rotate(&mut self, rotation: DMat3, centre: DVec3) -> Result<(), SurfaceError> {
+        let orthogonal = (rotation.transpose() * rotation - DMat3::IDENTITY)
+            .to_cols_array()
+            .iter()
+            .all(|x| x.abs() < 1e-9);
+        if !(orthogonal && (rotation.determinant() - 1.0).abs() < 1e-9) {
+            return Err(SurfaceError::BadTransform {
+                parameter: "rotation",
+                requirement: "a rotation matrix (orthonormal, determinant +1)",
+            });
+        }
+        if !centre.is_finite() {
+            return Err(SurfaceError::BadTransform {
+                parameter: "centre",
+                requirement: "finite",
+            });
+        }
+        let p: Vec<DVec3> = self
+            .positions()
+            .iter()
+            .map(|&q| centre + rotation * (q - centre))
+            .collect();
+        self.set_positions(&p)
+    }
+
+    /// Scales about `centre` by `factors` per axis, keeping the numbering. An
+    /// odd number of negative factors mirrors the surface; each facet's
+    /// winding is then flipped so that it keeps facing the same way (outward
+    /// stays outward).
+    ///
+    /// # Errors
+    /// [`SurfaceError::BadTransform`] for a zero or non-finite factor or a
+    /// non-finite centre.
+    pub fn scale(&mut self, factors: DVec3, centre: DVec3) -> Result<(), SurfaceError> {
+        if !factors.is_finite() || factors.cmpeq(DVec3::ZERO).any() {
+            return Err(SurfaceError::BadTransform {
+                parameter: "factors",
+                requirement: "finite and non-zero",
+            });
+        }
+        if !centre.is_finite() {
+            return Err(SurfaceError::BadTransform {
+                parameter: "centre",
+                requirement: "finite",
+            });
+        }
+        let p: Vec<DVec3> = self
+            .positions()
+            .iter()
+            .map(|&q| centre + factors * (q - centre))
+            .collect();
+        if factors.x * factors.y * factors.z < 0.0 {
+            self.set_positions_flipped(p)
+        } else {
+            self.set_positions(&p)
+        }
+    }
+
+    /// Mirrors across the plane through `point` with normal `normal`,
+    /// keeping the numbering; each facet's winding is flipped so that the
+    /// surface keeps facing the same way.
+    ///
+    /// # Errors
+    /// [`SurfaceError::BadTransform`] for a zero or non-finite normal or a
+    /// non-finite point.
+    pub fn mirror(&mut self, normal: DVec3, point: DVec3) -> Result<(), SurfaceError> {
+        let Some(n) = normal.try_normalize() else {
+            return Err(SurfaceError::BadTransform {
+                parameter: "normal",
+                requirement: "finite and non-zero",
+            });
+        };
+        if !point.is_finite() {
+            return Err(SurfaceError::BadTransform {
+                parameter: "point",
+                requirement: "finite",
+            });
+        }
+        let p: Vec<DVec3> = self
+            .positions()
+            .iter()
+            .map(|&q| q - 2.0 * (q - point).dot(n) * n)
+            .collect();
+        self.set_positions_flipped(p)
+    }
+
+    /// Removes collapsed, degenerate and duplicate facets and orients the
+    /// components, as `options` say. Vertices left unused are removed and
+    /// the rest keep their relative order; the [`VertexMap`] says where each
+    /// vertex went.
+    ///
+    /// # Errors
+    /// [`SurfaceError::Sanitize`] for bad options; the surface is unchanged.
+    pub fn sanitize(
+        &mut self,
+        options: &SanitizeOptions,
+    ) -> Result<(SanitizeReport, VertexMap), SurfaceError> {
+        let clean = sanitize(&self.mesh, options)?;
+        *self = Self::from_mesh(self.name.clone(), clean.mesh)?;
+        Ok((clean.report, clean.vertex_map))
+    }
+
+    /// Merges vertices closer than `relative` times the bounding-box
+    /// diagonal (and vertices at one position), drops vertices used by no
+    /// facet, and numbers the rest in order of first use by the facets; the
+    /// [`VertexMap`] says where each vertex went.
+    ///
+    /// # Errors
+    /// [`SurfaceError::Mesh`] for a negative or non-finite tolerance; the
+    /// surface is unchanged.
+    pub fn weld(&mut self, relative: f64) -> Result<VertexMap, SurfaceError> {
+        let (welded, map) = self.mesh.weld(&WeldOptions::tolerance(relative))?;
+        *self = Self::from_mesh(self.name.clone(), welded)?;
+        Ok(map)
+    }
+
+    /// Per-vertex mean curvature (`None` where a vertex has no area).
+    #[must_use]
+    pub fn mean_curvature(&self) -> Vec<Option<f64>> {
+        surface_smooth::mean_curvature(&self.mesh, SmoothOptions::NONE.degenerate_area)
+    }
+
+    /// Per-vertex Gaussian curvature (`None` where a vertex has no area).
+    #[must_use]
+    pub fn gaussian_curvature(&self) -> Vec<Option<f64>> {
+        surface_smooth::gaussian_curvature(&self.mesh, SmoothOptions::NONE.degenerate_area)
+    }
+
+    /// The cotangent Laplacian `L` and the lumped mass `M`.
+    #[must_use]
+    pub fn cotangent_laplacian(&self) -> Operators {
+        Operators::new(&self.mesh, SmoothOptions::NONE.degenerate_area)
+    }
+}
