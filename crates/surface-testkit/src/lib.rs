@@ -15,6 +15,8 @@
 
 #![deny(missing_docs)]
 
+pub mod bench;
+
 use std::path::{Path, PathBuf};
 
 use serde_json::Value;
