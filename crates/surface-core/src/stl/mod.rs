@@ -30,6 +30,7 @@ mod ascii;
 mod binary;
 mod write;
 
+use std::error::Error;
 use std::fmt;
 use std::fs::File;
 use std::io::{self, Read};
@@ -211,12 +212,32 @@ pub struct StlFile {
 }
 
 /// An STL reading that failed: what went wrong and, when known, in which file.
-#[derive(Debug, thiserror::Error)]
-#[error("{}{kind}", path.as_ref().map(|p| format!("{}: ", p.display())).unwrap_or_default())]
+///
+/// Its message is the file and the [`kind`](Self::kind) (`part.stl: line 7:
+/// …`); the I/O error behind a failed read is its [`source`](Error::source),
+/// not part of the message, so that a chain printed as `error: source` says
+/// everything once.
+#[derive(Debug)]
 pub struct StlError {
     path: Option<PathBuf>,
-    #[source]
     kind: StlErrorKind,
+}
+
+impl fmt::Display for StlError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(path) = &self.path {
+            write!(f, "{}: ", path.display())?;
+        }
+        fmt::Display::fmt(&self.kind, f)
+    }
+}
+
+impl Error for StlError {
+    /// The source of the kind (the I/O error of [`StlErrorKind::Io`]): the
+    /// kind itself is already this error's message.
+    fn source(&self) -> Option<&(dyn Error + 'static)> {
+        self.kind.source()
+    }
 }
 
 impl StlError {
@@ -248,8 +269,8 @@ impl From<StlErrorKind> for StlError {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum StlErrorKind {
-    /// The file could not be read.
-    #[error("cannot read: {0}")]
+    /// The file could not be read; the I/O error is the [`source`](Error::source).
+    #[error("cannot read")]
     Io(#[from] io::Error),
     /// A 0-byte file, or one of whitespace (after an optional byte-order mark) only.
     #[error("the file is empty")]

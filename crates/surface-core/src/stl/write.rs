@@ -22,10 +22,10 @@ use super::StlFormat;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum WriteError {
-    /// The file system refused.
-    #[error("{}: cannot write: {source}", path.display())]
+    /// The file system refused; the I/O error is the [`source`](std::error::Error::source).
+    #[error("{}cannot write", destination(path))]
     Io {
-        /// The destination, as the caller named it.
+        /// The destination, as the caller named it (empty from [`write_stl_to`]).
         path: PathBuf,
         /// The reason.
         #[source]
@@ -43,6 +43,15 @@ pub enum WriteError {
         /// How many were given.
         facets: usize,
     },
+}
+
+/// `"PATH: "`, or nothing for the empty path of a writer.
+fn destination(path: &Path) -> String {
+    if path.as_os_str().is_empty() {
+        String::new()
+    } else {
+        format!("{}: ", path.display())
+    }
 }
 
 /// Writes facets to `path` in `format`, atomically (see the module docs).
