@@ -35,7 +35,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     } else {
         ReadOptions::STRICT
     };
-    let stl = read_stl(&args.input, options).map_err(|e| e.to_string())?;
+    let stl = read_stl(&args.input, options).map_err(|e| crate::chain::one_line(&e))?;
     for w in &stl.warnings {
         eprintln!("surface: warning: {}: {w}", args.input.display());
     }
@@ -56,7 +56,8 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         .facets
         .iter()
         .map(|t| Facet::new(t[0].as_dvec3(), t[1].as_dvec3(), t[2].as_dvec3()));
-    write_stl(&args.output, &name, facets.collect::<Vec<_>>(), format).map_err(|e| e.to_string())?;
+    write_stl(&args.output, &name, facets.collect::<Vec<_>>(), format)
+        .map_err(|e| crate::chain::one_line(&e))?;
     println!(
         "{} ({}) -> {} ({format}), {} facets",
         args.input.display(),

@@ -30,7 +30,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         }
     };
     let phase = crate::progress::Phase::start("curvature");
-    let stl = read_stl(&args.mesh, ReadOptions::STRICT).map_err(|e| e.to_string())?;
+    let stl = read_stl(&args.mesh, ReadOptions::STRICT).map_err(|e| crate::chain::one_line(&e))?;
     let mesh =
         Mesh::from_stl(&stl, &WeldOptions::EXACT).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
     let tol = SmoothOptions::NONE.degenerate_area;

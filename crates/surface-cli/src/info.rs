@@ -33,7 +33,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         ReadOptions::STRICT
     };
     let phase = crate::progress::Phase::start("reading");
-    let stl = read_stl(&args.file, options).map_err(|e| e.to_string())?;
+    let stl = read_stl(&args.file, options).map_err(|e| crate::chain::one_line(&e))?;
     let mesh = Mesh::from_stl(&stl, &weld).map_err(|e| format!("{}: {e}", args.file.display()))?;
     let report = summary(&stl, &mesh);
     drop(phase);

@@ -4,6 +4,7 @@
 //! by the library crates. Every failure prints one line to stderr and exits
 //! with status 2.
 
+mod chain;
 mod convert;
 mod curvature;
 mod distance;

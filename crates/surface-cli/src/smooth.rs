@@ -121,7 +121,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         ..SmoothOptions::NONE
     };
     let phase = crate::progress::Phase::start("reading");
-    let stl = read_stl(&args.input, ReadOptions::STRICT).map_err(|e| e.to_string())?;
+    let stl = read_stl(&args.input, ReadOptions::STRICT).map_err(|e| crate::chain::one_line(&e))?;
     let name = stl.solids.first().map(|s| s.name.clone()).unwrap_or_default();
     let mesh =
         Mesh::from_stl(&stl, &WeldOptions::EXACT).map_err(|e| format!("{}: {e}", args.input.display()))?;
@@ -153,7 +153,8 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     } else {
         StlFormat::Binary
     };
-    write_stl(&args.output, &name, smoothed.pool().iter_facets(), format).map_err(|e| e.to_string())?;
+    write_stl(&args.output, &name, smoothed.pool().iter_facets(), format)
+        .map_err(|e| crate::chain::one_line(&e))?;
     let drift = 100.0 * (after.volume - before.volume) / before.volume;
     let drop = 100.0 * (before.area - after.area) / before.area;
     if args.json {

@@ -35,7 +35,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     } else {
         WindingAccuracy::fast(args.beta).map_err(|e| format!("--beta: {e}"))?
     };
-    let stl = read_stl(&args.mesh, ReadOptions::STRICT).map_err(|e| e.to_string())?;
+    let stl = read_stl(&args.mesh, ReadOptions::STRICT).map_err(|e| crate::chain::one_line(&e))?;
     let mesh =
         Mesh::from_stl(&stl, &WeldOptions::EXACT).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
     let points = read_points(&args.points)?;
