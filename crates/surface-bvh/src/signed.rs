@@ -70,8 +70,18 @@ impl SignMethod {
     }
 }
 
-/// How [`SignedDistance`] decides signs; use a preset.
+/// How [`SignedDistance`] decides signs; use a preset, adjusted with the
+/// `with_*` setters.
+///
+/// ```
+/// use surface_bvh::{SignMethod, SignOptions, WindingAccuracy};
+///
+/// let exact = SignOptions::WINDING_NUMBER.with_winding(WindingAccuracy::EXACT);
+/// assert_eq!(exact.method, SignMethod::WindingNumber);
+/// assert_eq!(SignOptions::AUTO.with_method(SignMethod::PseudoNormal), SignOptions::PSEUDO_NORMAL);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct SignOptions {
     /// The sign method.
     pub method: SignMethod,
@@ -95,6 +105,21 @@ impl SignOptions {
         method: SignMethod::WindingNumber,
         winding: WindingAccuracy::FAST,
     };
+}
+
+impl SignOptions {
+    /// These options with another sign method.
+    #[must_use]
+    pub const fn with_method(self, method: SignMethod) -> Self {
+        Self { method, ..self }
+    }
+
+    /// These options with another winding-number accuracy (used when the
+    /// sign comes from the winding number).
+    #[must_use]
+    pub const fn with_winding(self, winding: WindingAccuracy) -> Self {
+        Self { winding, ..self }
+    }
 }
 
 impl Default for SignOptions {

@@ -56,10 +56,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             SignArg::Pseudo => SignMethod::PseudoNormal,
             SignArg::Winding => SignMethod::WindingNumber,
         };
-        let options = SignOptions {
-            method: method_wanted,
-            ..SignOptions::AUTO
-        };
+        let options = SignOptions::AUTO.with_method(method_wanted);
         let sdf =
             SignedDistance::new(&mesh, &options).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
         build_seconds = seconds(build);

@@ -29,7 +29,12 @@ fn first_query(c: &mut Criterion, inputs: &[QueryInput]) {
         group.bench_function(BenchmarkId::new("surface_distance", &input.name), |b| {
             b.iter_batched(
                 || Surface::from_mesh(String::new(), input.mesh.clone()).expect("in range"),
-                |s| s.distance(p),
+                // The surface is returned so that its drop is not timed (the
+                // tree's is not timed beside it either).
+                |s| {
+                    let d = s.distance(p);
+                    (s, d)
+                },
                 BatchSize::LargeInput,
             )
         });
@@ -43,10 +48,7 @@ fn queries(c: &mut Criterion, inputs: &[QueryInput]) {
     for input in inputs {
         let surface = Surface::from_mesh(String::new(), input.mesh.clone()).expect("in range");
         let method = surface.sign_method(SignOptions::AUTO.method);
-        let options = SignOptions {
-            method,
-            ..SignOptions::AUTO
-        };
+        let options = SignOptions::AUTO.with_method(method);
         let sdf = SignedDistance::new(&input.mesh, &options).expect("builds");
         let winding = WindingNumbers::new(&input.mesh).expect("builds");
         for (kind, points) in &input.queries {

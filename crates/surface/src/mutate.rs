@@ -21,7 +21,20 @@ use crate::derived::Derived;
 use crate::surface::out_of_range;
 use crate::{Surface, SurfaceError};
 
+/// The error for a transform parameter that is not what it must be.
+fn bad(parameter: &'static str, requirement: &'static str) -> SurfaceError {
+    SurfaceError::BadTransform {
+        parameter,
+        requirement,
+    }
+}
+
 impl Surface {
+    /// Every position mapped through `f`, in vertex order.
+    fn moved(&self, f: impl Fn(DVec3) -> DVec3) -> Vec<DVec3> {
+        self.positions().iter().map(|&q| f(q)).collect()
+    }
+
     /// Moves the vertices to `positions` (one per vertex, in vertex order),
     /// keeping the facets, the connectivity and the numbering; drops only
     /// what depends on positions (measures, tree, pseudo-normals, winding
@@ -85,12 +98,9 @@ impl Surface {
     /// [`SurfaceError::BadTransform`] for a non-finite offset.
     pub fn translate(&mut self, offset: DVec3) -> Result<(), SurfaceError> {
         if !offset.is_finite() {
-            return Err(SurfaceError::BadTransform {
-                parameter: "offset",
-                requirement: "finite",
-            });
+            return Err(bad("offset", "finite"));
         }
-        let p: Vec<DVec3> = self.positions().iter().map(|&q| q + offset).collect();
+        let p = self.moved(|q| q + offset);
         self.set_positions(&p)
     }
 
@@ -106,22 +116,12 @@ impl Surface {
             .iter()
             .all(|x| x.abs() < 1e-9);
         if !(orthogonal && (rotation.determinant() - 1.0).abs() < 1e-9) {
-            return Err(SurfaceError::BadTransform {
-                parameter: "rotation",
-                requirement: "a rotation matrix (orthonormal, determinant +1)",
-            });
+            return Err(bad("rotation", "a rotation matrix (orthonormal, determinant +1)"));
         }
         if !centre.is_finite() {
-            return Err(SurfaceError::BadTransform {
-                parameter: "centre",
-                requirement: "finite",
-            });
+            return Err(bad("centre", "finite"));
         }
-        let p: Vec<DVec3> = self
-            .positions()
-            .iter()
-            .map(|&q| centre + rotation * (q - centre))
-            .collect();
+        let p = self.moved(|q| centre + rotation * (q - centre));
         self.set_positions(&p)
     }
 
@@ -135,22 +135,12 @@ impl Surface {
     /// non-finite centre.
     pub fn scale(&mut self, factors: DVec3, centre: DVec3) -> Result<(), SurfaceError> {
         if !factors.is_finite() || factors.cmpeq(DVec3::ZERO).any() {
-            return Err(SurfaceError::BadTransform {
-                parameter: "factors",
-                requirement: "finite and non-zero",
-            });
+            return Err(bad("factors", "finite and non-zero"));
         }
         if !centre.is_finite() {
-            return Err(SurfaceError::BadTransform {
-                parameter: "centre",
-                requirement: "finite",
-            });
+            return Err(bad("centre", "finite"));
         }
-        let p: Vec<DVec3> = self
-            .positions()
-            .iter()
-            .map(|&q| centre + factors * (q - centre))
-            .collect();
+        let p = self.moved(|q| centre + factors * (q - centre));
         if factors.x * factors.y * factors.z < 0.0 {
             self.set_positions_flipped(p)
         } else {
@@ -167,22 +157,12 @@ impl Surface {
     /// non-finite point.
     pub fn mirror(&mut self, normal: DVec3, point: DVec3) -> Result<(), SurfaceError> {
         let Some(n) = normal.try_normalize() else {
-            return Err(SurfaceError::BadTransform {
-                parameter: "normal",
-                requirement: "finite and non-zero",
-            });
+            return Err(bad("normal", "finite and non-zero"));
         };
         if !point.is_finite() {
-            return Err(SurfaceError::BadTransform {
-                parameter: "point",
-                requirement: "finite",
-            });
+            return Err(bad("point", "finite"));
         }
-        let p: Vec<DVec3> = self
-            .positions()
-            .iter()
-            .map(|&q| q - 2.0 * (q - point).dot(n) * n)
-            .collect();
+        let p = self.moved(|q| q - 2.0 * (q - point).dot(n) * n);
         self.set_positions_flipped(p)
     }
 

@@ -37,10 +37,7 @@ fn answers(s: &Surface, points: &[DVec3]) -> Vec<u64> {
         a.extend(c.point.to_array().map(f64::to_bits));
         a.push(s.signed_distance(p).unwrap().to_bits());
         for method in [SignMethod::PseudoNormal, SignMethod::WindingNumber] {
-            let options = SignOptions {
-                method,
-                ..SignOptions::AUTO
-            };
+            let options = SignOptions::AUTO.with_method(method);
             a.push(s.signed_distance_with(p, &options).unwrap().to_bits());
         }
         a.push(s.winding_number(p).to_bits());
