@@ -44,9 +44,15 @@
 //! ```
 //!
 //! This crate depends on `surface-core` alone; obvhs's `f32` boxes and
-//! primitive-index remaps stay inside it.
+//! primitive-index remaps stay inside it. `examples/distance.rs` runs these
+//! queries on a file read with `surface-core`.
 
 #![deny(missing_docs)]
+
+// The README's example runs as a doctest too, so that it cannot drift from the code.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
 
 mod atan;
 mod batch;

@@ -31,9 +31,14 @@
 //! ```
 //!
 //! This crate knows nothing of trees, smoothing or solvers; it does no I/O
-//! outside [`stl`].
+//! outside [`stl`]. `examples/load.rs` times each stage of loading a file.
 
 #![deny(missing_docs)]
+
+// The README's example runs as a doctest too, so that it cannot drift from the code.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
 
 mod connectivity;
 mod csr;

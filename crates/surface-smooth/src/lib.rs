@@ -33,6 +33,7 @@
 //! ```
 //!
 //! This crate depends on `surface-core` alone: never on `surface-bvh`.
+//! `examples/taubin.rs` smooths a noisy sphere built in code.
 
 #![deny(missing_docs)]
 
