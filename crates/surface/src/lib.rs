@@ -1,14 +1,17 @@
 //! `surface`: triangle surfaces made fit for a solver, behind one type.
 //!
 //! [`Surface`] owns a welded mesh and everything derived from it: the
-//! connectivity, the AABB tree, the pseudo-normals and the winding-number
-//! expansions. Load it ([`Surface::load_from_file`]), query it (volume, area,
-//! [`Surface::signed_distance`], [`Surface::winding_number`], curvature), change
-//! it ([`Surface::smooth`], transforms, [`Surface::sanitize`],
-//! [`Surface::weld`]) and save it ([`Surface::save_into_file`]). Every
-//! mutation ends in [`Surface::adopt_facets`], which rebuilds the vertex pool
-//! and the connectivity and drops the spatial structures, rebuilt on first use:
-//! no query can see stale data.
+//! connectivity, and, each built on first need and on its own, the measures,
+//! the AABB tree, the pseudo-normals and the winding-number expansions
+//! ([`Surface::prepare`] builds chosen ones eagerly). Load it
+//! ([`Surface::load_from_file`]), query it (volume, area,
+//! [`Surface::signed_distance`], [`Surface::winding_number`], curvature, and
+//! batches such as [`Surface::signed_distances`]), change it
+//! ([`Surface::smooth`], transforms, [`Surface::sanitize`], [`Surface::weld`])
+//! and save it ([`Surface::save_into_file`]). Every mutation drops what it
+//! invalidates, so no query can see stale data, and vertex numbering is part
+//! of the API: a mutation that only moves vertices keeps every index, while
+//! one that changes the topology returns a [`VertexMap`](core::VertexMap).
 //!
 //! The crates underneath are re-exported for direct use: [`core`] (STL I/O,
 //! pool, connectivity, measures), [`bvh`] (the tree and its queries),
@@ -28,6 +31,11 @@
 //! ```
 
 #![deny(missing_docs)]
+
+// The README's example runs as a doctest, so that it cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctest;
 
 mod derived;
 mod error;
