@@ -2,9 +2,10 @@
 //!
 //! [`Surface`] owns a welded mesh and everything derived from it: the
 //! connectivity, the AABB tree, the pseudo-normals and the winding-number
-//! expansions. Load it ([`Surface::load_from_file`]), query it (volume, area,
-//! [`Surface::signed_distance`], [`Surface::winding_number`], curvature), change
-//! it ([`Surface::smooth`], transforms, [`Surface::sanitize`],
+//! expansions. Load it ([`Surface::load_from_file`], or [`Surface::load`]
+//! for the format, solids and warnings of the reading too), query it
+//! (volume, area, [`Surface::signed_distance`], [`Surface::winding_number`],
+//! curvature), change it ([`Surface::smooth`], transforms, [`Surface::sanitize`],
 //! [`Surface::weld`]) and save it ([`Surface::save_into_file`]). Every
 //! mutation ends in [`Surface::adopt_facets`], which rebuilds the vertex pool
 //! and the connectivity and drops the spatial structures, rebuilt on first use:
@@ -31,12 +32,14 @@
 
 mod derived;
 mod error;
+mod load;
 mod mutate;
 mod query;
 mod surface;
 
 pub use derived::Prepare;
 pub use error::SurfaceError;
+pub use load::{LoadOptions, Loaded};
 pub use surface::Surface;
 
 pub use surface_bvh as bvh;
@@ -50,10 +53,10 @@ pub mod prelude {
         BuildError, ClosestPoint, QueryError, SignMethod, SignOptions, SignedClosestPoint, WindingAccuracy,
     };
     pub use crate::core::{
-        Facet, PoolError, SanitizeError, SanitizeOptions, StlError, StlFormat, VertexMap, WeldOptions,
-        WriteError,
+        Facet, PoolError, ReadOptions, ReadWarning, SanitizeError, SanitizeOptions, Solid, StlError,
+        StlFormat, VertexMap, WeldOptions, WriteError,
     };
     pub use crate::glam::{DMat3, DQuat, DVec3};
     pub use crate::smooth::{Boundary, Explicit, Implicit, Method, SmoothError, SmoothOptions, Taubin};
-    pub use crate::{Prepare, Surface, SurfaceError};
+    pub use crate::{LoadOptions, Loaded, Prepare, Surface, SurfaceError};
 }

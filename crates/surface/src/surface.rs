@@ -3,9 +3,7 @@
 use std::path::Path;
 
 use glam::DVec3;
-use surface_core::{
-    Aabb, Facet, Measures, Mesh, ReadOptions, StlFormat, WeldOptions, read_stl, read_stl_as, write_stl,
-};
+use surface_core::{Aabb, Facet, Measures, Mesh, StlFormat, WeldOptions, write_stl};
 
 use crate::derived::Derived;
 use crate::{Prepare, SurfaceError};
@@ -43,41 +41,6 @@ pub(crate) fn out_of_range(positions: &[DVec3]) -> Option<usize> {
 }
 
 impl Surface {
-    /// Loads an STL file, detecting ASCII or binary, strictly, with exact welding.
-    ///
-    /// # Errors
-    /// [`SurfaceError::Read`] naming the file and the problem.
-    pub fn load_from_file(path: impl AsRef<Path>) -> Result<Self, SurfaceError> {
-        Self::load_from_file_with(path, ReadOptions::STRICT, &WeldOptions::EXACT)
-    }
-
-    /// Loads an STL file with explicit reading and welding options.
-    ///
-    /// # Errors
-    /// [`SurfaceError::Read`] or [`SurfaceError::Mesh`].
-    pub fn load_from_file_with(
-        path: impl AsRef<Path>,
-        read: ReadOptions,
-        weld: &WeldOptions,
-    ) -> Result<Self, SurfaceError> {
-        let stl = read_stl(path, read)?;
-        let name = stl.solids.first().map(|s| s.name.clone()).unwrap_or_default();
-        let mesh = Mesh::from_stl(&stl, weld)?;
-        Self::from_mesh(name, mesh)
-    }
-
-    /// Loads an STL file as the given format (no detection), strictly, with
-    /// exact welding.
-    ///
-    /// # Errors
-    /// [`SurfaceError::Read`] naming the file and the problem.
-    pub fn load_from_file_as(path: impl AsRef<Path>, format: StlFormat) -> Result<Self, SurfaceError> {
-        let stl = read_stl_as(path, format, ReadOptions::STRICT)?;
-        let name = stl.solids.first().map(|s| s.name.clone()).unwrap_or_default();
-        let mesh = Mesh::from_stl(&stl, &WeldOptions::EXACT)?;
-        Self::from_mesh(name, mesh)
-    }
-
     /// A surface from facets (welded exactly): FOSSIL's `adopt_facets`.
     ///
     /// # Errors

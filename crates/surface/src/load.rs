@@ -1,0 +1,208 @@
+//! Loading a [`Surface`] from an STL file: [`Surface::load`] with
+//! [`LoadOptions`], which also returns what the reading found besides the
+//! surface ([`Loaded`]), and the shorthands `load_from_file*`.
+
+use std::path::Path;
+
+use glam::Vec3;
+use surface_core::{
+    Mesh, PoolError, ReadOptions, ReadWarning, Solid, StlFile, StlFormat, WeldOptions, read_stl, read_stl_as,
+};
+
+use crate::{Surface, SurfaceError};
+
+/// How [`Surface::load`] reads and welds a file: a preset
+/// ([`STRICT`](Self::STRICT), [`LENIENT`](Self::LENIENT)), changed with
+/// [`with_format`](Self::with_format), [`with_weld`](Self::with_weld) or
+/// [`without_weld`](Self::without_weld).
+///
+/// ```
+/// use surface::prelude::*;
+///
+/// let options = LoadOptions::LENIENT.with_weld(WeldOptions::tolerance(1e-6));
+/// assert_eq!(options.read, ReadOptions::LENIENT);
+/// assert_eq!(options.format, None);
+/// assert_eq!(options.weld, Some(WeldOptions::tolerance(1e-6)));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct LoadOptions {
+    /// Strict (the first problem is an error) or lenient (what can be read
+    /// is read, and each thing skipped is a [`ReadWarning`]).
+    pub read: ReadOptions,
+    /// `None`: the format is detected (see [`surface_core::stl`]);
+    /// `Some(format)`: the file is read as `format`.
+    pub format: Option<StlFormat>,
+    /// How facet corners merge into vertices; `None`: they do not, and
+    /// every corner is a vertex of its own (facet `f` uses vertices `3f`,
+    /// `3f + 1`, `3f + 2`), so that saving writes each corner back exactly
+    /// as read, down to the sign of a zero, which welding does not keep
+    /// (it merges −0.0 with +0.0).
+    pub weld: Option<WeldOptions>,
+}
+
+impl LoadOptions {
+    /// Strict reading, detected format, exact welding.
+    pub const STRICT: Self = Self {
+        read: ReadOptions::STRICT,
+        format: None,
+        weld: Some(WeldOptions::EXACT),
+    };
+    /// Lenient reading, detected format, exact welding.
+    pub const LENIENT: Self = Self {
+        read: ReadOptions::LENIENT,
+        ..Self::STRICT
+    };
+
+    /// These options, reading the file as `format` instead of detecting it.
+    #[must_use]
+    pub const fn with_format(self, format: StlFormat) -> Self {
+        Self {
+            format: Some(format),
+            ..self
+        }
+    }
+
+    /// These options, welding with `weld`.
+    #[must_use]
+    pub const fn with_weld(self, weld: WeldOptions) -> Self {
+        Self {
+            weld: Some(weld),
+            ..self
+        }
+    }
+
+    /// These options without welding: every facet corner is a vertex of
+    /// its own (see [`weld`](Self::weld)).
+    #[must_use]
+    pub const fn without_weld(self) -> Self {
+        Self { weld: None, ..self }
+    }
+}
+
+impl Default for LoadOptions {
+    /// [`LoadOptions::STRICT`].
+    fn default() -> Self {
+        Self::STRICT
+    }
+}
+
+/// A surface loaded by [`Surface::load`], with what the reading found
+/// besides it.
+///
+/// Loading keeps every facet the reading gave, in file order: facet `i` of
+/// [`surface`](Self::surface) is facet `i` of the file (after a lenient
+/// reading's skips), so the ranges of [`solids`](Self::solids) are facet
+/// indices of the surface.
+#[derive(Debug)]
+#[non_exhaustive]
+pub struct Loaded {
+    /// The surface, named after the first solid.
+    pub surface: Surface,
+    /// The format detected (or the one asked for).
+    pub format: StlFormat,
+    /// The solids in file order, their facet ranges tiling the facets (a
+    /// binary file has one, named by its header).
+    pub solids: Vec<Solid>,
+    /// What the reading went past (empty for a clean file).
+    pub warnings: Vec<ReadWarning>,
+    /// How many facets the reading gave: the surface's facet count.
+    pub facets_read: usize,
+}
+
+impl Surface {
+    /// Loads an STL file as `options` say, returning the surface with the
+    /// format, the solids and the warnings of the reading.
+    ///
+    /// ```
+    /// use surface::prelude::*;
+    ///
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/bunny.stl");
+    /// let loaded = Surface::load(path, &LoadOptions::STRICT)?;
+    /// assert_eq!(loaded.format, StlFormat::Binary);
+    /// assert_eq!(loaded.facets_read, loaded.surface.facet_count());
+    /// assert!(loaded.warnings.is_empty());
+    /// # Ok::<(), surface::SurfaceError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`SurfaceError::Read`] naming the file and the problem;
+    /// [`SurfaceError::Mesh`] for a bad weld tolerance or too many facets.
+    pub fn load(path: impl AsRef<Path>, options: &LoadOptions) -> Result<Loaded, SurfaceError> {
+        let path = path.as_ref();
+        let stl = match options.format {
+            None => read_stl(path, options.read)?,
+            Some(format) => read_stl_as(path, format, options.read)?,
+        };
+        let mesh = match &options.weld {
+            Some(weld) => Mesh::from_stl(&stl, weld)?,
+            None => unwelded(&stl.facets)?,
+        };
+        let StlFile {
+            facets,
+            format,
+            solids,
+            warnings,
+        } = stl;
+        let facets_read = facets.len();
+        drop(facets);
+        let name = solids.first().map(|s| s.name.clone()).unwrap_or_default();
+        Ok(Loaded {
+            surface: Self::from_mesh(name, mesh)?,
+            format,
+            solids,
+            warnings,
+            facets_read,
+        })
+    }
+
+    /// Loads an STL file, detecting ASCII or binary, strictly, with exact welding.
+    ///
+    /// # Errors
+    /// [`SurfaceError::Read`] naming the file and the problem.
+    pub fn load_from_file(path: impl AsRef<Path>) -> Result<Self, SurfaceError> {
+        Ok(Self::load(path, &LoadOptions::STRICT)?.surface)
+    }
+
+    /// Loads an STL file with explicit reading and welding options.
+    ///
+    /// # Errors
+    /// [`SurfaceError::Read`] or [`SurfaceError::Mesh`].
+    pub fn load_from_file_with(
+        path: impl AsRef<Path>,
+        read: ReadOptions,
+        weld: &WeldOptions,
+    ) -> Result<Self, SurfaceError> {
+        let options = LoadOptions {
+            read,
+            ..LoadOptions::STRICT.with_weld(*weld)
+        };
+        Ok(Self::load(path, &options)?.surface)
+    }
+
+    /// Loads an STL file as the given format (no detection), strictly, with
+    /// exact welding.
+    ///
+    /// # Errors
+    /// [`SurfaceError::Read`] naming the file and the problem.
+    pub fn load_from_file_as(path: impl AsRef<Path>, format: StlFormat) -> Result<Self, SurfaceError> {
+        Ok(Self::load(path, &LoadOptions::STRICT.with_format(format))?.surface)
+    }
+}
+
+/// The facets with every corner a vertex of its own, in corner order.
+fn unwelded(facets: &[[Vec3; 3]]) -> Result<Mesh, PoolError> {
+    // The pool's own limit on facets, which keeps `3 * facets` within `u32`.
+    const MAX_FACETS: usize = i32::MAX as usize / 3;
+    if facets.len() > MAX_FACETS {
+        return Err(PoolError::TooLarge {
+            what: "facets",
+            count: facets.len(),
+        });
+    }
+    let positions = facets.iter().flatten().map(|c| c.as_dvec3()).collect();
+    let indices = (0..facets.len() as u32)
+        .map(|f| [3 * f, 3 * f + 1, 3 * f + 2])
+        .collect();
+    Mesh::from_indexed(positions, indices)
+}
