@@ -21,8 +21,8 @@ pub(crate) fn one_line(e: &(dyn Error + 'static)) -> String {
 mod tests {
     use std::path::Path;
 
-    use surface::SurfaceError;
-    use surface::core::{Facet, ReadOptions, StlFormat, read_stl, write_stl};
+    use surface::Surface;
+    use surface::core::{Facet, StlFormat};
     use surface::glam::DVec3;
 
     use super::*;
@@ -31,7 +31,7 @@ mod tests {
     fn a_read_error_through_the_facade_is_file_what_and_os_reason() {
         let path = Path::new("/nonexistent-surface-dir/part.stl");
         let os = std::fs::File::open(path).unwrap_err().to_string();
-        let err = SurfaceError::from(read_stl(path, ReadOptions::STRICT).unwrap_err());
+        let err = Surface::load_from_file(path).unwrap_err();
         assert_eq!(one_line(&err), format!("{}: cannot read: {os}", path.display()));
     }
 
@@ -40,7 +40,8 @@ mod tests {
         let path = Path::new("/nonexistent-surface-dir/out.stl");
         let os = std::fs::File::create(path).unwrap_err().to_string();
         let facet = Facet::new(DVec3::ZERO, DVec3::X, DVec3::Y);
-        let err = SurfaceError::from(write_stl(path, "x", [facet], StlFormat::Binary).unwrap_err());
+        let triangle = Surface::from_facets(&[facet]).unwrap();
+        let err = triangle.save_into_file(path, StlFormat::Binary).unwrap_err();
         assert_eq!(one_line(&err), format!("{}: cannot write: {os}", path.display()));
     }
 

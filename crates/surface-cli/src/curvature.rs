@@ -4,8 +4,7 @@
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 
-use surface::core::{Mesh, ReadOptions, WeldOptions, read_stl};
-use surface::smooth::{SmoothOptions, gaussian_curvature, mean_curvature};
+use surface::Surface;
 
 /// Arguments of `surface curvature`.
 #[derive(clap::Args)]
@@ -30,19 +29,16 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         }
     };
     let phase = crate::progress::Phase::start("curvature");
-    let stl = read_stl(&args.mesh, ReadOptions::STRICT).map_err(|e| crate::chain::one_line(&e))?;
-    let mesh =
-        Mesh::from_stl(&stl, &WeldOptions::EXACT).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
-    let tol = SmoothOptions::NONE.degenerate_area;
-    let (h, k) = (mean_curvature(&mesh, tol), gaussian_curvature(&mesh, tol));
+    let surface = crate::file::load_surface(&args.mesh)?;
+    let (h, k) = (surface.mean_curvature(), surface.gaussian_curvature());
     // Written next to the destination, then renamed over it.
     let tmp = args.output.with_extension(format!("tmp-{}", std::process::id()));
     let written = (|| -> std::io::Result<()> {
         let mut w = BufWriter::new(std::fs::File::create(&tmp)?);
         if ply {
-            write_ply(&mut w, &mesh, &h)?
+            write_ply(&mut w, &surface, &h)?
         } else {
-            write_csv(&mut w, &mesh, &h, &k)?
+            write_csv(&mut w, &surface, &h, &k)?
         }
         w.into_inner()
             .map_err(std::io::IntoInnerError::into_error)?
@@ -74,9 +70,14 @@ fn cell(x: Option<f64>) -> String {
     x.map(|v| format!("{v:?}")).unwrap_or_default()
 }
 
-fn write_csv(w: &mut impl Write, mesh: &Mesh, h: &[Option<f64>], k: &[Option<f64>]) -> std::io::Result<()> {
+fn write_csv(
+    w: &mut impl Write,
+    surface: &Surface,
+    h: &[Option<f64>],
+    k: &[Option<f64>],
+) -> std::io::Result<()> {
     writeln!(w, "vertex,x,y,z,mean_curvature,gaussian_curvature")?;
-    for (i, p) in mesh.positions().iter().enumerate() {
+    for (i, p) in surface.positions().iter().enumerate() {
         writeln!(
             w,
             "{i},{:?},{:?},{:?},{},{}",
@@ -91,7 +92,7 @@ fn write_csv(w: &mut impl Write, mesh: &Mesh, h: &[Option<f64>], k: &[Option<f64
 }
 
 /// Blue → white → red over the 5th..95th percentiles of the mean curvature.
-fn write_ply(w: &mut impl Write, mesh: &Mesh, h: &[Option<f64>]) -> std::io::Result<()> {
+fn write_ply(w: &mut impl Write, surface: &Surface, h: &[Option<f64>]) -> std::io::Result<()> {
     let mut known: Vec<f64> = h.iter().flatten().copied().collect();
     known.sort_by(f64::total_cmp);
     let at = |q: f64| {
@@ -105,7 +106,7 @@ fn write_ply(w: &mut impl Write, mesh: &Mesh, h: &[Option<f64>]) -> std::io::Res
         w,
         "ply\nformat ascii 1.0\ncomment mean curvature, blue {lo:?} to red {hi:?}"
     )?;
-    writeln!(w, "element vertex {}", mesh.positions().len())?;
+    writeln!(w, "element vertex {}", surface.vertex_count())?;
     writeln!(w, "property double x\nproperty double y\nproperty double z")?;
     writeln!(
         w,
@@ -114,9 +115,9 @@ fn write_ply(w: &mut impl Write, mesh: &Mesh, h: &[Option<f64>]) -> std::io::Res
     writeln!(
         w,
         "element face {}\nproperty list uchar int vertex_indices\nend_header",
-        mesh.facets().len()
+        surface.facet_count()
     )?;
-    for (p, c) in mesh.positions().iter().zip(h) {
+    for (p, c) in surface.positions().iter().zip(h) {
         let t = c.map_or(0.5, |v| {
             if hi > lo {
                 ((v - lo) / (hi - lo)).clamp(0.0, 1.0)
@@ -139,7 +140,7 @@ fn write_ply(w: &mut impl Write, mesh: &Mesh, h: &[Option<f64>]) -> std::io::Res
             c.map_or("nan".to_string(), |v| format!("{v:?}"))
         )?;
     }
-    for f in mesh.facets() {
+    for f in surface.facets() {
         writeln!(w, "3 {} {} {}", f[0], f[1], f[2])?;
     }
     Ok(())

@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 
 use serde_json::{Value, json};
-use surface::core::{Mesh, ReadOptions, StlFile, WeldOptions, read_stl};
+use surface::core::WeldOptions;
+use surface::{LoadOptions, Loaded};
 
 /// Arguments of `surface info`.
 #[derive(clap::Args)]
@@ -28,39 +29,39 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         Some(r) => return Err(format!("--weld-tolerance {r}: must be a finite number >= 0")),
     };
     let options = if args.lenient {
-        ReadOptions::LENIENT
+        LoadOptions::LENIENT
     } else {
-        ReadOptions::STRICT
+        LoadOptions::STRICT
     };
     let phase = crate::progress::Phase::start("reading");
-    let stl = read_stl(&args.file, options).map_err(|e| crate::chain::one_line(&e))?;
-    let mesh = Mesh::from_stl(&stl, &weld).map_err(|e| format!("{}: {e}", args.file.display()))?;
-    let report = summary(&stl, &mesh);
+    let loaded = crate::file::load(&args.file, &options.with_weld(weld))?;
+    let report = summary(&loaded);
     drop(phase);
     if args.json {
         println!("{report}");
     } else {
         print_text(&args.file, &report);
     }
-    for w in &stl.warnings {
+    for w in &loaded.warnings {
         eprintln!("surface: warning: {}: {w}", args.file.display());
     }
     Ok(())
 }
 
-fn summary(stl: &StlFile, mesh: &Mesh) -> Value {
-    let c = mesh.connectivity();
-    let m = mesh.measures();
+fn summary(loaded: &Loaded) -> Value {
+    let surface = &loaded.surface;
+    let c = surface.mesh().connectivity();
+    let m = surface.measures();
     let bbox = |pick: fn(&surface::core::Aabb) -> surface::glam::DVec3| {
         m.bounding_box
             .as_ref()
             .map_or(Value::Null, |b| json!(pick(b).to_array()))
     };
     json!({
-        "format": stl.format.as_str(),
-        "solids": stl.solids.iter().map(|s| s.name.as_str()).collect::<Vec<_>>(),
-        "faces": mesh.facets().len(),
-        "vertices": mesh.positions().len(),
+        "format": loaded.format.as_str(),
+        "solids": loaded.solids.iter().map(|s| s.name.as_str()).collect::<Vec<_>>(),
+        "faces": surface.facet_count(),
+        "vertices": surface.vertex_count(),
         "edges": c.edge_count(),
         "boundary_edges": c.boundary_edge_count(),
         "nonmanifold_edges": c.nonmanifold_edge_count(),
@@ -78,7 +79,7 @@ fn summary(stl: &StlFile, mesh: &Mesh) -> Value {
         "centroid": m.centroid.to_array(),
         "bbox_min": bbox(|b| b.min),
         "bbox_max": bbox(|b| b.max),
-        "warnings": stl.warnings.iter().map(ToString::to_string).collect::<Vec<_>>(),
+        "warnings": loaded.warnings.iter().map(ToString::to_string).collect::<Vec<_>>(),
     })
 }
 

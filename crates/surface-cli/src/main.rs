@@ -8,6 +8,7 @@ mod chain;
 mod convert;
 mod curvature;
 mod distance;
+mod file;
 mod info;
 mod points;
 mod progress;

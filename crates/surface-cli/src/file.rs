@@ -1,0 +1,81 @@
+//! The one way the subcommands load and save surfaces (through
+//! [`Surface`]), and the one line a failure of the facade becomes.
+
+use std::path::Path;
+
+use surface::core::{StlFormat, WriteError};
+use surface::{LoadOptions, Loaded, Surface, SurfaceError};
+
+use crate::chain::one_line;
+
+/// Loads `path` as `options` say, with what the reading found.
+pub(crate) fn load(path: &Path, options: &LoadOptions) -> Result<Loaded, String> {
+    Surface::load(path, options).map_err(|e| line(path, &e))
+}
+
+/// Loads `path` strictly, welded exactly: the surface alone.
+pub(crate) fn load_surface(path: &Path) -> Result<Surface, String> {
+    load(path, &LoadOptions::STRICT).map(|loaded| loaded.surface)
+}
+
+/// Saves `surface` to `path` (atomically).
+pub(crate) fn save(surface: &Surface, path: &Path, format: StlFormat) -> Result<(), String> {
+    surface.save_into_file(path, format).map_err(|e| line(path, &e))
+}
+
+/// `e` as the line the command prints: its chain, each message once
+/// ([`one_line`]), after `path` (the file it is about) unless the error
+/// names its file itself.
+pub(crate) fn line(path: &Path, e: &SurfaceError) -> String {
+    let names_its_file = match e {
+        SurfaceError::Read(read) => read.path().is_some(),
+        SurfaceError::Write(WriteError::Io { .. }) => true,
+        _ => false,
+    };
+    if names_its_file {
+        one_line(e)
+    } else {
+        format!("{}: {}", path.display(), one_line(e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use surface::core::PoolError;
+    use surface::core::WeldOptions;
+
+    use super::*;
+
+    #[test]
+    fn an_error_naming_no_file_is_put_after_the_file() {
+        let path = Path::new("part.stl");
+        let err = SurfaceError::from(PoolError::BadTolerance(-1.0));
+        assert_eq!(
+            line(path, &err),
+            "part.stl: weld tolerance -1 must be finite and non-negative"
+        );
+        let err = SurfaceError::from(WriteError::TooManyFacets { facets: 1 << 33 });
+        assert_eq!(line(path, &err), format!("part.stl: {err}"));
+    }
+
+    #[test]
+    fn a_failed_load_names_the_file_once() {
+        let bunny = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/bunny.stl");
+        let options = LoadOptions::STRICT.with_weld(WeldOptions::tolerance(f64::NAN));
+        let line = load(&bunny, &options).unwrap_err();
+        assert_eq!(
+            line,
+            format!(
+                "{}: weld tolerance NaN must be finite and non-negative",
+                bunny.display()
+            )
+        );
+        let missing = Path::new("/nonexistent-surface-dir/part.stl");
+        let line = load_surface(missing).unwrap_err();
+        assert_eq!(line.matches(missing.to_str().unwrap()).count(), 1, "{line}");
+        assert!(
+            line.starts_with("/nonexistent-surface-dir/part.stl: cannot read: "),
+            "{line}"
+        );
+    }
+}
