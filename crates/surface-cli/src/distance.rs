@@ -5,8 +5,8 @@ use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::time::Instant;
 
-use surface::bvh::{Bvh, ClosestPoint, SignMethod, SignOptions, SignedClosestPoint, SignedDistance};
-use surface::core::{Mesh, ReadOptions, WeldOptions, read_stl};
+use surface::Prepare;
+use surface::bvh::{ClosestPoint, SignMethod, SignOptions, SignedClosestPoint};
 
 use crate::points::{read_points, seconds};
 
@@ -42,48 +42,51 @@ pub(crate) struct Args {
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
     let phase = crate::progress::Phase::start("reading");
-    let stl = read_stl(&args.mesh, ReadOptions::STRICT).map_err(|e| crate::chain::one_line(&e))?;
-    let mesh =
-        Mesh::from_stl(&stl, &WeldOptions::EXACT).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
+    let surface = crate::file::load_surface(&args.mesh)?;
     let points = read_points(&args.points)?;
     drop(phase);
-    let build = Instant::now();
+    let failed = |e| crate::file::line(&args.mesh, &e);
     let rows: Vec<Option<(f64, ClosestPoint)>>;
     let (build_seconds, query_seconds, method);
     if args.signed {
-        let method_wanted = match args.sign_method {
-            SignArg::Auto => SignMethod::Auto,
-            SignArg::Pseudo => SignMethod::PseudoNormal,
-            SignArg::Winding => SignMethod::WindingNumber,
+        let (wanted, prepare) = match args.sign_method {
+            SignArg::Auto => (SignMethod::Auto, Prepare::SIGNED),
+            SignArg::Pseudo => {
+                let mut prepare = Prepare::UNSIGNED;
+                prepare.pseudo_normals = true;
+                (SignMethod::PseudoNormal, prepare)
+            }
+            SignArg::Winding => (SignMethod::WindingNumber, Prepare::WINDING),
         };
         let options = SignOptions {
-            method: method_wanted,
+            method: wanted,
             ..SignOptions::AUTO
         };
-        let sdf =
-            SignedDistance::new(&mesh, &options).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
+        let build = Instant::now();
+        surface.prepare(&prepare);
         build_seconds = seconds(build);
         let mut out: Vec<Option<SignedClosestPoint>> = vec![None; points.len()];
         let query = Instant::now();
         crate::progress::batched(points.len(), "signed distances", |r| {
-            sdf.signed_closest_points(&points[r.clone()], &mut out[r])
+            surface.signed_closest_points_into(&points[r.clone()], &options, &mut out[r])
         })
-        .map_err(|e| e.to_string())?;
+        .map_err(failed)?;
         query_seconds = seconds(query);
-        method = Some(sdf.method());
+        method = Some(surface.sign_method(wanted));
         rows = out
             .iter()
             .map(|r| r.map(|s| (s.signed_distance, s.closest)))
             .collect();
     } else {
-        let bvh = Bvh::new(&mesh).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
+        let build = Instant::now();
+        surface.prepare(&Prepare::UNSIGNED);
         build_seconds = seconds(build);
         let mut out: Vec<Option<ClosestPoint>> = vec![None; points.len()];
         let query = Instant::now();
         crate::progress::batched(points.len(), "distances", |r| {
-            bvh.closest_points(&points[r.clone()], &mut out[r])
+            surface.closest_points_into(&points[r.clone()], &mut out[r])
         })
-        .map_err(|e| e.to_string())?;
+        .map_err(failed)?;
         query_seconds = seconds(query);
         method = None;
         rows = out.iter().map(|r| r.map(|c| (c.distance(), c))).collect();
@@ -104,7 +107,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             "build_seconds": build_seconds,
             "query_seconds": query_seconds,
             "points": points.len(),
-            "facets": mesh.facets().len(),
+            "facets": surface.facet_count(),
             "queries_per_second": points.len() as f64 / query_seconds,
             "sign_method": method.map(|m| format!("{m:?}")),
         });

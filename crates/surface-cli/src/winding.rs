@@ -5,8 +5,8 @@ use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::time::Instant;
 
-use surface::bvh::{WindingAccuracy, WindingNumbers};
-use surface::core::{Mesh, ReadOptions, WeldOptions, read_stl};
+use surface::Prepare;
+use surface::bvh::WindingAccuracy;
 
 use crate::points::{read_points, seconds};
 
@@ -35,19 +35,17 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     } else {
         WindingAccuracy::fast(args.beta).map_err(|e| format!("--beta: {e}"))?
     };
-    let stl = read_stl(&args.mesh, ReadOptions::STRICT).map_err(|e| crate::chain::one_line(&e))?;
-    let mesh =
-        Mesh::from_stl(&stl, &WeldOptions::EXACT).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
+    let surface = crate::file::load_surface(&args.mesh)?;
     let points = read_points(&args.points)?;
     let build = Instant::now();
-    let winding = WindingNumbers::new(&mesh).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
+    surface.prepare(&Prepare::WINDING);
     let build_seconds = seconds(build);
     let mut out = vec![0.0; points.len()];
     let query = Instant::now();
     crate::progress::batched(points.len(), "winding numbers", |r| {
-        winding.winding_numbers(&points[r.clone()], accuracy, &mut out[r])
+        surface.winding_numbers_into(&points[r.clone()], accuracy, &mut out[r])
     })
-    .map_err(|e| e.to_string())?;
+    .map_err(|e| crate::file::line(&args.mesh, &e))?;
     let query_seconds = seconds(query);
     let stdout = std::io::stdout();
     let mut w = BufWriter::new(stdout.lock());
@@ -60,7 +58,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             "build_seconds": build_seconds,
             "query_seconds": query_seconds,
             "points": points.len(),
-            "facets": mesh.facets().len(),
+            "facets": surface.facet_count(),
             "queries_per_second": points.len() as f64 / query_seconds,
             "beta": accuracy.beta(),
         });
