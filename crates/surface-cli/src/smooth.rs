@@ -4,8 +4,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use serde_json::json;
-use surface::core::{Mesh, ReadOptions, StlFormat, WeldOptions, read_stl, write_stl};
-use surface::smooth::{Boundary, Explicit, Implicit, Method, SmoothOptions, Smoother, Taubin};
+use surface::Prepare;
+use surface::core::StlFormat;
+use surface::smooth::{Boundary, Explicit, Implicit, Method, SmoothOptions, Taubin};
 
 /// The smoothers, by name.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -121,40 +122,34 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         ..SmoothOptions::NONE
     };
     let phase = crate::progress::Phase::start("reading");
-    let stl = read_stl(&args.input, ReadOptions::STRICT).map_err(|e| crate::chain::one_line(&e))?;
-    let name = stl.solids.first().map(|s| s.name.clone()).unwrap_or_default();
-    let mesh =
-        Mesh::from_stl(&stl, &WeldOptions::EXACT).map_err(|e| format!("{}: {e}", args.input.display()))?;
-    drop(stl);
+    let mut surface = crate::file::load_surface(&args.input)?;
     drop(phase);
-    let before = mesh.measures();
-    let c = mesh.connectivity();
+    // The set-up the command times: the measures before, which decide the
+    // rescale. The smoother's own set-up runs inside `Surface::smooth`.
+    let t0 = Instant::now();
+    surface.prepare(&Prepare::MEASURES);
+    let setup = t0.elapsed().as_secs_f64();
+    let before = surface.measures().clone();
+    let c = surface.mesh().connectivity();
     let options = SmoothOptions {
         preserve_volume: args.preserve_volume
             || (!args.no_preserve_volume && c.is_closed() && c.is_oriented() && before.volume != 0.0),
         ..options
     };
     let phase = crate::progress::Phase::start(method.name());
-    let t0 = Instant::now();
-    let smoother = Smoother::new(&mesh, &options).map_err(|e| explain(args, &e))?;
-    smoother.prepare(&method);
-    let setup = t0.elapsed().as_secs_f64();
-    let mut positions = mesh.positions().to_vec();
     let t1 = Instant::now();
-    let report = smoother
-        .smooth(&method, &mut positions)
-        .map_err(|e| explain(args, &e))?;
+    let report = surface
+        .smooth(&method, &options)
+        .map_err(|e| explain(args, &crate::chain::one_line(&e)))?;
     let seconds = t1.elapsed().as_secs_f64();
-    let smoothed = Mesh::from_indexed(positions, mesh.facets().to_vec()).map_err(|e| e.to_string())?;
-    let after = smoothed.measures();
+    let after = surface.measures();
     drop(phase);
     let format = if args.ascii {
         StlFormat::Ascii
     } else {
         StlFormat::Binary
     };
-    write_stl(&args.output, &name, smoothed.pool().iter_facets(), format)
-        .map_err(|e| crate::chain::one_line(&e))?;
+    crate::file::save(&surface, &args.output, format)?;
     let drift = 100.0 * (after.volume - before.volume) / before.volume;
     let drop = 100.0 * (before.area - after.area) / before.area;
     if args.json {
@@ -177,7 +172,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
                 "pinned_vertices": report.pinned_vertices,
                 "volume_preserved": options.preserve_volume,
                 "volume_scale": report.volume_scale,
-                "closed": mesh.connectivity().is_closed(),
+                "closed": surface.is_closed(),
                 "setup_seconds": setup,
                 "seconds": seconds,
             })
@@ -212,7 +207,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             setup * 1e3,
             seconds * 1e3
         );
-        if !mesh.connectivity().is_closed() {
+        if !surface.is_closed() {
             println!("  note    the surface is not closed: its volume depends on the reference point");
         }
     }
