@@ -2,7 +2,8 @@
 
 use std::path::PathBuf;
 
-use surface::core::{Facet, ReadOptions, StlFormat, read_stl, write_stl};
+use surface::LoadOptions;
+use surface::core::StlFormat;
 
 /// The output encodings.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -31,39 +32,36 @@ pub(crate) struct Args {
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
     let options = if args.lenient {
-        ReadOptions::LENIENT
+        LoadOptions::LENIENT
     } else {
-        ReadOptions::STRICT
+        LoadOptions::STRICT
     };
-    let stl = read_stl(&args.input, options).map_err(|e| crate::chain::one_line(&e))?;
-    for w in &stl.warnings {
+    // Unwelded: every corner is written back as read, f32 -> f64 -> f32
+    // being exact, down to the sign of a zero (which welding merges).
+    let mut loaded = crate::file::load(&args.input, &options.without_weld())?;
+    for w in &loaded.warnings {
         eprintln!("surface: warning: {}: {w}", args.input.display());
     }
     let format = match args.to {
         Some(FormatArg::Ascii) => StlFormat::Ascii,
         Some(FormatArg::Binary) => StlFormat::Binary,
-        None if stl.format == StlFormat::Ascii => StlFormat::Binary,
+        None if loaded.format == StlFormat::Ascii => StlFormat::Binary,
         None => StlFormat::Ascii,
     };
-    // The facets as stored (no welding): `f32 → f64 → f32` is exact.
-    let name = stl
+    let name = loaded
         .solids
         .iter()
         .map(|s| s.name.as_str())
         .collect::<Vec<_>>()
         .join(" ");
-    let facets = stl
-        .facets
-        .iter()
-        .map(|t| Facet::new(t[0].as_dvec3(), t[1].as_dvec3(), t[2].as_dvec3()));
-    write_stl(&args.output, &name, facets.collect::<Vec<_>>(), format)
-        .map_err(|e| crate::chain::one_line(&e))?;
+    loaded.surface.set_name(name);
+    crate::file::save(&loaded.surface, &args.output, format)?;
     println!(
         "{} ({}) -> {} ({format}), {} facets",
         args.input.display(),
-        stl.format,
+        loaded.format,
         args.output.display(),
-        stl.facets.len()
+        loaded.facets_read
     );
     Ok(())
 }
