@@ -173,6 +173,13 @@ impl Prepare {
         auto_sign: true,
         ..Self::NOTHING
     };
+    /// Signed distances with [`SignMethod::PseudoNormal`]: the tree and the
+    /// pseudo-normals.
+    pub const PSEUDO_NORMAL: Self = Self {
+        tree: true,
+        pseudo_normals: true,
+        ..Self::NOTHING
+    };
     /// Winding numbers and inside tests: the tree and its expansions.
     pub const WINDING: Self = Self {
         tree: true,

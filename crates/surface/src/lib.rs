@@ -4,7 +4,8 @@
 //! connectivity, and, each built on first need and on its own, the measures,
 //! the AABB tree, the pseudo-normals and the winding-number expansions
 //! ([`Surface::prepare`] builds chosen ones eagerly). Load it
-//! ([`Surface::load_from_file`]), query it (volume, area,
+//! ([`Surface::load_from_file`], or [`Surface::load`] for the format, solids
+//! and warnings of the reading too), query it (volume, area,
 //! [`Surface::signed_distance`], [`Surface::winding_number`], curvature, and
 //! batches such as [`Surface::signed_distances`]), change it
 //! ([`Surface::smooth`], transforms, [`Surface::sanitize`], [`Surface::weld`])
@@ -39,12 +40,14 @@ struct ReadmeDoctest;
 
 mod derived;
 mod error;
+mod load;
 mod mutate;
 mod query;
 mod surface;
 
 pub use derived::Prepare;
 pub use error::SurfaceError;
+pub use load::{LoadOptions, Loaded};
 pub use surface::Surface;
 
 pub use surface_bvh as bvh;
@@ -58,10 +61,10 @@ pub mod prelude {
         BuildError, ClosestPoint, QueryError, SignMethod, SignOptions, SignedClosestPoint, WindingAccuracy,
     };
     pub use crate::core::{
-        Facet, PoolError, SanitizeError, SanitizeOptions, StlError, StlFormat, VertexMap, WeldOptions,
-        WriteError,
+        Facet, PoolError, ReadOptions, ReadWarning, SanitizeError, SanitizeOptions, Solid, StlError,
+        StlFormat, VertexMap, WeldOptions, WriteError,
     };
     pub use crate::glam::{DMat3, DQuat, DVec3};
     pub use crate::smooth::{Boundary, Explicit, Implicit, Method, SmoothError, SmoothOptions, Taubin};
-    pub use crate::{Prepare, Surface, SurfaceError};
+    pub use crate::{LoadOptions, Loaded, Prepare, Surface, SurfaceError};
 }
