@@ -5,7 +5,9 @@ use std::time::Instant;
 
 use serde_json::json;
 use surface::core::{Mesh, ReadOptions, StlFormat, WeldOptions, read_stl, write_stl};
-use surface::smooth::{Boundary, Explicit, Implicit, Method, SmoothOptions, Smoother, Taubin};
+use surface::smooth::{
+    Boundary, Explicit, Implicit, Method, Parameter, SmoothError, SmoothOptions, Smoother, Taubin,
+};
 
 /// The smoothers, by name.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -81,29 +83,26 @@ fn method(args: &Args) -> Method {
     }
 }
 
-/// The command-line name of the parameter a library error is about, if any.
-fn flag_for(message: &str) -> Option<&'static str> {
-    for (word, flag) in [
-        ("lambda", "--lambda"),
-        ("mu", "--mu"),
-        ("tau", "--tau"),
-        ("iterations", "--iterations"),
-        ("feature_angle", "--feature-angle"),
-        ("preserve_volume", "--preserve-volume"),
-    ] {
-        if message.starts_with(&format!("{word} ")) || message.contains(&format!(" {word} ")) {
-            return Some(flag);
-        }
+/// The flag that sets `parameter`, if the command has one.
+fn flag_for(parameter: Parameter) -> Option<&'static str> {
+    match parameter {
+        Parameter::Lambda => Some("--lambda"),
+        Parameter::Mu => Some("--mu"),
+        Parameter::Tau => Some("--tau"),
+        Parameter::Iterations => Some("--iterations"),
+        Parameter::FeatureAngle => Some("--feature-angle"),
+        Parameter::PreserveVolume => Some("--preserve-volume"),
+        // The command sets no mask and no degenerate-area factor, and the
+        // positions are the input file's.
+        _ => None,
     }
-    None
 }
 
 /// A library error as one line: prefixed by the flag it is about, or by the input file.
-fn explain(args: &Args, e: &impl std::fmt::Display) -> String {
-    let message = e.to_string();
-    match flag_for(&message) {
-        Some(flag) => format!("{flag}: {message}"),
-        None => format!("{}: {message}", args.input.display()),
+fn explain(args: &Args, e: &SmoothError) -> String {
+    match e.parameter().and_then(flag_for) {
+        Some(flag) => format!("{flag}: {e}"),
+        None => format!("{}: {e}", args.input.display()),
     }
 }
 

@@ -63,12 +63,22 @@ fn a_band_pass_violation_exits_2_and_writes_nothing() {
     );
     assert_eq!(stderr.lines().count(), 1);
     assert!(!out.exists());
-    for bad in [["--lambda", "0"], ["--lambda", "1.5"], ["--iterations", "0"]] {
+    for bad in [
+        ["--lambda", "0"],
+        ["--lambda", "1.5"],
+        ["--iterations", "0"],
+        ["--feature-angle", "200"],
+    ] {
         let run = surface(&["smooth", BUNNY, "-o", out.to_str().unwrap(), bad[0], bad[1]]);
         assert_eq!(run.status.code(), Some(2), "{bad:?}");
         assert!(String::from_utf8_lossy(&run.stderr).contains(bad[0]), "{bad:?}");
         assert!(!out.exists());
     }
+    let run = surface(&["smooth", BUNNY, "-o", out.to_str().unwrap(), "--lambda", "2"]);
+    assert_eq!(
+        String::from_utf8_lossy(&run.stderr).trim_end(),
+        "surface: --lambda: lambda = 2 must be in (0, 1]"
+    );
     let run = surface(&[
         "smooth",
         BUNNY,

@@ -38,6 +38,7 @@
 
 mod cotangent;
 mod curvature;
+mod error;
 mod implicit;
 mod method;
 mod options;
@@ -46,6 +47,7 @@ mod uniform;
 
 pub use cotangent::Operators;
 pub use curvature::{gaussian_curvature, mean_curvature};
+pub use error::{Parameter, SmoothError};
 pub use method::{Explicit, Implicit, Method, Taubin};
-pub use options::{Boundary, SmoothError, SmoothOptions, SmoothReport, Status};
+pub use options::{Boundary, SmoothOptions, SmoothReport, Status};
 pub use smooth::{Smoother, smooth};

@@ -1,6 +1,6 @@
 //! [`Method`]: which smoother runs, with its own parameters and defaults.
 
-use crate::SmoothError;
+use crate::{Parameter, SmoothError};
 
 /// `iterations` explicit steps `V ← V + λ ΔV` with the uniform Laplacian.
 ///
@@ -86,7 +86,7 @@ impl Default for Method {
 fn lambda_ok(lambda: f64) -> Result<(), SmoothError> {
     if !lambda.is_finite() {
         return Err(SmoothError::NotFinite {
-            parameter: "lambda",
+            parameter: Parameter::Lambda,
             value: lambda,
         });
     }
@@ -122,7 +122,7 @@ impl Method {
                 lambda_ok(lambda)?;
                 if !mu.is_finite() {
                     return Err(SmoothError::NotFinite {
-                        parameter: "mu",
+                        parameter: Parameter::Mu,
                         value: mu,
                     });
                 }
@@ -134,7 +134,7 @@ impl Method {
             Self::Implicit(Implicit { tau, iterations }) => {
                 if !tau.is_finite() {
                     return Err(SmoothError::NotFinite {
-                        parameter: "tau",
+                        parameter: Parameter::Tau,
                         value: tau,
                     });
                 }

@@ -1,4 +1,6 @@
-//! [`SmoothOptions`], [`SmoothReport`] and [`SmoothError`].
+//! [`SmoothOptions`], [`SmoothReport`] and [`Status`].
+
+use crate::{Parameter, SmoothError};
 
 /// What happens on the border of an open surface.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -99,77 +101,6 @@ pub struct SmoothReport {
     pub volume_scale: Option<f64>,
 }
 
-/// Why a smoothing run was refused; the positions are then untouched.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum SmoothError {
-    /// The surface has no facets.
-    #[error("the surface is empty: nothing to smooth")]
-    EmptySurface,
-    /// `iterations` is 0.
-    #[error("iterations must be at least 1")]
-    NoIterations,
-    /// A parameter is NaN or infinite.
-    #[error("{parameter} = {value} is not a finite number")]
-    NotFinite {
-        /// The parameter's name.
-        parameter: &'static str,
-        /// Its value.
-        value: f64,
-    },
-    /// λ is outside `(0, 1]`.
-    #[error("lambda = {0} must be in (0, 1]")]
-    LambdaOutOfRange(f64),
-    /// Taubin needs `μ < −λ`.
-    #[error("mu = {mu} must be less than -lambda = {} (the band-pass condition of Taubin's filter)", -lambda)]
-    NotBandPass {
-        /// λ.
-        lambda: f64,
-        /// μ.
-        mu: f64,
-    },
-    /// τ must be positive.
-    #[error("tau = {0} must be greater than 0")]
-    TauNotPositive(f64),
-    /// The mask does not have one entry per vertex.
-    #[error("the mask has {mask} entries for {vertices} vertices")]
-    MaskLength {
-        /// Entries in the mask.
-        mask: usize,
-        /// Vertices of the surface.
-        vertices: usize,
-    },
-    /// The feature angle is outside `[0, 180]` degrees.
-    #[error("feature_angle = {0} must be between 0 and 180 degrees")]
-    FeatureAngle(f64),
-    /// The degenerate-area factor is negative or not finite.
-    #[error("degenerate_area = {0} must be a finite number >= 0")]
-    DegenerateArea(f64),
-    /// Volume preservation asked for on a surface that encloses no volume.
-    #[error("preserve_volume needs a closed, consistently oriented surface with a non-zero volume")]
-    NoVolume,
-    /// The positions given do not match the surface.
-    #[error("{positions} positions given for {vertices} vertices")]
-    PositionCount {
-        /// Positions given.
-        positions: usize,
-        /// Vertices of the surface.
-        vertices: usize,
-    },
-    /// The implicit system could not be factored (it should not happen for
-    /// a valid surface: the pinned vertices are eliminated so that it is SPD).
-    #[error("the implicit system could not be factored: {0}")]
-    Factorization(String),
-    /// The surface has more vertices than the smoother addresses.
-    #[error("the surface has {vertices} vertices; the smoother takes at most {limit}")]
-    TooManyVertices {
-        /// Vertices of the surface.
-        vertices: usize,
-        /// The most the smoother takes.
-        limit: usize,
-    },
-}
-
 impl SmoothOptions {
     /// Checks the options against a surface of `vertices` vertices.
     ///
@@ -187,7 +118,7 @@ impl SmoothOptions {
         if let Some(angle) = self.feature_angle {
             if !angle.is_finite() {
                 return Err(SmoothError::NotFinite {
-                    parameter: "feature_angle",
+                    parameter: Parameter::FeatureAngle,
                     value: angle,
                 });
             }

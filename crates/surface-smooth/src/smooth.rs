@@ -8,7 +8,9 @@ use surface_core::{Aabb, Mesh};
 
 use crate::cotangent::min_area;
 use crate::uniform::{Limits, MAX_VERTICES, P4, Rings, Target, Uniform};
-use crate::{Boundary, Implicit, Method, SmoothError, SmoothOptions, SmoothReport, Status, implicit};
+use crate::{
+    Boundary, Implicit, Method, Parameter, SmoothError, SmoothOptions, SmoothReport, Status, implicit,
+};
 
 /// A smoother for one mesh and one set of options.
 ///
@@ -329,7 +331,7 @@ fn not_finite(positions: &[DVec3]) -> SmoothError {
         .find(|c| !c.is_finite())
         .unwrap_or(f64::NAN);
     SmoothError::NotFinite {
-        parameter: "positions",
+        parameter: Parameter::Positions,
         value,
     }
 }

@@ -1,0 +1,214 @@
+//! [`SmoothError`], and the [`Parameter`] each error is about.
+
+use std::fmt;
+
+/// A parameter of a smoothing run, as [`SmoothError::parameter`] names it:
+/// a field of a [`Method`](crate::Method)'s parameters or of
+/// [`SmoothOptions`](crate::SmoothOptions), or the positions given to a run.
+///
+/// Its [`Display`](fmt::Display) is the field's name ([`Parameter::name`]),
+/// the word error messages start with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Parameter {
+    /// λ of [`Explicit`](crate::Explicit) or [`Taubin`](crate::Taubin).
+    Lambda,
+    /// μ of [`Taubin`](crate::Taubin).
+    Mu,
+    /// τ of [`Implicit`](crate::Implicit).
+    Tau,
+    /// The iteration count of any method.
+    Iterations,
+    /// [`SmoothOptions::feature_angle`](crate::SmoothOptions::feature_angle).
+    FeatureAngle,
+    /// [`SmoothOptions::mask`](crate::SmoothOptions::mask).
+    Mask,
+    /// [`SmoothOptions::degenerate_area`](crate::SmoothOptions::degenerate_area).
+    DegenerateArea,
+    /// [`SmoothOptions::preserve_volume`](crate::SmoothOptions::preserve_volume).
+    PreserveVolume,
+    /// The positions given to [`Smoother::smooth`](crate::Smoother::smooth).
+    Positions,
+}
+
+impl Parameter {
+    /// The field's name: `lambda`, `mu`, `tau`, `iterations`,
+    /// `feature_angle`, `mask`, `degenerate_area`, `preserve_volume` or
+    /// `positions`.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Lambda => "lambda",
+            Self::Mu => "mu",
+            Self::Tau => "tau",
+            Self::Iterations => "iterations",
+            Self::FeatureAngle => "feature_angle",
+            Self::Mask => "mask",
+            Self::DegenerateArea => "degenerate_area",
+            Self::PreserveVolume => "preserve_volume",
+            Self::Positions => "positions",
+        }
+    }
+}
+
+impl fmt::Display for Parameter {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Why a smoothing run was refused; the positions are then untouched.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SmoothError {
+    /// The surface has no facets.
+    #[error("the surface is empty: nothing to smooth")]
+    EmptySurface,
+    /// `iterations` is 0.
+    #[error("iterations must be at least 1")]
+    NoIterations,
+    /// A parameter is NaN or infinite.
+    #[error("{parameter} = {value} is not a finite number")]
+    NotFinite {
+        /// The parameter.
+        parameter: Parameter,
+        /// Its value.
+        value: f64,
+    },
+    /// λ is outside `(0, 1]`.
+    #[error("lambda = {0} must be in (0, 1]")]
+    LambdaOutOfRange(f64),
+    /// Taubin needs `μ < −λ`.
+    #[error("mu = {mu} must be less than -lambda = {} (the band-pass condition of Taubin's filter)", -lambda)]
+    NotBandPass {
+        /// λ.
+        lambda: f64,
+        /// μ.
+        mu: f64,
+    },
+    /// τ must be positive.
+    #[error("tau = {0} must be greater than 0")]
+    TauNotPositive(f64),
+    /// The mask does not have one entry per vertex.
+    #[error("the mask has {mask} entries for {vertices} vertices")]
+    MaskLength {
+        /// Entries in the mask.
+        mask: usize,
+        /// Vertices of the surface.
+        vertices: usize,
+    },
+    /// The feature angle is outside `[0, 180]` degrees.
+    #[error("feature_angle = {0} must be between 0 and 180 degrees")]
+    FeatureAngle(f64),
+    /// The degenerate-area factor is negative or not finite.
+    #[error("degenerate_area = {0} must be a finite number >= 0")]
+    DegenerateArea(f64),
+    /// Volume preservation asked for on a surface that encloses no volume.
+    #[error("preserve_volume needs a closed, consistently oriented surface with a non-zero volume")]
+    NoVolume,
+    /// The positions given do not match the surface.
+    #[error("{positions} positions given for {vertices} vertices")]
+    PositionCount {
+        /// Positions given.
+        positions: usize,
+        /// Vertices of the surface.
+        vertices: usize,
+    },
+    /// The implicit system could not be factored (it should not happen for
+    /// a valid surface: the pinned vertices are eliminated so that it is SPD).
+    #[error("the implicit system could not be factored: {0}")]
+    Factorization(String),
+    /// The surface has more vertices than the smoother addresses.
+    #[error("the surface has {vertices} vertices; the smoother takes at most {limit}")]
+    TooManyVertices {
+        /// Vertices of the surface.
+        vertices: usize,
+        /// The most the smoother takes.
+        limit: usize,
+    },
+}
+
+impl SmoothError {
+    /// The parameter the error is about, so that a caller can point at its
+    /// own name for it (a command-line flag, a form field) without reading
+    /// the message; `None` for errors about the surface itself (empty, too
+    /// large) or the solver.
+    ///
+    /// A band-pass violation (`μ ≥ −λ`) names μ: λ is checked first, so
+    /// it is μ that breaks the condition for a valid λ.
+    #[must_use]
+    pub const fn parameter(&self) -> Option<Parameter> {
+        match self {
+            Self::NoIterations => Some(Parameter::Iterations),
+            Self::NotFinite { parameter, .. } => Some(*parameter),
+            Self::LambdaOutOfRange(_) => Some(Parameter::Lambda),
+            Self::NotBandPass { .. } => Some(Parameter::Mu),
+            Self::TauNotPositive(_) => Some(Parameter::Tau),
+            Self::MaskLength { .. } => Some(Parameter::Mask),
+            Self::FeatureAngle(_) => Some(Parameter::FeatureAngle),
+            Self::DegenerateArea(_) => Some(Parameter::DegenerateArea),
+            Self::NoVolume => Some(Parameter::PreserveVolume),
+            Self::PositionCount { .. } => Some(Parameter::Positions),
+            Self::EmptySurface | Self::Factorization(_) | Self::TooManyVertices { .. } => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_message_about_a_parameter_starts_with_its_name_or_names_it() {
+        let errors = [
+            SmoothError::NoIterations,
+            SmoothError::NotFinite {
+                parameter: Parameter::Tau,
+                value: f64::NAN,
+            },
+            SmoothError::LambdaOutOfRange(2.0),
+            SmoothError::NotBandPass {
+                lambda: 0.5,
+                mu: -0.4,
+            },
+            SmoothError::TauNotPositive(-1.0),
+            SmoothError::FeatureAngle(190.0),
+            SmoothError::DegenerateArea(-1.0),
+            SmoothError::NoVolume,
+        ];
+        let expected = [
+            Parameter::Iterations,
+            Parameter::Tau,
+            Parameter::Lambda,
+            Parameter::Mu,
+            Parameter::Tau,
+            Parameter::FeatureAngle,
+            Parameter::DegenerateArea,
+            Parameter::PreserveVolume,
+        ];
+        for (e, p) in errors.iter().zip(expected) {
+            assert_eq!(e.parameter(), Some(p), "{e}");
+            assert!(e.to_string().starts_with(&format!("{p} ")), "{e}");
+        }
+        // Counts put the number first.
+        let mask = SmoothError::MaskLength { mask: 3, vertices: 4 };
+        assert_eq!(mask.parameter(), Some(Parameter::Mask));
+        assert!(mask.to_string().contains(" mask "), "{mask}");
+        let positions = SmoothError::PositionCount {
+            positions: 3,
+            vertices: 4,
+        };
+        assert_eq!(positions.parameter(), Some(Parameter::Positions));
+        assert!(positions.to_string().contains(" positions "), "{positions}");
+        for e in [
+            SmoothError::EmptySurface,
+            SmoothError::Factorization("not positive definite".into()),
+            SmoothError::TooManyVertices {
+                vertices: 5,
+                limit: 4,
+            },
+        ] {
+            assert_eq!(e.parameter(), None, "{e}");
+        }
+    }
+}
