@@ -146,10 +146,7 @@ fn make_doc_images(check: bool) -> Result<(), String> {
     let noisy_stl = read_stl_bytes(&noisy_bytes, ReadOptions::STRICT).map_err(|e| e.to_string())?;
     let noisy = Mesh::from_stl(&noisy_stl, &WeldOptions::EXACT).map_err(|e| e.to_string())?;
     let taubin = Method::Taubin(Taubin::DEFAULT);
-    let explicit = Method::Explicit(Explicit {
-        lambda: 0.5,
-        iterations: taubin.laplacian_applications() as u32,
-    });
+    let explicit = Method::Explicit(Explicit::new(0.5, taubin.laplacian_applications() as u32));
     let mut figures = vec![("fixtures/bunny-noisy.stl".to_string(), noisy_bytes)];
     let view = render::View::framing(&noisy, 0.45, 420, 420);
     let colour = [0.86, 0.72, 0.55];

@@ -67,19 +67,19 @@ pub(crate) struct Args {
 
 fn method(args: &Args) -> Method {
     match args.method {
-        MethodName::Taubin => Method::Taubin(Taubin {
-            lambda: args.lambda,
-            mu: args.mu,
-            iterations: args.iterations.unwrap_or(Taubin::DEFAULT.iterations),
-        }),
-        MethodName::Explicit => Method::Explicit(Explicit {
-            lambda: args.lambda,
-            iterations: args.iterations.unwrap_or(Explicit::DEFAULT.iterations),
-        }),
-        MethodName::Implicit => Method::Implicit(Implicit {
-            tau: args.tau,
-            iterations: args.iterations.unwrap_or(Implicit::DEFAULT.iterations),
-        }),
+        MethodName::Taubin => Method::Taubin(Taubin::new(
+            args.lambda,
+            args.mu,
+            args.iterations.unwrap_or(Taubin::DEFAULT.iterations),
+        )),
+        MethodName::Explicit => Method::Explicit(Explicit::new(
+            args.lambda,
+            args.iterations.unwrap_or(Explicit::DEFAULT.iterations),
+        )),
+        MethodName::Implicit => Method::Implicit(Implicit::new(
+            args.tau,
+            args.iterations.unwrap_or(Implicit::DEFAULT.iterations),
+        )),
     }
 }
 
@@ -110,15 +110,12 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     let method = method(args);
     // Parameters are checked before any file is read or written.
     method.validate().map_err(|e| explain(args, &e))?;
-    let options = SmoothOptions {
-        boundary: if args.fix_boundary {
-            Boundary::Fixed
-        } else {
-            Boundary::Free
-        },
-        feature_angle: args.feature_angle,
-        ..SmoothOptions::NONE
-    };
+    let mut options = SmoothOptions::NONE.with_boundary(if args.fix_boundary {
+        Boundary::Fixed
+    } else {
+        Boundary::Free
+    });
+    options.feature_angle = args.feature_angle;
     let phase = crate::progress::Phase::start("reading");
     let stl = read_stl(&args.input, ReadOptions::STRICT).map_err(|e| e.to_string())?;
     let name = stl.solids.first().map(|s| s.name.clone()).unwrap_or_default();
@@ -128,11 +125,10 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     drop(phase);
     let before = mesh.measures();
     let c = mesh.connectivity();
-    let options = SmoothOptions {
-        preserve_volume: args.preserve_volume
+    let options = options.with_preserve_volume(
+        args.preserve_volume
             || (!args.no_preserve_volume && c.is_closed() && c.is_oriented() && before.volume != 0.0),
-        ..options
-    };
+    );
     let phase = crate::progress::Phase::start(method.name());
     let t0 = Instant::now();
     let smoother = Smoother::new(&mesh, &options).map_err(|e| explain(args, &e))?;

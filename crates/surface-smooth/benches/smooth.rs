@@ -68,13 +68,7 @@ fn smooth(c: &mut Criterion) {
         group.throughput(Throughput::Elements(facets * 10));
         for (label, method) in [
             ("taubin_5_pairs", taubin),
-            (
-                "explicit_10_steps",
-                Method::Explicit(Explicit {
-                    lambda: 0.5,
-                    iterations: 10,
-                }),
-            ),
+            ("explicit_10_steps", Method::Explicit(Explicit::new(0.5, 10))),
         ] {
             group.bench_with_input(BenchmarkId::new(label, &name), &mesh, |b, m| {
                 b.iter_custom(|iterations| {

@@ -13,10 +13,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .ok_or("usage: timing FILE [taubin|explicit|implicit]")?;
     let method = match args.next().as_deref() {
         None | Some("taubin") => Method::Taubin(Taubin::DEFAULT),
-        Some("explicit") => Method::Explicit(Explicit {
-            lambda: 0.5,
-            iterations: 10,
-        }),
+        Some("explicit") => Method::Explicit(Explicit::new(0.5, 10)),
         Some("implicit") => Method::Implicit(Implicit::DEFAULT),
         Some(other) => return Err(format!("unknown method {other}").into()),
     };

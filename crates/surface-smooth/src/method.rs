@@ -5,8 +5,18 @@ use crate::{Parameter, SmoothError};
 /// `iterations` explicit steps `V ← V + λ ΔV` with the uniform Laplacian.
 ///
 /// Shrinks the surface (and its volume) at every step: a building block, for
-/// example one half-strength pass before saving.
+/// example one half-strength pass before saving. [`Explicit::DEFAULT`] is
+/// λ = 0.5 and one step.
+///
+/// ```
+/// use surface_smooth::{Explicit, Method};
+///
+/// let one_pass = Method::Explicit(Explicit::DEFAULT.with_lambda(0.25).with_iterations(1));
+/// assert_eq!(one_pass.laplacian_applications(), 1);
+/// assert_eq!(Explicit::new(0.5, 1), Explicit::DEFAULT);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Explicit {
     /// Step size, in `(0, 1]`.
     pub lambda: f64,
@@ -19,8 +29,18 @@ pub struct Explicit {
 /// With `μ < −λ < 0` the pair is a band-pass filter: it scales the
 /// eigenvector of `K = I − W` with eigenvalue `k` by `(1 − λk)(1 − μk)`, which
 /// is close to 1 for the low frequencies (the shape, the volume) and small for
-/// the high ones (noise).
+/// the high ones (noise). [`Taubin::DEFAULT`] is λ = 0.5, μ = −0.53 and 5
+/// pairs.
+///
+/// ```
+/// use surface_smooth::{Method, Taubin};
+///
+/// let strong = Method::Taubin(Taubin::new(0.7, -0.75, 10));
+/// assert_eq!(strong.laplacian_applications(), 20);
+/// assert_eq!(Taubin::DEFAULT.with_iterations(10).mu, -0.53);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Taubin {
     /// The shrinking step, in `(0, 1]`.
     pub lambda: f64,
@@ -33,7 +53,17 @@ pub struct Taubin {
 /// `iterations` implicit steps `(M − τL) V' = M V` with the cotangent
 /// Laplacian `L` and the lumped mass `M`, both frozen at the start (Desbrun et
 /// al. 1999). Unconditionally stable.
+///
+/// [`Implicit::DEFAULT`] is τ = 1 and one solve.
+///
+/// ```
+/// use surface_smooth::{Implicit, Method};
+///
+/// let gentle = Method::Implicit(Implicit::new(0.5, 2));
+/// assert_eq!(gentle, Method::Implicit(Implicit::DEFAULT.with_tau(0.5).with_iterations(2)));
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Implicit {
     /// The time step in units of the mean edge length squared, `> 0`.
     pub tau: f64,
@@ -42,32 +72,108 @@ pub struct Implicit {
 }
 
 impl Explicit {
-    /// One full-strength step.
-    pub const DEFAULT: Self = Self {
-        lambda: 0.5,
-        iterations: 1,
-    };
+    /// λ = 0.5, one step.
+    pub const DEFAULT: Self = Self::new(0.5, 1);
+
+    /// `iterations` steps of size `lambda` (checked when a run starts, or by
+    /// [`Method::validate`]).
+    #[must_use]
+    pub const fn new(lambda: f64, iterations: u32) -> Self {
+        Self { lambda, iterations }
+    }
+
+    /// The same with step size `lambda`.
+    #[must_use]
+    pub const fn with_lambda(self, lambda: f64) -> Self {
+        Self { lambda, ..self }
+    }
+
+    /// The same with `iterations` steps.
+    #[must_use]
+    pub const fn with_iterations(self, iterations: u32) -> Self {
+        Self { iterations, ..self }
+    }
+}
+
+impl Default for Explicit {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
 }
 
 impl Taubin {
     /// λ = 0.5, μ = −0.53, 5 pairs (10 Laplacian applications).
-    pub const DEFAULT: Self = Self {
-        lambda: 0.5,
-        mu: -0.53,
-        iterations: 5,
-    };
+    pub const DEFAULT: Self = Self::new(0.5, -0.53, 5);
+
+    /// `iterations` pairs of steps `lambda` then `mu` (checked when a run
+    /// starts, or by [`Method::validate`]).
+    #[must_use]
+    pub const fn new(lambda: f64, mu: f64, iterations: u32) -> Self {
+        Self {
+            lambda,
+            mu,
+            iterations,
+        }
+    }
+
+    /// The same with the shrinking step `lambda`.
+    #[must_use]
+    pub const fn with_lambda(self, lambda: f64) -> Self {
+        Self { lambda, ..self }
+    }
+
+    /// The same with the inflating step `mu`.
+    #[must_use]
+    pub const fn with_mu(self, mu: f64) -> Self {
+        Self { mu, ..self }
+    }
+
+    /// The same with `iterations` pairs.
+    #[must_use]
+    pub const fn with_iterations(self, iterations: u32) -> Self {
+        Self { iterations, ..self }
+    }
+}
+
+impl Default for Taubin {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
 }
 
 impl Implicit {
-    /// τ = 1 mean squared edge length, one solve.
-    pub const DEFAULT: Self = Self {
-        tau: 1.0,
-        iterations: 1,
-    };
+    /// τ = 1 mean squared edge length, one solve (see the type's notes).
+    pub const DEFAULT: Self = Self::new(1.0, 1);
+
+    /// `iterations` solves with time step `tau` (checked when a run starts,
+    /// or by [`Method::validate`]).
+    #[must_use]
+    pub const fn new(tau: f64, iterations: u32) -> Self {
+        Self { tau, iterations }
+    }
+
+    /// The same with time step `tau`.
+    #[must_use]
+    pub const fn with_tau(self, tau: f64) -> Self {
+        Self { tau, ..self }
+    }
+
+    /// The same with `iterations` solves.
+    #[must_use]
+    pub const fn with_iterations(self, iterations: u32) -> Self {
+        Self { iterations, ..self }
+    }
+}
+
+impl Default for Implicit {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
 }
 
 /// The smoother to run.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Method {
     /// Uniform-Laplacian steps; see [`Explicit`].
     Explicit(Explicit),

@@ -1,9 +1,12 @@
 //! [`SmoothOptions`], [`SmoothReport`] and [`Status`].
 
+use std::fmt;
+
 use crate::{Parameter, SmoothError};
 
 /// What happens on the border of an open surface.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum Boundary {
     /// Boundary vertices move like the others (FOSSIL's behaviour).
     #[default]
@@ -13,7 +16,18 @@ pub enum Boundary {
 }
 
 /// Constraints on a smoothing run; every one is off in [`SmoothOptions::NONE`].
+///
+/// Built from [`SmoothOptions::NONE`] with the `with_*` setters:
+///
+/// ```
+/// use surface_smooth::{Boundary, SmoothOptions};
+///
+/// let cad = SmoothOptions::NONE.with_boundary(Boundary::Fixed).with_feature_angle(40.0);
+/// assert_eq!(cad.feature_angle, Some(40.0));
+/// assert!(cad.mask.is_none() && !cad.preserve_volume);
+/// ```
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct SmoothOptions {
     /// Whether boundary vertices are pinned.
     pub boundary: Boundary,
@@ -45,6 +59,45 @@ impl SmoothOptions {
     };
 }
 
+impl SmoothOptions {
+    /// The same with `boundary`.
+    #[must_use]
+    pub const fn with_boundary(mut self, boundary: Boundary) -> Self {
+        self.boundary = boundary;
+        self
+    }
+
+    /// The same with only the vertices marked `true` in `mask` moving.
+    #[must_use]
+    pub fn with_mask(self, mask: Vec<bool>) -> Self {
+        Self {
+            mask: Some(mask),
+            ..self
+        }
+    }
+
+    /// The same with the vertices on edges sharper than `degrees` pinned.
+    #[must_use]
+    pub const fn with_feature_angle(mut self, degrees: f64) -> Self {
+        self.feature_angle = Some(degrees);
+        self
+    }
+
+    /// The same with the volume preserved or not.
+    #[must_use]
+    pub const fn with_preserve_volume(mut self, preserve: bool) -> Self {
+        self.preserve_volume = preserve;
+        self
+    }
+
+    /// The same with the degenerate-area factor `factor`.
+    #[must_use]
+    pub const fn with_degenerate_area(mut self, factor: f64) -> Self {
+        self.degenerate_area = factor;
+        self
+    }
+}
+
 impl Default for SmoothOptions {
     fn default() -> Self {
         Self::NONE
@@ -52,7 +105,11 @@ impl Default for SmoothOptions {
 }
 
 /// How a smoothing run ended.
+///
+/// Its [`Display`](fmt::Display) is `ok`, or `degenerate (N triangles in M
+/// steps)`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Status {
     /// No degenerate triangle was met.
     Ok,
@@ -85,8 +142,26 @@ impl Status {
     }
 }
 
+impl fmt::Display for Status {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::Ok => f.write_str("ok"),
+            Self::Degenerate { triangles, steps } => {
+                let plural = |n: usize| if n == 1 { "" } else { "s" };
+                write!(
+                    f,
+                    "degenerate ({triangles} triangle{} in {steps} step{})",
+                    plural(triangles),
+                    plural(steps)
+                )
+            }
+        }
+    }
+}
+
 /// What a smoothing run did.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct SmoothReport {
     /// Whether degenerate triangles were met.
     pub status: Status,
@@ -130,5 +205,46 @@ impl SmoothOptions {
             return Err(SmoothError::DegenerateArea(self.degenerate_area));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn status_displays_its_counts() {
+        assert_eq!(Status::Ok.to_string(), "ok");
+        let one = Status::Degenerate {
+            triangles: 1,
+            steps: 1,
+        };
+        assert_eq!(one.to_string(), "degenerate (1 triangle in 1 step)");
+        let many = Status::Degenerate {
+            triangles: 3,
+            steps: 10,
+        };
+        assert_eq!(many.to_string(), "degenerate (3 triangles in 10 steps)");
+        assert!(many.to_string().starts_with(many.as_str()));
+    }
+
+    #[test]
+    fn setters_change_their_field_alone() {
+        let mut expected = SmoothOptions::NONE;
+        expected.boundary = Boundary::Fixed;
+        expected.feature_angle = Some(40.0);
+        expected.mask = Some(vec![true, false]);
+        expected.preserve_volume = true;
+        expected.degenerate_area = 1e-10;
+        let built = SmoothOptions::NONE
+            .with_boundary(Boundary::Fixed)
+            .with_feature_angle(40.0)
+            .with_mask(vec![true, false])
+            .with_preserve_volume(true)
+            .with_degenerate_area(1e-10);
+        assert_eq!(built, expected);
+        const CAD: SmoothOptions = SmoothOptions::NONE.with_feature_angle(30.0);
+        assert_eq!(CAD.feature_angle, Some(30.0));
+        assert_eq!(CAD.with_feature_angle(30.0), CAD);
     }
 }

@@ -8,11 +8,7 @@ fn main() -> Result<(), SurfaceError> {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/bunny-noisy.stl");
     let mut bunny = Surface::load_from_file(path)?;
     let v0 = bunny.volume();
-    let strong = Method::Taubin(Taubin {
-        lambda: 0.7,
-        mu: -0.75,
-        iterations: 10,
-    });
+    let strong = Method::Taubin(Taubin::new(0.7, -0.75, 10));
     let report = bunny.smooth(&strong, &SmoothOptions::NONE)?;
     let v1 = bunny.volume();
     println!(
@@ -21,11 +17,7 @@ fn main() -> Result<(), SurfaceError> {
         100.0 * (v1 - v0) / v0
     );
     let positions = bunny.positions().to_vec();
-    let low_pass = Method::Taubin(Taubin {
-        lambda: 0.5,
-        mu: -0.4,
-        iterations: 5,
-    });
+    let low_pass = Method::Taubin(Taubin::new(0.5, -0.4, 5));
     match bunny.smooth(&low_pass, &SmoothOptions::NONE) {
         Ok(_) => println!("unexpected: λ = 0.5, μ = −0.4 was accepted"),
         Err(e) => println!("λ = 0.5, μ = −0.4 refused: {e}"),

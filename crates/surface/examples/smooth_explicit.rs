@@ -7,13 +7,7 @@ fn main() -> Result<(), SurfaceError> {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/bunny-noisy.stl");
     let mut bunny = Surface::load_from_file(path)?;
     let (v0, a0) = (bunny.volume(), bunny.area());
-    bunny.smooth(
-        &Method::Explicit(Explicit {
-            lambda: 0.25,
-            iterations: 1,
-        }),
-        &SmoothOptions::NONE,
-    )?;
+    bunny.smooth(&Method::Explicit(Explicit::new(0.25, 1)), &SmoothOptions::NONE)?;
     let out = std::env::temp_dir().join("bunny-explicit-pass.stl");
     bunny.save_into_file(&out, StlFormat::Binary)?;
     println!(

@@ -185,15 +185,8 @@ fn rejected_mutations_change_nothing() {
     let mut s = bunny();
     let before = answers(&s);
     assert!(
-        s.smooth(
-            &Method::Taubin(Taubin {
-                lambda: 0.5,
-                mu: -0.4,
-                iterations: 5
-            }),
-            &SmoothOptions::NONE
-        )
-        .is_err()
+        s.smooth(&Method::Taubin(Taubin::new(0.5, -0.4, 5)), &SmoothOptions::NONE)
+            .is_err()
     );
     assert!(s.scale(DVec3::new(0.0, 1.0, 1.0), DVec3::ZERO).is_err());
     assert!(s.translate(DVec3::new(f64::NAN, 0.0, 0.0)).is_err());

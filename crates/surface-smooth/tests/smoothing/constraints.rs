@@ -59,53 +59,17 @@ fn every_bad_input_is_refused_and_leaves_positions_bit_identical() {
     let mesh = noisy(&icosphere(2, 1.0), 0.01, 3);
     let smoother = Smoother::new(&mesh, &SmoothOptions::NONE).unwrap();
     let bad = [
-        Method::Explicit(Explicit {
-            lambda: 0.0,
-            iterations: 1,
-        }),
-        Method::Explicit(Explicit {
-            lambda: 1.5,
-            iterations: 1,
-        }),
-        Method::Explicit(Explicit {
-            lambda: f64::NAN,
-            iterations: 1,
-        }),
-        Method::Explicit(Explicit {
-            lambda: 0.5,
-            iterations: 0,
-        }),
-        Method::Taubin(Taubin {
-            lambda: 0.5,
-            mu: -0.4,
-            iterations: 5,
-        }),
-        Method::Taubin(Taubin {
-            lambda: 0.5,
-            mu: -0.5,
-            iterations: 5,
-        }),
-        Method::Taubin(Taubin {
-            lambda: 0.5,
-            mu: f64::INFINITY,
-            iterations: 5,
-        }),
-        Method::Implicit(Implicit {
-            tau: 0.0,
-            iterations: 1,
-        }),
-        Method::Implicit(Implicit {
-            tau: -1.0,
-            iterations: 1,
-        }),
-        Method::Implicit(Implicit {
-            tau: f64::NAN,
-            iterations: 1,
-        }),
-        Method::Implicit(Implicit {
-            tau: 1.0,
-            iterations: 0,
-        }),
+        Method::Explicit(Explicit::new(0.0, 1)),
+        Method::Explicit(Explicit::new(1.5, 1)),
+        Method::Explicit(Explicit::new(f64::NAN, 1)),
+        Method::Explicit(Explicit::new(0.5, 0)),
+        Method::Taubin(Taubin::new(0.5, -0.4, 5)),
+        Method::Taubin(Taubin::new(0.5, -0.5, 5)),
+        Method::Taubin(Taubin::new(0.5, f64::INFINITY, 5)),
+        Method::Implicit(Implicit::new(0.0, 1)),
+        Method::Implicit(Implicit::new(-1.0, 1)),
+        Method::Implicit(Implicit::new(f64::NAN, 1)),
+        Method::Implicit(Implicit::new(1.0, 0)),
     ];
     for method in bad {
         let mut p = mesh.positions().to_vec();
@@ -114,11 +78,7 @@ fn every_bad_input_is_refused_and_leaves_positions_bit_identical() {
     }
     let err = smoother
         .smooth(
-            &Method::Taubin(Taubin {
-                lambda: 0.5,
-                mu: -0.4,
-                iterations: 5,
-            }),
+            &Method::Taubin(Taubin::new(0.5, -0.4, 5)),
             &mut mesh.positions().to_vec(),
         )
         .unwrap_err();
@@ -128,19 +88,13 @@ fn every_bad_input_is_refused_and_leaves_positions_bit_identical() {
         Smoother::new(&empty, &SmoothOptions::NONE).unwrap_err(),
         SmoothError::EmptySurface
     );
-    let short_mask = SmoothOptions {
-        mask: Some(vec![true; 3]),
-        ..SmoothOptions::NONE
-    };
+    let short_mask = SmoothOptions::NONE.with_mask(vec![true; 3]);
     assert!(matches!(
         Smoother::new(&mesh, &short_mask),
         Err(SmoothError::MaskLength { .. })
     ));
     let open = Mesh::from_indexed(vec![DVec3::ZERO, DVec3::X, DVec3::Y], vec![[0, 1, 2]]).unwrap();
-    let keep = SmoothOptions {
-        preserve_volume: true,
-        ..SmoothOptions::NONE
-    };
+    let keep = SmoothOptions::NONE.with_preserve_volume(true);
     let mut p = open.positions().to_vec();
     assert_eq!(
         Smoother::new(&open, &keep)
@@ -167,10 +121,7 @@ fn fixed_boundary_vertices_stay_bit_identical() {
     );
     let c = open.connectivity();
     assert!(c.boundary_edge_count() > 0);
-    let options = SmoothOptions {
-        boundary: Boundary::Fixed,
-        ..SmoothOptions::NONE
-    };
+    let options = SmoothOptions::NONE.with_boundary(Boundary::Fixed);
     for method in [Method::default(), Method::Implicit(Implicit::DEFAULT)] {
         let (p, report) = surface_smooth::smooth(&open, &method, &options).unwrap();
         assert!(report.pinned_vertices > 0);
@@ -190,10 +141,7 @@ fn fixed_boundary_vertices_stay_bit_identical() {
 #[test]
 fn the_feature_lock_keeps_cube_corners_in_place() {
     let mesh = cube(4);
-    let options = SmoothOptions {
-        feature_angle: Some(30.0),
-        ..SmoothOptions::NONE
-    };
+    let options = SmoothOptions::NONE.with_feature_angle(30.0);
     let (p, _) = surface_smooth::smooth(&mesh, &Method::default(), &options).unwrap();
     let (free, _) = surface_smooth::smooth(&mesh, &Method::default(), &SmoothOptions::NONE).unwrap();
     for (v, q) in mesh.positions().iter().enumerate() {
@@ -208,10 +156,7 @@ fn the_feature_lock_keeps_cube_corners_in_place() {
 fn a_mask_moves_only_the_selected_vertices() {
     let mesh = noisy(&icosphere(2, 1.0), 0.02, 9);
     let mask: Vec<bool> = (0..mesh.positions().len()).map(|v| v % 3 == 0).collect();
-    let options = SmoothOptions {
-        mask: Some(mask.clone()),
-        ..SmoothOptions::NONE
-    };
+    let options = SmoothOptions::NONE.with_mask(mask.clone());
     let (p, _) = surface_smooth::smooth(&mesh, &Method::default(), &options).unwrap();
     for (v, (&m, q)) in mask.iter().zip(mesh.positions()).enumerate() {
         assert_eq!(m, p[v] != *q, "vertex {v}");
@@ -243,7 +188,7 @@ fn degenerate_triangles_are_counted_and_never_give_nan() {
             assert!(triangles >= 2, "{triangles}");
             assert_eq!(steps, 10);
         }
-        Status::Ok => panic!("degenerate triangles were met"),
+        other => panic!("degenerate triangles were met, not {other}"),
     }
 }
 
@@ -265,10 +210,7 @@ fn positions_are_bit_identical_for_1_2_and_8_threads() {
     };
     for method in [
         Method::default(),
-        Method::Explicit(Explicit {
-            lambda: 0.3,
-            iterations: 4,
-        }),
+        Method::Explicit(Explicit::new(0.3, 4)),
         Method::Implicit(Implicit::DEFAULT),
     ] {
         let one = run(1, method);

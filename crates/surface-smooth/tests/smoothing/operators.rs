@@ -95,10 +95,7 @@ fn implicit_steps_lower_the_energy_and_stay_stable_at_huge_tau() {
     let e0 = dirichlet(&ops, mesh.positions());
     let (p, report) = smooth(
         &mesh,
-        &Method::Implicit(Implicit {
-            tau: 1.0,
-            iterations: 2,
-        }),
+        &Method::Implicit(Implicit::new(1.0, 2)),
         &SmoothOptions::NONE,
     )
     .unwrap();
@@ -106,10 +103,7 @@ fn implicit_steps_lower_the_energy_and_stay_stable_at_huge_tau() {
     assert!(dirichlet(&ops, &p) < e0, "the frozen-operator energy decreases");
     let (q, _) = smooth(
         &mesh,
-        &Method::Implicit(Implicit {
-            tau: 1e6,
-            iterations: 3,
-        }),
+        &Method::Implicit(Implicit::new(1e6, 3)),
         &SmoothOptions::NONE,
     )
     .unwrap();
@@ -130,10 +124,7 @@ fn the_laplacian_uses_distinct_neighbours() {
     let lambda = 0.37;
     let (p, _) = smooth(
         &closed,
-        &Method::Explicit(Explicit {
-            lambda,
-            iterations: 1,
-        }),
+        &Method::Explicit(Explicit::new(lambda, 1)),
         &SmoothOptions::NONE,
     )
     .unwrap();
@@ -171,10 +162,7 @@ fn the_laplacian_uses_distinct_neighbours() {
     .unwrap();
     let (p, _) = smooth(
         &fan,
-        &Method::Explicit(Explicit {
-            lambda: 1.0,
-            iterations: 1,
-        }),
+        &Method::Explicit(Explicit::new(1.0, 1)),
         &SmoothOptions::NONE,
     )
     .unwrap();

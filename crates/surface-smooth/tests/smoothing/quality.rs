@@ -34,10 +34,7 @@ fn taubin_keeps_the_volume_of_a_noisy_icosphere_and_explicit_shrinks_it() {
         "roughness {before_rms} -> {after_rms}"
     );
     // Explicit smoothing with the same number of applications loses clearly more.
-    let explicit = Method::Explicit(Explicit {
-        lambda: 0.5,
-        iterations: 10,
-    });
+    let explicit = Method::Explicit(Explicit::new(0.5, 10));
     let (q, _) = smooth(&input, &explicit, &SmoothOptions::NONE).unwrap();
     let shrink = (v0 - volume(&moved(&input, q))) / v0;
     assert!(
@@ -62,10 +59,7 @@ fn taubin_on_the_noisy_bunny_keeps_volume_and_drops_area_within_the_measured_ban
     assert!((0.10..0.30).contains(&area_drop), "area drop {area_drop}");
     let (q, _) = smooth(
         &input,
-        &Method::Explicit(Explicit {
-            lambda: 0.5,
-            iterations: 10,
-        }),
+        &Method::Explicit(Explicit::new(0.5, 10)),
         &SmoothOptions::NONE,
     )
     .unwrap();

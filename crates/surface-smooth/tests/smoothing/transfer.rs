@@ -114,11 +114,7 @@ fn check_transfer(mesh: &Mesh, lambda: f64, mu: f64) {
             .fold(0.0, f64::max);
         assert!(res < 1e-12, "eigen residual {res} for {kv}");
     }
-    let method = Method::Taubin(Taubin {
-        lambda,
-        mu,
-        iterations: 1,
-    });
+    let method = Method::Taubin(Taubin::new(lambda, mu, 1));
     let smoother = Smoother::new(mesh, &SmoothOptions::NONE).unwrap();
     // The operator is linear and acts per coordinate: smoothing the mesh with
     // a small multiple of the eigenvector added to x changes the result's x
