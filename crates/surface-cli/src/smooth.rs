@@ -37,7 +37,9 @@ pub(crate) struct Args {
     /// Inflating step μ < −λ (taubin).
     #[arg(long, default_value_t = -0.53, allow_negative_numbers = true)]
     mu: f64,
-    /// Pairs (taubin), steps (explicit) or solves (implicit); default 5, 1, 1.
+    /// Pairs (taubin), steps (explicit) or solves (implicit); default 5 pairs
+    /// or steps, and 1 solve for implicit (each solve is a full stable step:
+    /// its strength is --tau).
     #[arg(long)]
     iterations: Option<u32>,
     /// Time step in units of the mean edge length squared, > 0 (implicit).

@@ -52,6 +52,26 @@ fn json_reports_the_figures_and_the_output_reads_back() {
 }
 
 #[test]
+fn iterations_default_to_5_pairs_or_steps_and_one_solve() {
+    let out = scratch("defaults.stl");
+    for (method, applications, solves) in [("taubin", 10, 0), ("explicit", 5, 0), ("implicit", 0, 1)] {
+        let run = surface(&[
+            "smooth",
+            BUNNY,
+            "-o",
+            out.to_str().unwrap(),
+            "--method",
+            method,
+            "--json",
+        ]);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        let r: Value = serde_json::from_slice(&run.stdout).unwrap();
+        assert_eq!(r["laplacian_applications"], applications, "{method}");
+        assert_eq!(r["solves"], solves, "{method}");
+    }
+}
+
+#[test]
 fn a_band_pass_violation_exits_2_and_writes_nothing() {
     let out = scratch("never.stl");
     let run = surface(&["smooth", BUNNY, "-o", out.to_str().unwrap(), "--mu", "-0.4"]);

@@ -6,14 +6,14 @@ use crate::{Parameter, SmoothError};
 ///
 /// Shrinks the surface (and its volume) at every step: a building block, for
 /// example one half-strength pass before saving. [`Explicit::DEFAULT`] is
-/// λ = 0.5 and one step.
+/// λ = 0.5 and 5 steps.
 ///
 /// ```
 /// use surface_smooth::{Explicit, Method};
 ///
 /// let one_pass = Method::Explicit(Explicit::DEFAULT.with_lambda(0.25).with_iterations(1));
 /// assert_eq!(one_pass.laplacian_applications(), 1);
-/// assert_eq!(Explicit::new(0.5, 1), Explicit::DEFAULT);
+/// assert_eq!(Explicit::new(0.5, 5), Explicit::DEFAULT);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
@@ -54,7 +54,11 @@ pub struct Taubin {
 /// Laplacian `L` and the lumped mass `M`, both frozen at the start (Desbrun et
 /// al. 1999). Unconditionally stable.
 ///
-/// [`Implicit::DEFAULT`] is τ = 1 and one solve.
+/// [`Implicit::DEFAULT`] is τ = 1 and **one** solve, not the 5 iterations
+/// the explicit methods default to: each solve is a stable step whose
+/// strength τ sets, so the default makes one step and leaves the strength to
+/// τ (every solve damps every frequency once more: 5 solves at τ = 1 smooth
+/// much more than one).
 ///
 /// ```
 /// use surface_smooth::{Implicit, Method};
@@ -72,8 +76,8 @@ pub struct Implicit {
 }
 
 impl Explicit {
-    /// λ = 0.5, one step.
-    pub const DEFAULT: Self = Self::new(0.5, 1);
+    /// λ = 0.5, 5 steps (FOSSIL's default count, the same as Taubin's pairs).
+    pub const DEFAULT: Self = Self::new(0.5, 5);
 
     /// `iterations` steps of size `lambda` (checked when a run starts, or by
     /// [`Method::validate`]).
@@ -142,7 +146,7 @@ impl Default for Taubin {
 }
 
 impl Implicit {
-    /// τ = 1 mean squared edge length, one solve (see the type's notes).
+    /// τ = 1 mean squared edge length, one solve (not 5: see the type's notes).
     pub const DEFAULT: Self = Self::new(1.0, 1);
 
     /// `iterations` solves with time step `tau` (checked when a run starts,
