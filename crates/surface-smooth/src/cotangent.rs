@@ -13,11 +13,14 @@ use faer::sparse::{SparseColMat, Triplet};
 use glam::DVec3;
 use surface_core::{Aabb, Mesh};
 
+use crate::SparseMatrix;
+
 /// The cotangent Laplacian and the lumped mass of a mesh.
 #[derive(Clone, Debug)]
 pub struct Operators {
-    /// `L`, symmetric, `n × n`, both triangles stored.
-    pub laplacian: SparseColMat<usize, f64>,
+    /// `L`, symmetric, `n × n`, both triangles stored (with the cargo
+    /// feature `faer`, it converts to faer's `SparseColMat`).
+    pub laplacian: SparseMatrix,
     /// The diagonal of `M` (vertex areas), `n` entries, each `≥ 0`.
     pub mass: Vec<f64>,
     /// Facets left out as degenerate.
@@ -80,7 +83,7 @@ impl Operators {
         }
         let laplacian = SparseColMat::try_new_from_triplets(n, n, &triplets).expect("indices are in range");
         Self {
-            laplacian,
+            laplacian: SparseMatrix::from_faer(laplacian),
             mass,
             degenerate_facets,
         }
@@ -92,18 +95,12 @@ impl Operators {
         Self::at(mesh, mesh.positions(), relative_min_area)
     }
 
-    /// `L · x` for one coordinate column.
+    /// `L · x` for one coordinate column ([`SparseMatrix::mul_vec`]).
+    ///
+    /// # Panics
+    /// If `x` does not have one entry per vertex.
     #[must_use]
     pub fn apply(&self, x: &[f64]) -> Vec<f64> {
-        let l = self.laplacian.as_ref();
-        let mut y = vec![0.0; x.len()];
-        for (j, &xj) in x.iter().enumerate() {
-            let rows = l.symbolic().row_idx_of_col_raw(j);
-            let vals = l.val_of_col(j);
-            for (&i, &v) in rows.iter().zip(vals) {
-                y[i] += v * xj;
-            }
-        }
-        y
+        self.laplacian.mul_vec(x)
     }
 }

@@ -70,12 +70,11 @@ impl System {
                 free.push(v);
             }
         }
-        let l = ops.laplacian.as_ref();
-        let mut triplets = Vec::with_capacity(l.compute_nnz());
+        let l = &ops.laplacian;
+        let mut triplets = Vec::with_capacity(l.nnz());
         let mut pinned_terms = vec![DVec3::ZERO; free.len()];
         for j in 0..n {
-            let rows = l.symbolic().row_idx_of_col_raw(j);
-            for (&i, &w) in rows.iter().zip(l.val_of_col(j)) {
+            for (i, w) in l.column(j) {
                 let Some(ui) = unknown[i] else { continue };
                 match unknown[j] {
                     Some(uj) => {

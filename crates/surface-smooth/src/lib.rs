@@ -9,8 +9,10 @@
 //! - [`Smoother`] runs a method on positions and returns a [`SmoothReport`]
 //!   (its [`Status`] says whether degenerate triangles were met), or a
 //!   [`SmoothError`] naming the bad input, and then the positions are untouched.
-//! - [`Operators`] exposes the cotangent Laplacian `L` and the lumped mass `M`;
-//!   [`mean_curvature`] and [`gaussian_curvature`] are built on them.
+//! - [`Operators`] exposes the cotangent Laplacian `L` (a [`SparseMatrix`]
+//!   of this crate; the cargo feature `faer` converts it to faer's) and the
+//!   lumped mass `M`; [`mean_curvature`] and [`gaussian_curvature`] are built
+//!   on them.
 //!
 //! Why uniform weights for the explicit steps: the area-normalised cotangent
 //! operator `M⁻¹L` has a huge largest eigenvalue on dense meshes (vertex areas
@@ -43,6 +45,7 @@ mod implicit;
 mod method;
 mod options;
 mod smooth;
+mod sparse;
 mod uniform;
 
 pub use cotangent::Operators;
@@ -51,3 +54,4 @@ pub use error::{Parameter, SmoothError};
 pub use method::{Explicit, Implicit, Method, Taubin};
 pub use options::{Boundary, SmoothOptions, SmoothReport, Status};
 pub use smooth::{Smoother, smooth};
+pub use sparse::SparseMatrix;

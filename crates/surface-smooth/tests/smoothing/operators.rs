@@ -12,13 +12,73 @@ use crate::{corpus_mesh, icosphere, moved, noisy};
 fn dense(ops: &Operators) -> Vec<Vec<f64>> {
     let n = ops.mass.len();
     let mut m = vec![vec![0.0; n]; n];
-    let l = ops.laplacian.as_ref();
-    for j in 0..n {
-        for (&i, &v) in l.symbolic().row_idx_of_col_raw(j).iter().zip(l.val_of_col(j)) {
-            m[i][j] += v;
-        }
+    for (i, j, v) in ops.laplacian.iter() {
+        m[i][j] += v;
     }
     m
+}
+
+#[test]
+fn laplacian_entries_are_the_half_cotangents_of_the_opposite_angles() {
+    let mesh = noisy(&icosphere(1, 1.0), 0.02, 6);
+    let ops = Operators::new(&mesh, 1e-14);
+    let l = &ops.laplacian;
+    assert_eq!(l.validate(), Ok(()));
+    let n = mesh.positions().len();
+    assert_eq!((l.rows(), l.cols()), (n, n));
+    // The reference: each angle from atan2, each cotangent from it.
+    let p = mesh.positions();
+    let mut expected = std::collections::BTreeMap::new();
+    for f in mesh.facets() {
+        for k in 0..3 {
+            let (a, b, o) = (f[k] as usize, f[(k + 1) % 3] as usize, f[(k + 2) % 3] as usize);
+            let (u, v) = (p[a] - p[o], p[b] - p[o]);
+            let cot = 1.0 / u.cross(v).length().atan2(u.dot(v)).tan();
+            *expected.entry((a.min(b), a.max(b))).or_insert(0.0) += 0.5 * cot;
+        }
+    }
+    let mut diagonal = vec![0.0; n];
+    for (&(a, b), &w) in &expected {
+        for (i, j) in [(a, b), (b, a)] {
+            let got = l.get(i, j).expect("an edge is stored");
+            assert!(
+                (got - w).abs() <= 1e-12 * w.abs().max(1.0),
+                "({i}, {j}): {got} vs {w}"
+            );
+        }
+        diagonal[a] -= w;
+        diagonal[b] -= w;
+    }
+    for (i, &d) in diagonal.iter().enumerate() {
+        let got = l.get(i, i).expect("the diagonal is stored");
+        assert!(
+            (got - d).abs() <= 1e-12 * d.abs().max(1.0),
+            "({i}, {i}): {got} vs {d}"
+        );
+    }
+    assert_eq!(
+        l.nnz(),
+        2 * expected.len() + n,
+        "the edges, both ways, and the diagonal"
+    );
+    // `apply` is the product with the dense matrix of those entries.
+    let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+    let y = ops.apply(&x);
+    for i in 0..n {
+        let mut reference = diagonal[i] * x[i];
+        for (&(a, b), &w) in &expected {
+            if a == i {
+                reference += w * x[b];
+            } else if b == i {
+                reference += w * x[a];
+            }
+        }
+        assert!(
+            (y[i] - reference).abs() <= 1e-12,
+            "row {i}: {} vs {reference}",
+            y[i]
+        );
+    }
 }
 
 #[test]
