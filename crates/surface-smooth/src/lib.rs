@@ -9,6 +9,10 @@
 //! - [`Smoother`] runs a method on positions and returns a [`SmoothReport`]
 //!   (its [`Status`] says whether degenerate triangles were met), or a
 //!   [`SmoothError`] naming the bad input, and then the positions are untouched.
+//! - [`SmootherCache`] holds what a [`Smoother`] built for one topology
+//!   (vertex order, neighbour arrays, buffers), owned: a holder of a mesh
+//!   keeps it between calls, and the next smoother of that topology skips
+//!   the set-up ([`Smoother::with_cache`], [`Smoother::into_cache`]).
 //! - [`Operators`] exposes the cotangent Laplacian `L` (a [`SparseMatrix`]
 //!   of this crate; the cargo feature `faer` converts it to faer's) and the
 //!   lumped mass `M`; [`mean_curvature`] and [`gaussian_curvature`] are built
@@ -53,5 +57,5 @@ pub use curvature::{gaussian_curvature, mean_curvature};
 pub use error::{Parameter, SmoothError};
 pub use method::{Explicit, Implicit, Method, Taubin};
 pub use options::{Boundary, SmoothOptions, SmoothReport, Status};
-pub use smooth::{Smoother, smooth};
+pub use smooth::{Smoother, SmootherCache, smooth};
 pub use sparse::SparseMatrix;

@@ -1,22 +1,28 @@
 //! [`Smoother`]: validation, pins, and the run of a [`Method`].
 
+mod cache;
+
 use std::sync::{Mutex, OnceLock};
 
 use glam::DVec3;
 use rayon::prelude::*;
 use surface_core::{Aabb, Mesh};
 
-use crate::cotangent::min_area;
-use crate::uniform::{Limits, MAX_VERTICES, P4, Rings, Target, Uniform};
+use crate::uniform::{Limits, P4, Rings, Target, Uniform};
 use crate::{
     Boundary, Implicit, Method, Parameter, SmoothError, SmoothOptions, SmoothReport, Status, implicit,
 };
+
+pub use cache::SmootherCache;
 
 /// A smoother for one mesh and one set of options.
 ///
 /// Building it checks the options and finds the pinned vertices; the
 /// uniform-Laplacian arrays are built on first use (or by [`Smoother::prepare`]).
-/// It can then smooth any positions of that mesh, any number of times.
+/// It can then smooth any positions of that mesh, any number of times. To
+/// keep those arrays beyond the borrow of the mesh, for the next smoother of
+/// the same topology, take them with [`Smoother::into_cache`] and hand them
+/// to [`Smoother::with_cache`].
 #[derive(Debug)]
 pub struct Smoother<'m> {
     mesh: &'m Mesh,
@@ -31,62 +37,44 @@ pub struct Smoother<'m> {
     work: Mutex<Option<Work>>,
     /// When the uniform methods sweep several applications at once.
     limits: Limits,
+    /// Whether `uniform` came from a [`SmootherCache`].
+    reused: bool,
 }
 
 impl<'m> Smoother<'m> {
-    /// Checks `options` against `mesh` and finds the pinned vertices.
+    /// Checks `options` against `mesh` and finds the pinned vertices: the
+    /// same as [`Smoother::with_cache`] with an empty cache.
     ///
     /// # Errors
     /// [`SmoothError`] for an empty surface or bad options.
     pub fn new(mesh: &'m Mesh, options: &SmoothOptions) -> Result<Self, SmoothError> {
-        if mesh.facets().is_empty() {
-            return Err(SmoothError::EmptySurface);
-        }
-        let vertices = mesh.positions().len();
-        if vertices > MAX_VERTICES {
-            return Err(SmoothError::TooManyVertices {
-                vertices,
-                limit: MAX_VERTICES,
-            });
-        }
-        options.validate(mesh.positions().len())?;
-        let pinned = pins(mesh, options);
-        Ok(Self {
-            mesh,
-            options: options.clone(),
-            pinned,
-            twice_min_area: 2.0 * min_area(mesh, options.degenerate_area),
-            uniform: OnceLock::new(),
-            work: Mutex::new(None),
-            limits: Limits::DEFAULT,
-        })
+        Self::with_cache(mesh, options, SmootherCache::new())
     }
 
     /// Builds what `method` needs before the first run (the neighbour arrays
     /// in locality order and the working buffers for the uniform methods), so
-    /// that a run measures the smoothing alone. The Smoother keeps both (64
-    /// bytes per vertex for the buffers, and up to 1 MiB per thread for the
-    /// rings of multi-application sweeps) until it is dropped.
+    /// that a run measures the smoothing alone; what is built already (by an
+    /// earlier run or `prepare`, or taken from a [`SmootherCache`]) is kept.
+    /// The Smoother keeps both (64 bytes per vertex for the buffers, and up
+    /// to 1 MiB per thread for the rings of multi-application sweeps) until
+    /// it is dropped or turned into a cache.
     pub fn prepare(&self, method: &Method) {
         let Some(applications) = applications(method) else {
             return;
         };
         let u = self.uniform();
-        let work = Work {
-            positions: u.buffers(),
-            rings: u
-                .plan(
-                    applications,
-                    rayon::current_num_threads(),
-                    self.limits,
-                    Vec::new(),
-                )
-                .into_rings(),
-        };
-        *self
+        let mut slot = self
             .work
             .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner) = Some(work);
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        let (positions, spare) = match slot.take() {
+            Some(w) => (w.positions, w.rings),
+            None => (u.buffers(), Vec::new()),
+        };
+        let rings = u
+            .plan(applications, rayon::current_num_threads(), self.limits, spare)
+            .into_rings();
+        *slot = Some(Work { positions, rings });
     }
 
     fn uniform(&self) -> &Uniform {
@@ -382,6 +370,10 @@ fn pins(mesh: &Mesh, options: &SmoothOptions) -> Vec<bool> {
         Some(mask) => mask.iter().map(|&m| !m).collect(),
         None => vec![false; n],
     };
+    if options.boundary == Boundary::Free && options.feature_angle.is_none() {
+        // No edge pins anything.
+        return pinned;
+    }
     let facet_normal = |f: usize| mesh.facet(f).try_normal();
     let cos_limit = options.feature_angle.map(|deg| deg.to_radians().cos());
     for (e, &[a, b]) in c.edges().iter().enumerate() {

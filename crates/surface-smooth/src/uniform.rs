@@ -163,6 +163,11 @@ impl Uniform {
         edges
     }
 
+    /// The number of vertices.
+    pub(crate) fn vertex_count(&self) -> usize {
+        self.order.len()
+    }
+
     /// Vertices that do not move (pinned or without neighbours).
     pub(crate) fn pinned_count(&self) -> usize {
         self.flags.iter().filter(|&&f| f & MOVES == 0).count()

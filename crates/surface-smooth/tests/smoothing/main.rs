@@ -7,6 +7,7 @@
     reason = "dense matrix code reads best with explicit indices"
 )]
 
+mod cache;
 mod constraints;
 mod operators;
 mod quality;
