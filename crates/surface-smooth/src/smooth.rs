@@ -1,6 +1,7 @@
 //! [`Smoother`]: validation, pins, and the run of a [`Method`].
 
 mod cache;
+mod pins;
 
 use std::sync::{Mutex, OnceLock};
 
@@ -9,11 +10,10 @@ use rayon::prelude::*;
 use surface_core::{Aabb, Mesh};
 
 use crate::uniform::{Limits, P4, Rings, Target, Uniform};
-use crate::{
-    Boundary, Implicit, Method, Parameter, SmoothError, SmoothOptions, SmoothReport, Status, implicit,
-};
+use crate::{Implicit, Method, Parameter, SmoothError, SmoothOptions, SmoothReport, Status, implicit};
 
 pub use cache::SmootherCache;
+use pins::pins;
 
 /// A smoother for one mesh and one set of options.
 ///
@@ -360,53 +360,6 @@ pub fn smooth(
     let mut positions = mesh.positions().to_vec();
     let report = smoother.smooth(method, &mut positions)?;
     Ok((positions, report))
-}
-
-/// The vertices that stay in place under `options` (original indices).
-fn pins(mesh: &Mesh, options: &SmoothOptions) -> Vec<bool> {
-    let n = mesh.positions().len();
-    let c = mesh.connectivity();
-    let mut pinned: Vec<bool> = match &options.mask {
-        Some(mask) => mask.iter().map(|&m| !m).collect(),
-        None => vec![false; n],
-    };
-    if options.boundary == Boundary::Free && options.feature_angle.is_none() {
-        // No edge pins anything.
-        return pinned;
-    }
-    let facet_normal = |f: usize| mesh.facet(f).try_normal();
-    let cos_limit = options.feature_angle.map(|deg| deg.to_radians().cos());
-    for (e, &[a, b]) in c.edges().iter().enumerate() {
-        let halves = c.edge_halfedges().row(e);
-        let pin = match halves.len() {
-            1 => options.boundary == Boundary::Fixed,
-            2 => cos_limit.is_some_and(|limit| {
-                let (f, g) = (halves[0] as usize / 3, halves[1] as usize / 3);
-                match (facet_normal(f), facet_normal(g)) {
-                    (Some(nf), Some(ng)) => {
-                        // Two facets that run the edge the same way are
-                        // misoriented: compare against the flipped normal.
-                        let same_way = {
-                            let dir = |h: usize| {
-                                let t = mesh.facets()[h / 3];
-                                t[h % 3] < t[(h % 3 + 1) % 3]
-                            };
-                            dir(halves[0] as usize) == dir(halves[1] as usize)
-                        };
-                        let ng = if same_way { -ng } else { ng };
-                        nf.dot(ng) < limit
-                    }
-                    _ => false,
-                }
-            }),
-            _ => cos_limit.is_some(),
-        };
-        if pin {
-            pinned[a as usize] = true;
-            pinned[b as usize] = true;
-        }
-    }
-    pinned
 }
 
 /// The signed volume enclosed by the facets, summed about the reference
