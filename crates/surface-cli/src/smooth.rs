@@ -4,9 +4,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use serde_json::json;
-use surface::Prepare;
 use surface::core::StlFormat;
-use surface::smooth::{Boundary, Explicit, Implicit, Method, SmoothOptions, Taubin};
+use surface::smooth::{Boundary, Explicit, Implicit, Method, Parameter, SmoothError, SmoothOptions, Taubin};
+use surface::{Prepare, SurfaceError};
 
 /// The smoothers, by name.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -36,7 +36,9 @@ pub(crate) struct Args {
     /// Inflating step μ < −λ (taubin).
     #[arg(long, default_value_t = -0.53, allow_negative_numbers = true)]
     mu: f64,
-    /// Pairs (taubin), steps (explicit) or solves (implicit); default 5, 1, 1.
+    /// Pairs (taubin), steps (explicit) or solves (implicit); default 5 pairs
+    /// or steps, and 1 solve for implicit (each solve is a full stable step:
+    /// its strength is --tau).
     #[arg(long)]
     iterations: Option<u32>,
     /// Time step in units of the mean edge length squared, > 0 (implicit).
@@ -66,45 +68,42 @@ pub(crate) struct Args {
 
 fn method(args: &Args) -> Method {
     match args.method {
-        MethodName::Taubin => Method::Taubin(Taubin {
-            lambda: args.lambda,
-            mu: args.mu,
-            iterations: args.iterations.unwrap_or(Taubin::DEFAULT.iterations),
-        }),
-        MethodName::Explicit => Method::Explicit(Explicit {
-            lambda: args.lambda,
-            iterations: args.iterations.unwrap_or(Explicit::DEFAULT.iterations),
-        }),
-        MethodName::Implicit => Method::Implicit(Implicit {
-            tau: args.tau,
-            iterations: args.iterations.unwrap_or(Implicit::DEFAULT.iterations),
-        }),
+        MethodName::Taubin => Method::Taubin(Taubin::new(
+            args.lambda,
+            args.mu,
+            args.iterations.unwrap_or(Taubin::DEFAULT.iterations),
+        )),
+        MethodName::Explicit => Method::Explicit(Explicit::new(
+            args.lambda,
+            args.iterations.unwrap_or(Explicit::DEFAULT.iterations),
+        )),
+        MethodName::Implicit => Method::Implicit(Implicit::new(
+            args.tau,
+            args.iterations.unwrap_or(Implicit::DEFAULT.iterations),
+        )),
     }
 }
 
-/// The command-line name of the parameter a library error is about, if any.
-fn flag_for(message: &str) -> Option<&'static str> {
-    for (word, flag) in [
-        ("lambda", "--lambda"),
-        ("mu", "--mu"),
-        ("tau", "--tau"),
-        ("iterations", "--iterations"),
-        ("feature_angle", "--feature-angle"),
-        ("preserve_volume", "--preserve-volume"),
-    ] {
-        if message.starts_with(&format!("{word} ")) || message.contains(&format!(" {word} ")) {
-            return Some(flag);
-        }
+/// The flag that sets `parameter`, if the command has one.
+fn flag_for(parameter: Parameter) -> Option<&'static str> {
+    match parameter {
+        Parameter::Lambda => Some("--lambda"),
+        Parameter::Mu => Some("--mu"),
+        Parameter::Tau => Some("--tau"),
+        Parameter::Iterations => Some("--iterations"),
+        Parameter::FeatureAngle => Some("--feature-angle"),
+        Parameter::PreserveVolume => Some("--preserve-volume"),
+        // The command sets no mask and no degenerate-area factor, and the
+        // positions are the input file's.
+        _ => None,
     }
-    None
 }
 
 /// A library error as one line: prefixed by the flag it is about, or by the input file.
-fn explain(args: &Args, e: &impl std::fmt::Display) -> String {
-    let message = e.to_string();
-    match flag_for(&message) {
-        Some(flag) => format!("{flag}: {message}"),
-        None => format!("{}: {message}", args.input.display()),
+fn explain(args: &Args, e: &SmoothError) -> String {
+    match e.parameter().and_then(flag_for) {
+        Some(flag) => format!("{flag}: {e}"),
+        None => format!("{}: {e}", args.input.display()),
     }
 }
 
@@ -112,15 +111,12 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     let method = method(args);
     // Parameters are checked before any file is read or written.
     method.validate().map_err(|e| explain(args, &e))?;
-    let options = SmoothOptions {
-        boundary: if args.fix_boundary {
-            Boundary::Fixed
-        } else {
-            Boundary::Free
-        },
-        feature_angle: args.feature_angle,
-        ..SmoothOptions::NONE
-    };
+    let mut options = SmoothOptions::NONE.with_boundary(if args.fix_boundary {
+        Boundary::Fixed
+    } else {
+        Boundary::Free
+    });
+    options.feature_angle = args.feature_angle;
     let phase = crate::progress::Phase::start("reading");
     let mut surface = crate::file::load_surface(&args.input)?;
     drop(phase);
@@ -131,16 +127,16 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     let setup = t0.elapsed().as_secs_f64();
     let before = surface.measures().clone();
     let c = surface.mesh().connectivity();
-    let options = SmoothOptions {
-        preserve_volume: args.preserve_volume
+    let options = options.with_preserve_volume(
+        args.preserve_volume
             || (!args.no_preserve_volume && c.is_closed() && c.is_oriented() && before.volume != 0.0),
-        ..options
-    };
+    );
     let phase = crate::progress::Phase::start(method.name());
     let t1 = Instant::now();
-    let report = surface
-        .smooth(&method, &options)
-        .map_err(|e| explain(args, &crate::chain::one_line(&e)))?;
+    let report = surface.smooth(&method, &options).map_err(|e| match e {
+        SurfaceError::Smooth(e) => explain(args, &e),
+        other => crate::chain::one_line(&other),
+    })?;
     let seconds = t1.elapsed().as_secs_f64();
     let after = surface.measures();
     drop(phase);
