@@ -4,9 +4,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use serde_json::json;
+use surface::SurfaceError;
 use surface::core::StlFormat;
 use surface::smooth::{Boundary, Explicit, Implicit, Method, Parameter, SmoothError, SmoothOptions, Taubin};
-use surface::{Prepare, SurfaceError};
 
 /// The smoothers, by name.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -120,11 +120,6 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     let phase = crate::progress::Phase::start("reading");
     let mut surface = crate::file::load_surface(&args.input)?;
     drop(phase);
-    // The set-up the command times: the measures before, which decide the
-    // rescale. The smoother's own set-up runs inside `Surface::smooth`.
-    let t0 = Instant::now();
-    surface.prepare(&Prepare::MEASURES);
-    let setup = t0.elapsed().as_secs_f64();
     let before = surface.measures().clone();
     let c = surface.mesh().connectivity();
     let options = options.with_preserve_volume(
@@ -132,11 +127,19 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             || (!args.no_preserve_volume && c.is_closed() && c.is_oriented() && before.volume != 0.0),
     );
     let phase = crate::progress::Phase::start(method.name());
-    let t1 = Instant::now();
-    let report = surface.smooth(&method, &options).map_err(|e| match e {
+    let explain_surface = |e: SurfaceError| match e {
         SurfaceError::Smooth(e) => explain(args, &e),
         other => crate::chain::one_line(&other),
-    })?;
+    };
+    // The smoother's set-up (vertex order, neighbour arrays, buffers) apart
+    // from the smoothing itself.
+    let t0 = Instant::now();
+    surface
+        .prepare_smoothing(&method, &options)
+        .map_err(explain_surface)?;
+    let setup = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let report = surface.smooth(&method, &options).map_err(explain_surface)?;
     let seconds = t1.elapsed().as_secs_f64();
     let after = surface.measures();
     drop(phase);

@@ -7,6 +7,10 @@
 //!   winding numbers, point by point and in batches, beside
 //!   `SignedDistance` and `WindingNumbers` of surface-bvh doing the same.
 //!
+//! - `smooth_setup`: `Surface::prepare_smoothing` for the default Taubin
+//!   method on a fresh surface, beside the same on a surface smoothed once
+//!   before and moved since (the second reuses the first's arrays).
+//!
 //! Inputs: `surface_testkit::bench::query_inputs` (the peers' ico8 with its
 //! box and near query sets when `SURFACE_BENCH_MESHES` names their folder).
 
@@ -16,6 +20,7 @@ use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, 
 use surface::Surface;
 use surface::bvh::{Bvh, SignOptions, SignedDistance, WindingAccuracy, WindingNumbers};
 use surface::glam::DVec3;
+use surface::smooth::{Method, SmoothOptions};
 use surface_testkit::bench::{QueryInput, query_inputs};
 
 fn first_query(c: &mut Criterion, inputs: &[QueryInput]) {
@@ -99,8 +104,34 @@ fn queries(c: &mut Criterion, inputs: &[QueryInput]) {
     group.finish();
 }
 
+fn smooth_setup(c: &mut Criterion, inputs: &[QueryInput]) {
+    let mut group = c.benchmark_group("smooth_setup");
+    group.sample_size(10).measurement_time(Duration::from_secs(8));
+    let (method, options) = (Method::default(), SmoothOptions::NONE);
+    for input in inputs {
+        let fresh = || Surface::from_mesh(String::new(), input.mesh.clone()).expect("in range");
+        group.bench_function(BenchmarkId::new("first", &input.name), |b| {
+            b.iter_batched(
+                fresh,
+                |mut s| {
+                    s.prepare_smoothing(&method, &options).expect("valid");
+                    s
+                },
+                BatchSize::LargeInput,
+            )
+        });
+        let mut smoothed = fresh();
+        smoothed.smooth(&method, &options).expect("valid");
+        group.bench_function(BenchmarkId::new("second", &input.name), |b| {
+            b.iter(|| smoothed.prepare_smoothing(&method, &options).expect("valid"))
+        });
+    }
+    group.finish();
+}
+
 fn all(c: &mut Criterion) {
     let inputs = query_inputs(&[8]);
+    smooth_setup(c, &inputs);
     first_query(c, &inputs);
     queries(c, &inputs);
 }

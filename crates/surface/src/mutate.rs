@@ -15,11 +15,24 @@
 
 use glam::{DMat3, DVec3};
 use surface_core::{Facet, Mesh, SanitizeOptions, SanitizeReport, VertexMap, WeldOptions, sanitize};
-use surface_smooth::{Method, Operators, SmoothOptions, SmoothReport, Smoother};
+use surface_smooth::{Method, Operators, SmoothOptions, SmoothReport, Smoother, SmootherCache};
 
 use crate::derived::Derived;
 use crate::surface::out_of_range;
 use crate::{Surface, SurfaceError};
+
+/// A smoother of `mesh` taking `cache`; bad parameters are refused first, so
+/// that they do not cost the cache.
+fn smoother<'m>(
+    mesh: &'m Mesh,
+    cache: &mut SmootherCache,
+    method: &Method,
+    options: &SmoothOptions,
+) -> Result<Smoother<'m>, SurfaceError> {
+    method.validate()?;
+    options.validate(mesh.positions().len())?;
+    Ok(Smoother::with_cache(mesh, options, std::mem::take(cache))?)
+}
 
 /// The error for a transform parameter that is not what it must be.
 fn bad(parameter: &'static str, requirement: &'static str) -> SurfaceError {
@@ -64,6 +77,7 @@ impl Surface {
         let facets = self.facets().iter().map(|&[a, b, c]| [a, c, b]).collect();
         self.mesh = Mesh::from_indexed(positions, facets)?;
         self.derived = Derived::default();
+        self.smoothing = SmootherCache::new();
         Ok(())
     }
 
@@ -80,16 +94,39 @@ impl Surface {
         Ok(())
     }
 
-    /// Smooths the surface: a position-only mutation.
+    /// Smooths the surface: a position-only mutation. Repeated calls on one
+    /// topology reuse the smoother's vertex order, neighbour arrays and
+    /// buffers (when the pinned vertices are the same), with the results of
+    /// a smoother built afresh, bit for bit.
     ///
     /// # Errors
     /// [`SurfaceError::Smooth`] for bad parameters; the surface is unchanged.
     pub fn smooth(&mut self, method: &Method, options: &SmoothOptions) -> Result<SmoothReport, SurfaceError> {
-        let smoother = Smoother::new(&self.mesh, options)?;
-        let mut positions = self.positions().to_vec();
-        let report = smoother.smooth(method, &mut positions)?;
+        let smoother = smoother(&self.mesh, &mut self.smoothing, method, options)?;
+        let mut positions = self.mesh.positions().to_vec();
+        let result = smoother.smooth(method, &mut positions);
+        self.smoothing = smoother.into_cache();
+        let report = result?;
         self.set_positions(&positions)?;
         Ok(report)
+    }
+
+    /// Builds now what smoothing with `method` and `options` needs (the
+    /// vertex order, neighbour arrays and buffers of the uniform methods),
+    /// so that the next [`smooth`](Self::smooth) with them pays for the
+    /// smoothing alone. Changes no position.
+    ///
+    /// # Errors
+    /// [`SurfaceError::Smooth`] for bad parameters.
+    pub fn prepare_smoothing(
+        &mut self,
+        method: &Method,
+        options: &SmoothOptions,
+    ) -> Result<(), SurfaceError> {
+        let smoother = smoother(&self.mesh, &mut self.smoothing, method, options)?;
+        smoother.prepare(method);
+        self.smoothing = smoother.into_cache();
+        Ok(())
     }
 
     /// Moves every vertex by `offset`: a position-only mutation.

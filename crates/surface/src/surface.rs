@@ -5,6 +5,8 @@ use std::path::Path;
 use glam::DVec3;
 use surface_core::{Aabb, Facet, Measures, Mesh, StlFormat, WeldOptions, write_stl};
 
+use surface_smooth::SmootherCache;
+
 use crate::derived::Derived;
 use crate::{Prepare, SurfaceError};
 
@@ -30,6 +32,10 @@ pub struct Surface {
     pub(crate) mesh: Mesh,
     /// Derived from `mesh`'s current positions; replaced by every mutation.
     pub(crate) derived: Derived,
+    /// What the last smoothing run built for `mesh`'s topology (vertex
+    /// order, neighbour arrays, buffers), for the next run to reuse; kept by
+    /// position-only mutations, emptied when the topology changes.
+    pub(crate) smoothing: SmootherCache,
 }
 
 /// The largest coordinate the spatial tree's `f32` boxes hold.
@@ -70,6 +76,7 @@ impl Surface {
             name,
             mesh,
             derived: Derived::default(),
+            smoothing: SmootherCache::new(),
         })
     }
 
