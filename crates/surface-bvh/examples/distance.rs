@@ -31,7 +31,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("a vertex", mesh.positions()[0]),
     ];
     for (name, p) in queries {
-        let s = sdf.signed_distance(p).ok_or("the point is not finite")?;
+        let s = sdf.signed_closest_point(p).ok_or("the point is not finite")?;
         println!(
             "{name:>13} {:>9.5?}: signed distance {:+.6}, closest point {:.5?} on facet {} ({:?})",
             p.to_array(),
