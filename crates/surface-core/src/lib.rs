@@ -3,7 +3,8 @@
 //!
 //! - [`read_stl`] (or [`read_stl_bytes`], [`read_stl_from`]) returns an
 //!   [`StlFile`]: `f32` facets as stored, the [`StlFormat`], named [`Solid`]s
-//!   and any [`ReadWarning`]s. [`write_stl`] saves atomically.
+//!   and any [`ReadWarning`]s. [`write_stl`] saves atomically,
+//!   through [`output::write_atomically`], which any other format can use too.
 //! - [`Mesh`] welds facets into a [`VertexPool`] (f64 positions, facet-corner →
 //!   vertex map) and derives its [`Connectivity`] (edges, boundary and
 //!   non-manifold edges, vertex → facets and vertex → neighbours as [`Csr`]
@@ -31,7 +32,7 @@
 //! ```
 //!
 //! This crate knows nothing of trees, smoothing or solvers; it does no I/O
-//! outside [`stl`]. `examples/load.rs` times each stage of loading a file.
+//! outside [`stl`] and [`output`] (the one file writer). `examples/load.rs` times each stage of loading a file.
 
 #![deny(missing_docs)]
 
@@ -45,6 +46,7 @@ mod csr;
 mod facet;
 pub mod measure;
 mod mesh;
+pub mod output;
 mod par;
 mod sanitize;
 pub mod stl;

@@ -1,20 +1,21 @@
 //! STL writing, ASCII and binary, with normals computed from the corners.
 //!
-//! [`write_stl`] never leaves a damaged file behind: it writes a temporary file
-//! in the destination's folder, flushes it to disk, then renames it over the
-//! destination. A failure at any point removes the temporary file and leaves an
-//! existing destination untouched. A destination that is a symbolic link is
-//! followed (the file it names is replaced or created, the link stays), and
-//! an existing destination's permissions carry over to the new file (without
-//! set-user-ID, set-group-ID and sticky bits; best effort). Errors name the
-//! destination, never the temporary file.
+//! [`write_stl`] saves through [`write_atomically`](crate::output::write_atomically),
+//! so it never leaves a damaged file behind: it writes a temporary file,
+//! created exclusively in the destination's folder, syncs it to disk, then
+//! renames it over the destination. A failure at any point removes the
+//! temporary file and leaves an existing destination untouched. A destination
+//! that is a symbolic link is written through (the file it names is replaced
+//! or created, the link stays); an existing destination's permissions carry
+//! over to the new file (without set-user-ID, set-group-ID and sticky bits;
+//! best effort); a device or FIFO is written into, never replaced. Errors
+//! name the destination, never the temporary file.
 
-use std::fs::{self, OpenOptions};
-use std::io::{self, BufWriter, Write};
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::Facet;
+use crate::output::{OutputError, write_atomically};
 
 use super::StlFormat;
 
@@ -72,72 +73,15 @@ where
     I::IntoIter: ExactSizeIterator,
 {
     let path = path.as_ref();
-    let io = |source| WriteError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    // A link is followed: its target, which need not exist yet, is what
-    // gets replaced.
-    let target = link_target(path).map_err(io)?;
-    let permissions = fs::metadata(&target).ok().map(|m| m.permissions());
-    let tmp = temporary_path(&target);
-    let result = (|| {
-        let file = OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&tmp)
-            .map_err(io)?;
-        let mut out = BufWriter::with_capacity(1 << 20, file);
-        write_stl_to(&mut out, name, facets, format).map_err(|e| with_path(e, path))?;
-        let file = out.into_inner().map_err(|e| io(e.into_error()))?;
-        file.sync_all().map_err(io)?;
-        drop(file);
-        fs::rename(&tmp, &target).map_err(io)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-        return result;
-    }
-    // Best effort: the data is saved; some file systems refuse modes.
-    if let Some(permissions) = permissions {
-        let _ = fs::set_permissions(&target, plain(permissions));
-    }
-    result
+    write_atomically(path, |mut out| {
+        write_stl_to(&mut out, name, facets, format).map_err(|e| with_path(e, path))
+    })
 }
 
-/// The most links followed from one destination (as Linux's limit).
-const MAX_LINKS: usize = 40;
-
-/// `path` with its symbolic links followed, the last target not required
-/// to exist (a dangling link is saved through, creating its target).
-fn link_target(path: &Path) -> io::Result<PathBuf> {
-    let mut at = path.to_path_buf();
-    for _ in 0..MAX_LINKS {
-        match fs::symlink_metadata(&at) {
-            Ok(m) if m.file_type().is_symlink() => {
-                let next = fs::read_link(&at)?;
-                at = match at.parent() {
-                    Some(dir) if next.is_relative() => dir.join(next),
-                    _ => next,
-                };
-            }
-            _ => return Ok(at),
-        }
-    }
-    Err(io::Error::other(format!("more than {MAX_LINKS} symbolic links")))
-}
-
-/// `permissions` without set-user-ID, set-group-ID and sticky bits, which
-/// the new file must not inherit from the one it replaces.
-fn plain(permissions: fs::Permissions) -> fs::Permissions {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        fs::Permissions::from_mode(permissions.mode() & 0o777)
-    }
-    #[cfg(not(unix))]
-    {
-        permissions
+impl From<OutputError> for WriteError {
+    fn from(e: OutputError) -> Self {
+        let (path, source) = e.into_parts();
+        WriteError::Io { path, source }
     }
 }
 
@@ -149,18 +93,6 @@ fn with_path(e: WriteError, path: &Path) -> WriteError {
         },
         other => other,
     }
-}
-
-/// A fresh name beside `path`: `.NAME.PID.N.tmp`.
-fn temporary_path(path: &Path) -> PathBuf {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    let file = path
-        .file_name()
-        .map_or_else(|| "surface".into(), |f| f.to_string_lossy().into_owned());
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty());
-    let name = format!(".{file}.{}.{n}.tmp", std::process::id());
-    dir.map_or_else(|| PathBuf::from(&name), |d| d.join(&name))
 }
 
 /// Writes facets to any writer (not atomic: use [`write_stl`] for files).
@@ -234,6 +166,8 @@ fn to_f32(facet: &Facet) -> Option<[glam::Vec3; 3]> {
 
 #[cfg(test)]
 mod tests {
+    use std::fs;
+
     use super::*;
     use glam::DVec3;
 
