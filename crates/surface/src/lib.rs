@@ -9,7 +9,8 @@
 //! [`Surface::signed_distance`], [`Surface::winding_number`], curvature, and
 //! batches such as [`Surface::signed_distances`]), change it
 //! ([`Surface::smooth`], transforms, [`Surface::sanitize`], [`Surface::weld`])
-//! and save it ([`Surface::save_into_file`]). Every mutation drops what it
+//! and save it ([`Surface::save_into_file`], atomically, or
+//! [`Surface::save_to_writer`]). Every mutation drops what it
 //! invalidates, so no query can see stale data, and vertex numbering is part
 //! of the API: a mutation that only moves vertices keeps every index, while
 //! one that changes the topology returns a [`VertexMap`](core::VertexMap).
@@ -43,6 +44,7 @@ mod error;
 mod load;
 mod mutate;
 mod query;
+mod save;
 mod surface;
 
 pub use derived::Prepare;

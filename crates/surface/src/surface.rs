@@ -1,9 +1,7 @@
 //! [`Surface`]: a mesh and its derived structures, always coherent.
 
-use std::path::Path;
-
 use glam::DVec3;
-use surface_core::{Aabb, Facet, Measures, Mesh, StlFormat, WeldOptions, write_stl};
+use surface_core::{Aabb, Facet, Measures, Mesh, WeldOptions};
 
 use surface_smooth::SmootherCache;
 
@@ -78,16 +76,6 @@ impl Surface {
             derived: Derived::default(),
             smoothing: SmootherCache::new(),
         })
-    }
-
-    /// Writes the surface to `path` atomically (a failed save leaves an
-    /// existing file intact).
-    ///
-    /// # Errors
-    /// [`SurfaceError::Write`].
-    pub fn save_into_file(&self, path: impl AsRef<Path>, format: StlFormat) -> Result<(), SurfaceError> {
-        write_stl(path, &self.name, self.mesh.pool().iter_facets(), format)?;
-        Ok(())
     }
 
     /// Builds the structures `what` names now, rather than on first need,
