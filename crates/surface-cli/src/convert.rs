@@ -19,7 +19,7 @@ pub(crate) enum FormatArg {
 pub(crate) struct Args {
     /// The STL file to convert.
     input: PathBuf,
-    /// Where to write (replaced atomically).
+    /// Where to write (replaced atomically); `-` for standard output.
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
     /// The output encoding; by default the other one.
@@ -56,12 +56,18 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         .join(" ");
     loaded.surface.set_name(name);
     crate::file::save(&loaded.surface, &args.output, format)?;
-    println!(
+    let summary = format!(
         "{} ({}) -> {} ({format}), {} facets",
         args.input.display(),
         loaded.format,
         args.output.display(),
         loaded.facets_read
     );
+    // Standard output holds the surface when it is the destination.
+    if crate::file::is_stdout(&args.output) {
+        eprintln!("{summary}");
+    } else {
+        println!("{summary}");
+    }
     Ok(())
 }

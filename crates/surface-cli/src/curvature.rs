@@ -1,7 +1,7 @@
 //! `surface curvature MESH -o OUT`: per-vertex mean and Gaussian curvature,
 //! as CSV or as a PLY whose vertex colours map the mean curvature.
 
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::PathBuf;
 
 use surface::Surface;
@@ -12,13 +12,16 @@ pub(crate) struct Args {
     /// The STL file.
     mesh: PathBuf,
     /// Where to write: `.csv` (vertex, x, y, z, mean, gaussian) or `.ply`
-    /// (ASCII PLY, vertices coloured by mean curvature, blue low to red high).
+    /// (ASCII PLY, vertices coloured by mean curvature, blue low to red high);
+    /// `-` writes CSV to standard output.
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
 }
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
+    let to_stdout = crate::file::is_stdout(&args.output);
     let ply = match args.output.extension().and_then(|e| e.to_str()) {
+        _ if to_stdout => false,
         Some(e) if e.eq_ignore_ascii_case("ply") => true,
         Some(e) if e.eq_ignore_ascii_case("csv") => false,
         _ => {
@@ -31,32 +34,28 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     let phase = crate::progress::Phase::start("curvature");
     let surface = crate::file::load_surface(&args.mesh)?;
     let (h, k) = (surface.mean_curvature(), surface.gaussian_curvature());
-    // Written next to the destination, then renamed over it.
-    let tmp = args.output.with_extension(format!("tmp-{}", std::process::id()));
-    let written = (|| -> std::io::Result<()> {
-        let mut w = BufWriter::new(std::fs::File::create(&tmp)?);
+    let written = crate::file::write_output(&args.output, |w| {
         if ply {
-            write_ply(&mut w, &surface, &h)?
+            write_ply(w, &surface, &h)
         } else {
-            write_csv(&mut w, &surface, &h, &k)?
+            write_csv(w, &surface, &h, &k)
         }
-        w.into_inner()
-            .map_err(std::io::IntoInnerError::into_error)?
-            .sync_all()?;
-        std::fs::rename(&tmp, &args.output)
-    })();
+    });
     drop(phase);
-    if let Err(e) = written {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(format!("{}: cannot write: {e}", args.output.display()));
-    }
+    written?;
     let known: Vec<f64> = h.iter().flatten().copied().collect();
-    println!(
+    let summary = format!(
         "{} vertices; mean curvature median {:?}; {} vertices without area",
         h.len(),
         median(&known).unwrap_or(f64::NAN),
         h.len() - known.len()
     );
+    // Standard output holds the data when it is the destination.
+    if to_stdout {
+        eprintln!("{summary}");
+    } else {
+        println!("{summary}");
+    }
     Ok(())
 }
 
@@ -71,7 +70,7 @@ fn cell(x: Option<f64>) -> String {
 }
 
 fn write_csv(
-    w: &mut impl Write,
+    w: &mut dyn Write,
     surface: &Surface,
     h: &[Option<f64>],
     k: &[Option<f64>],
@@ -92,7 +91,7 @@ fn write_csv(
 }
 
 /// Blue → white → red over the 5th..95th percentiles of the mean curvature.
-fn write_ply(w: &mut impl Write, surface: &Surface, h: &[Option<f64>]) -> std::io::Result<()> {
+fn write_ply(w: &mut dyn Write, surface: &Surface, h: &[Option<f64>]) -> std::io::Result<()> {
     let mut known: Vec<f64> = h.iter().flatten().copied().collect();
     known.sort_by(f64::total_cmp);
     let at = |q: f64| {

@@ -1,8 +1,13 @@
 //! The one way the subcommands load and save surfaces (through
-//! [`Surface`]), and the one line a failure of the facade becomes.
+//! [`Surface`]) and write other files (through
+//! [`write_atomically`]), and the one line a failure of the facade becomes.
+//!
+//! An output named `-` is standard output.
 
+use std::io::{self, BufWriter, Write};
 use std::path::Path;
 
+use surface::core::output::{OutputError, write_atomically};
 use surface::core::{StlFormat, WriteError};
 use surface::{LoadOptions, Loaded, Surface, SurfaceError};
 
@@ -18,9 +23,42 @@ pub(crate) fn load_surface(path: &Path) -> Result<Surface, String> {
     load(path, &LoadOptions::STRICT).map(|loaded| loaded.surface)
 }
 
-/// Saves `surface` to `path` (atomically).
+/// Whether `path` names standard output (`-`).
+pub(crate) fn is_stdout(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// Saves `surface` to `path` (atomically), or to standard output for `-`.
 pub(crate) fn save(surface: &Surface, path: &Path, format: StlFormat) -> Result<(), String> {
+    if is_stdout(path) {
+        let mut out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
+        let saved = surface.save_to_writer(&mut out, format).and_then(|()| {
+            out.flush().map_err(|source| {
+                SurfaceError::Write(WriteError::Io {
+                    path: path.to_path_buf(),
+                    source,
+                })
+            })
+        });
+        return saved.map_err(|e| format!("standard output: {}", one_line(&e)));
+    }
     surface.save_into_file(path, format).map_err(|e| line(path, &e))
+}
+
+/// Writes `path` with what `write` puts out, atomically (see
+/// [`write_atomically`]), or to standard output for `-`.
+pub(crate) fn write_output(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> Result<(), String> {
+    if is_stdout(path) {
+        let mut out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
+        return write(&mut out)
+            .and_then(|()| out.flush())
+            .map_err(|e| format!("standard output: cannot write: {e}"));
+    }
+    write_atomically(path, |w| write(w).map_err(|e| OutputError::new(path, e)))
+        .map_err(|e: OutputError| one_line(&e))
 }
 
 /// `e` as the line the command prints: its chain, each message once

@@ -1,0 +1,162 @@
+//! Where the command writes: standard output for `-`, the input's own path,
+//! a kept mode, a linked destination, a device. Every file lives in a fresh folder under
+//! the system's temporary folder, removed at the end.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use surface::core::{ReadOptions, StlFormat, read_stl, read_stl_bytes};
+
+const BUNNY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/bunny.stl");
+
+fn surface(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_surface"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// A new empty folder, removed when dropped.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(what: &str) -> Self {
+        static N: AtomicU64 = AtomicU64::new(0);
+        let n = N.fetch_add(1, Ordering::Relaxed);
+        let dir = std::env::temp_dir().join(format!("surface-cli-output-{what}-{}-{n}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        Self(dir)
+    }
+
+    fn path(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+
+    /// The names in the folder, sorted.
+    fn names(&self) -> Vec<String> {
+        let mut names: Vec<String> = fs::read_dir(&self.0)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
+}
+
+fn s(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+#[test]
+fn a_dash_writes_to_standard_output() {
+    let dir = Scratch::new("stdout");
+    let run = surface(&["convert", BUNNY, "-o", "-", "--to", "ascii"]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    let stl = read_stl_bytes(&run.stdout, ReadOptions::STRICT).unwrap();
+    let bunny = read_stl(BUNNY, ReadOptions::STRICT).unwrap();
+    assert_eq!(stl.format, StlFormat::Ascii);
+    assert_eq!(stl.facets, bunny.facets);
+    // The summary goes to standard error, out of the data's way.
+    assert!(
+        text(&run.stderr).contains("-> - (ascii)"),
+        "{}",
+        text(&run.stderr)
+    );
+
+    let run = surface(&["convert", BUNNY, "-o", "-", "--to", "binary"]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    let stl = read_stl_bytes(&run.stdout, ReadOptions::STRICT).unwrap();
+    assert_eq!(stl.format, StlFormat::Binary);
+    assert_eq!(stl.facets, bunny.facets);
+
+    let run = surface(&["curvature", BUNNY, "-o", "-"]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    let csv = text(&run.stdout);
+    assert!(
+        csv.starts_with("vertex,x,y,z,mean_curvature,gaussian_curvature\n"),
+        "{csv}"
+    );
+    assert!(text(&run.stderr).contains("vertices; mean curvature median"));
+    // Nothing named `-` was made anywhere.
+    assert!(!Path::new("-").exists());
+    assert!(dir.names().is_empty());
+}
+
+#[test]
+fn the_input_can_be_its_own_output() {
+    let dir = Scratch::new("same");
+    let part = dir.path("part.stl");
+    fs::copy(BUNNY, &part).unwrap();
+    let run = surface(&["convert", s(&part), "-o", s(&part), "--to", "ascii"]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    let stl = read_stl(&part, ReadOptions::STRICT).unwrap();
+    assert_eq!(stl.format, StlFormat::Ascii);
+    assert_eq!(stl.facets, read_stl(BUNNY, ReadOptions::STRICT).unwrap().facets);
+    // And back: the bytes are the original's.
+    let run = surface(&["convert", s(&part), "-o", s(&part), "--to", "binary"]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    assert_eq!(
+        read_stl(&part, ReadOptions::STRICT).unwrap().facets.len(),
+        stl.facets.len()
+    );
+    assert_eq!(dir.names(), ["part.stl"]);
+}
+
+#[cfg(unix)]
+#[test]
+fn curvature_keeps_the_mode_and_the_link_of_its_destination() {
+    use std::os::unix::fs::{PermissionsExt, symlink};
+    let dir = Scratch::new("curvature");
+    let private = dir.path("p.csv");
+    fs::write(&private, b"old").unwrap();
+    fs::set_permissions(&private, fs::Permissions::from_mode(0o600)).unwrap();
+    let run = surface(&["curvature", BUNNY, "-o", s(&private)]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    assert_eq!(
+        fs::metadata(&private).unwrap().permissions().mode() & 0o777,
+        0o600
+    );
+    assert!(fs::read_to_string(&private).unwrap().starts_with("vertex,"));
+
+    let link = dir.path("link.csv");
+    symlink("p.csv", &link).unwrap();
+    fs::write(&private, b"old").unwrap();
+    let run = surface(&["curvature", BUNNY, "-o", s(&link)]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+    assert!(fs::read_to_string(&private).unwrap().starts_with("vertex,"));
+    assert_eq!(dir.names(), ["link.csv", "p.csv"]);
+}
+
+#[cfg(unix)]
+#[test]
+fn a_device_is_written_into_not_replaced() {
+    use std::os::unix::fs::{FileTypeExt, MetadataExt};
+    let dir = Scratch::new("device");
+    let probe = dir.path("probe");
+    fs::write(&probe, b"").unwrap();
+    if fs::metadata(&probe).unwrap().uid() != 0 {
+        eprintln!("skipped: not running as root (only root could replace /dev/null)");
+        return;
+    }
+    let run = surface(&["convert", BUNNY, "-o", "/dev/null", "--to", "ascii"]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    assert!(fs::metadata("/dev/null").unwrap().file_type().is_char_device());
+    let run = surface(&["curvature", BUNNY, "-o", "/dev/null"]);
+    // `/dev/null` has no .csv extension: refused before anything is written.
+    assert!(!run.status.success());
+    assert!(fs::metadata("/dev/null").unwrap().file_type().is_char_device());
+}
