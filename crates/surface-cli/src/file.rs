@@ -1,6 +1,7 @@
 //! The one way the subcommands load and save surfaces (through
 //! [`Surface`]) and write other files (through
-//! [`write_atomically`]), and the one line a failure of the facade becomes.
+//! [`write_atomically`]), the one line a failure of the facade becomes, and
+//! the removal of a save's temporary file on `SIGINT`/`SIGTERM`.
 //!
 //! An output named `-` is standard output.
 
@@ -59,6 +60,27 @@ pub(crate) fn write_output(
     }
     write_atomically(path, |w| write(w).map_err(|e| OutputError::new(path, e)))
         .map_err(|e: OutputError| one_line(&e))
+}
+
+/// From now on, `SIGINT` and `SIGTERM` remove the temporary file of any
+/// save in progress, then end the process with status 128 + the signal's
+/// number (130, 143). The library installs no handler itself.
+pub(crate) fn remove_temporary_files_on_signals() {
+    #[cfg(unix)]
+    {
+        use signal_hook::consts::{SIGINT, SIGTERM};
+        let waiting = signal_hook::iterator::Signals::new([SIGINT, SIGTERM]).and_then(|mut signals| {
+            std::thread::Builder::new().name("signals".into()).spawn(move || {
+                if let Some(signal) = signals.forever().next() {
+                    surface::core::output::remove_temporary_files();
+                    std::process::exit(128 + signal);
+                }
+            })
+        });
+        if let Err(e) = waiting {
+            eprintln!("surface: warning: an interrupted save may leave a temporary file: {e}");
+        }
+    }
 }
 
 /// `e` as the line the command prints: its chain, each message once

@@ -2,7 +2,8 @@
 //!
 //! Thin by design: argument parsing, printing and exit codes. All work is done
 //! by the library crates. Every failure prints one line to stderr and exits
-//! with status 2.
+//! with status 2; `SIGINT` and `SIGTERM` remove the temporary file of a save
+//! in progress and exit with 130 and 143.
 
 mod chain;
 mod convert;
@@ -74,6 +75,7 @@ fn main() -> ExitCode {
         eprintln!("surface: internal error: {msg}");
     }));
     let cli = Cli::parse();
+    file::remove_temporary_files_on_signals();
     let result = std::panic::catch_unwind(|| match cli.command {
         Command::Info(args) => info::run(&args),
         Command::Distance(args) => distance::run(&args),

@@ -1,11 +1,13 @@
 //! Where the command writes: standard output for `-`, the input's own path,
-//! a kept mode, a linked destination, a device. Every file lives in a fresh folder under
+//! a kept mode, a linked destination, a device, and no temporary file left
+//! behind by `SIGINT` or `SIGTERM`. Every file lives in a fresh folder under
 //! the system's temporary folder, removed at the end.
 
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
 
 use surface::core::{ReadOptions, StlFormat, read_stl, read_stl_bytes};
 
@@ -159,4 +161,81 @@ fn a_device_is_written_into_not_replaced() {
     // `/dev/null` has no .csv extension: refused before anything is written.
     assert!(!run.status.success());
     assert!(fs::metadata("/dev/null").unwrap().file_type().is_char_device());
+}
+
+/// A binary STL of `n` distinct facets along a strip.
+fn big_stl(path: &Path, n: u32) {
+    let mut bytes = Vec::with_capacity(84 + 50 * n as usize);
+    bytes.extend_from_slice(&[0; 80]);
+    bytes.extend_from_slice(&n.to_le_bytes());
+    for i in 0..n {
+        let (x, y) = ((i % 1000) as f32, (i / 1000) as f32);
+        let corners = [[x, y, 0.0], [x + 1.0, y, 0.0], [x, y + 1.0, 0.0]];
+        bytes.extend_from_slice(&[0; 12]);
+        for c in corners {
+            for v in c {
+                bytes.extend_from_slice(&v.to_le_bytes());
+            }
+        }
+        bytes.extend_from_slice(&[0; 2]);
+    }
+    fs::write(path, bytes).unwrap();
+}
+
+/// Starts a long ASCII conversion, sends `signal` once its temporary file
+/// exists, and checks that the folder then holds only the input.
+#[cfg(unix)]
+fn interrupted(signal: &str, status: i32) {
+    let dir = Scratch::new(signal);
+    let input = dir.path("big.stl");
+    big_stl(&input, 1_000_000);
+    let output = dir.path("d.stl");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_surface"))
+        .args(["convert", s(&input), "-o", s(&output), "--to", "ascii"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    let temporary = loop {
+        let found = dir.names().into_iter().find(|n| n.ends_with(".tmp"));
+        if let Some(name) = found {
+            break name;
+        }
+        if let Ok(Some(done)) = child.try_wait() {
+            panic!("finished before the signal ({done}); make the input larger");
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "no temporary file appeared"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    assert!(temporary.starts_with(".d.stl."), "{temporary}");
+    let pid = child.id().to_string();
+    let sent = Command::new("kill").args([signal, &pid]).status().unwrap();
+    assert!(sent.success());
+    let done = child.wait_with_output().unwrap();
+    // The handler is installed before any work, so the process exits
+    // through it (not killed by the signal itself).
+    assert_eq!(
+        done.status.code(),
+        Some(status),
+        "{:?}: {}",
+        done.status,
+        text(&done.stderr)
+    );
+    assert_eq!(dir.names(), ["big.stl"], "the temporary file was removed");
+}
+
+#[cfg(unix)]
+#[test]
+fn sigint_during_a_long_write_leaves_no_temporary_file() {
+    interrupted("-INT", 130);
+}
+
+#[cfg(unix)]
+#[test]
+fn sigterm_during_a_long_write_leaves_no_temporary_file() {
+    interrupted("-TERM", 143);
 }
