@@ -4,9 +4,9 @@
 //! partly written. The bytes go to a temporary file `.NAME.PID.RANDOM.tmp`
 //! in the destination's folder, created exclusively (`O_EXCL`: an existing
 //! file or symbolic link at that name is never opened; another name is
-//! drawn instead), through a buffer; the file is flushed, synced to disk,
-//! given the destination's permissions (without set-user-ID, set-group-ID
-//! and sticky bits), then renamed over the destination. On any error the
+//! drawn instead) with the permissions of an existing destination (without
+//! set-user-ID, set-group-ID and sticky bits), through a buffer; the file is
+//! flushed, synced to disk, then renamed over the destination. On any error the
 //! temporary file is removed and the destination is as it was.
 //!
 //! - A destination that is a symbolic link is written through: the link
@@ -115,15 +115,17 @@ where
         Some(m) if !m.is_file() => return write_directly(path, &target, write),
         _ => {}
     }
-    let (tmp, file) = create_temporary(&target, names).map_err(fail)?;
+    let mode = existing.as_ref().map(|m| plain(m.permissions()));
+    let (tmp, file) = create_temporary(&target, mode.as_ref(), names).map_err(fail)?;
     let result = (|| {
         let mut out = BufWriter::with_capacity(1 << 20, file);
         write(&mut out)?;
         let file = out.into_inner().map_err(|e| fail(e.into_error()))?;
         file.sync_all().map_err(fail)?;
-        if let Some(m) = &existing {
-            // Best effort: some file systems refuse modes.
-            let _ = file.set_permissions(plain(m.permissions()));
+        if let Some(mode) = mode {
+            // Exactly, whatever the umask; best effort: some file systems
+            // refuse modes.
+            let _ = file.set_permissions(mode);
         }
         drop(file);
         commit(&tmp, &target).map_err(fail)
@@ -206,8 +208,23 @@ fn commit(tmp: &Path, target: &Path) -> io::Result<()> {
 /// How many names are tried before giving up.
 const ATTEMPTS: usize = 100;
 
-/// A new file beside `target`, created exclusively, and registered.
-fn create_temporary(target: &Path, names: &mut dyn FnMut(&Path) -> PathBuf) -> io::Result<(PathBuf, File)> {
+/// A new file beside `target`, created exclusively, and registered; with
+/// `mode` (less the umask) from the start when given, so that a private
+/// destination's data is never readable by others on its way.
+fn create_temporary(
+    target: &Path,
+    mode: Option<&fs::Permissions>,
+    names: &mut dyn FnMut(&Path) -> PathBuf,
+) -> io::Result<(PathBuf, File)> {
+    let mut options = OpenOptions::new();
+    options.write(true).create_new(true);
+    #[cfg(unix)]
+    if let Some(mode) = mode {
+        use std::os::unix::fs::{OpenOptionsExt, PermissionsExt};
+        options.mode(mode.mode());
+    }
+    #[cfg(not(unix))]
+    let _ = mode;
     for _ in 0..ATTEMPTS {
         let tmp = names(target);
         // Registered before it exists, under the lock, so that an
@@ -216,7 +233,7 @@ fn create_temporary(target: &Path, names: &mut dyn FnMut(&Path) -> PathBuf) -> i
         if registry.abandoned {
             return Err(abandoned());
         }
-        match OpenOptions::new().write(true).create_new(true).open(&tmp) {
+        match options.open(&tmp) {
             Ok(file) => {
                 registry.live.push(tmp.clone());
                 return Ok((tmp, file));

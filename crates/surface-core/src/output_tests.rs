@@ -97,9 +97,25 @@ fn an_existing_destination_keeps_its_permissions() {
     let out = dir.0.join("p.csv");
     fs::write(&out, b"old").unwrap();
     fs::set_permissions(&out, fs::Permissions::from_mode(0o600)).unwrap();
-    write_atomically(&out, put(b"new")).unwrap();
+    let dir_path = dir.0.clone();
+    write_atomically(&out, |w| {
+        // The temporary file is private from its creation.
+        let tmp = fs::read_dir(&dir_path)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .find(|p| p.extension().is_some_and(|e| e == "tmp"))
+            .unwrap();
+        assert_eq!(fs::metadata(tmp).unwrap().permissions().mode() & 0o777, 0o600);
+        w.write_all(b"new").map_err(|e| OutputError::new("", e))
+    })
+    .unwrap();
     assert_eq!(fs::read(&out).unwrap(), b"new");
     assert_eq!(fs::metadata(&out).unwrap().permissions().mode() & 0o7777, 0o600);
+    // A read-only destination is replaced too, and stays read-only.
+    fs::set_permissions(&out, fs::Permissions::from_mode(0o400)).unwrap();
+    write_atomically(&out, put(b"again")).unwrap();
+    assert_eq!(fs::read(&out).unwrap(), b"again");
+    assert_eq!(fs::metadata(&out).unwrap().permissions().mode() & 0o7777, 0o400);
     // Set-user-ID is not inherited.
     fs::set_permissions(&out, fs::Permissions::from_mode(0o4750)).unwrap();
     write_atomically(&out, put(b"newer")).unwrap();
