@@ -6,7 +6,7 @@
 //! An output named `-` is standard output.
 
 use std::io::{self, BufWriter, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use surface::core::output::{OutputError, write_atomically};
 use surface::core::{StlFormat, WriteError};
@@ -36,7 +36,7 @@ pub(crate) fn save(surface: &Surface, path: &Path, format: StlFormat) -> Result<
         let saved = surface.save_to_writer(&mut out, format).and_then(|()| {
             out.flush().map_err(|source| {
                 SurfaceError::Write(WriteError::Io {
-                    path: path.to_path_buf(),
+                    path: PathBuf::new(),
                     source,
                 })
             })
