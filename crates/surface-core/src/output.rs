@@ -117,24 +117,38 @@ where
     }
     let mode = existing.as_ref().map(|m| plain(m.permissions()));
     let (tmp, file) = create_temporary(&target, mode.as_ref(), names).map_err(fail)?;
-    let result = (|| {
-        let mut out = BufWriter::with_capacity(1 << 20, file);
-        write(&mut out)?;
-        let file = out.into_inner().map_err(|e| fail(e.into_error()))?;
-        file.sync_all().map_err(fail)?;
-        if let Some(mode) = mode {
-            // Exactly, whatever the umask; best effort: some file systems
-            // refuse modes.
-            let _ = file.set_permissions(mode);
-        }
-        drop(file);
-        commit(&tmp, &target).map_err(fail)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-        unregister(&tmp);
+    // Removes the temporary file on every way out but a rename: an error,
+    // and a panic in `write` too.
+    let mut guard = Temporary(Some(tmp));
+    let mut out = BufWriter::with_capacity(1 << 20, file);
+    write(&mut out)?;
+    let file = out.into_inner().map_err(|e| fail(e.into_error()))?;
+    file.sync_all().map_err(fail)?;
+    if let Some(mode) = mode {
+        // Exactly, whatever the umask; best effort: some file systems
+        // refuse modes.
+        let _ = file.set_permissions(mode);
     }
-    result
+    drop(file);
+    let tmp = guard.0.take().unwrap_or_default();
+    let committed = commit(&tmp, &target);
+    if committed.is_err() {
+        guard.0 = Some(tmp);
+    }
+    committed.map_err(fail)
+}
+
+/// A registered temporary file, removed and unregistered when dropped
+/// unless taken out.
+struct Temporary(Option<PathBuf>);
+
+impl Drop for Temporary {
+    fn drop(&mut self) {
+        if let Some(tmp) = self.0.take() {
+            let _ = fs::remove_file(&tmp);
+            unregister(&tmp);
+        }
+    }
 }
 
 /// Streams into a device or FIFO, opened without creating or truncating.

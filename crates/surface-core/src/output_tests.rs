@@ -238,3 +238,19 @@ fn a_missing_folder_is_an_error_naming_the_destination() {
     assert_eq!(err.io_error().kind(), io::ErrorKind::NotFound);
     assert!(!err.to_string().contains(".tmp"), "{err}");
 }
+
+#[test]
+fn a_panic_while_writing_leaves_no_temporary_file() {
+    let dir = Scratch::new("panic");
+    let out = dir.0.join("keep.csv");
+    fs::write(&out, b"old").unwrap();
+    let caught = std::panic::catch_unwind(|| {
+        let _: Result<(), OutputError> = write_atomically(&out, |w| {
+            w.write_all(b"partial").map_err(|e| OutputError::new("", e))?;
+            panic!("a bug in a writer");
+        });
+    });
+    assert!(caught.is_err());
+    assert_eq!(fs::read(&out).unwrap(), b"old");
+    assert_eq!(dir.names(), ["keep.csv"]);
+}
