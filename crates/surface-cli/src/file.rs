@@ -1,8 +1,14 @@
 //! The one way the subcommands load and save surfaces (through
-//! [`Surface`]), and the one line a failure of the facade becomes.
+//! [`Surface`]) and write other files (through
+//! [`write_atomically`]), the one line a failure of the facade becomes, and
+//! the removal of a save's temporary file on `SIGINT`/`SIGTERM`.
+//!
+//! An output named `-` is standard output.
 
-use std::path::Path;
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
 
+use surface::core::output::{OutputError, write_atomically};
 use surface::core::{StlFormat, WriteError};
 use surface::{LoadOptions, Loaded, Surface, SurfaceError};
 
@@ -18,9 +24,63 @@ pub(crate) fn load_surface(path: &Path) -> Result<Surface, String> {
     load(path, &LoadOptions::STRICT).map(|loaded| loaded.surface)
 }
 
-/// Saves `surface` to `path` (atomically).
+/// Whether `path` names standard output (`-`).
+pub(crate) fn is_stdout(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// Saves `surface` to `path` (atomically), or to standard output for `-`.
 pub(crate) fn save(surface: &Surface, path: &Path, format: StlFormat) -> Result<(), String> {
+    if is_stdout(path) {
+        let mut out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
+        let saved = surface.save_to_writer(&mut out, format).and_then(|()| {
+            out.flush().map_err(|source| {
+                SurfaceError::Write(WriteError::Io {
+                    path: PathBuf::new(),
+                    source,
+                })
+            })
+        });
+        return saved.map_err(|e| format!("standard output: {}", one_line(&e)));
+    }
     surface.save_into_file(path, format).map_err(|e| line(path, &e))
+}
+
+/// Writes `path` with what `write` puts out, atomically (see
+/// [`write_atomically`]), or to standard output for `-`.
+pub(crate) fn write_output(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> Result<(), String> {
+    if is_stdout(path) {
+        let mut out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
+        return write(&mut out)
+            .and_then(|()| out.flush())
+            .map_err(|e| format!("standard output: cannot write: {e}"));
+    }
+    write_atomically(path, |w| write(w).map_err(|e| OutputError::new(path, e)))
+        .map_err(|e: OutputError| one_line(&e))
+}
+
+/// From now on, `SIGINT` and `SIGTERM` remove the temporary file of any
+/// save in progress, then end the process with status 128 + the signal's
+/// number (130, 143). The library installs no handler itself.
+pub(crate) fn remove_temporary_files_on_signals() {
+    #[cfg(unix)]
+    {
+        use signal_hook::consts::{SIGINT, SIGTERM};
+        let waiting = signal_hook::iterator::Signals::new([SIGINT, SIGTERM]).and_then(|mut signals| {
+            std::thread::Builder::new().name("signals".into()).spawn(move || {
+                if let Some(signal) = signals.forever().next() {
+                    surface::core::output::remove_temporary_files();
+                    std::process::exit(128 + signal);
+                }
+            })
+        });
+        if let Err(e) = waiting {
+            eprintln!("surface: warning: an interrupted save may leave a temporary file: {e}");
+        }
+    }
 }
 
 /// `e` as the line the command prints: its chain, each message once
