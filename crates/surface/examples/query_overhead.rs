@@ -45,10 +45,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (mut first, mut tree) = (Vec::new(), Vec::new());
     for _ in 0..3 {
         let fresh = Surface::from_mesh(String::new(), surface.mesh().clone())?;
-        tree.push(seconds(|| surface::bvh::Bvh::new(surface.mesh()).map_or(0.0, |b| b.facet_count() as f64)).0);
+        tree.push(
+            seconds(|| surface::bvh::Bvh::new(surface.mesh()).map_or(0.0, |b| b.facet_count() as f64)).0,
+        );
         first.push(seconds(|| fresh.distance(points[0]).unwrap_or(0.0)).0);
     }
-    println!("first unsigned query {:.3} s, tree build {:.3} s", median(first), median(tree));
+    println!(
+        "first unsigned query {:.3} s, tree build {:.3} s",
+        median(first),
+        median(tree)
+    );
 
     let options = SignOptions::AUTO.with_method(surface.sign_method(SignOptions::AUTO.method));
     let sdf = SignedDistance::new(surface.mesh(), &options)?;
@@ -59,14 +65,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let pairs: Vec<Pair> = vec![
         (
             "signed, one by one",
-            Box::new(|| single.iter().map(|&p| sdf.signed_closest_point(p).map_or(0.0, |s| s.signed_distance)).sum()),
-            Box::new(|| single.iter().map(|&p| surface.signed_distance(p).unwrap_or(0.0)).sum()),
+            Box::new(|| {
+                single
+                    .iter()
+                    .map(|&p| sdf.signed_closest_point(p).map_or(0.0, |s| s.signed_distance))
+                    .sum()
+            }),
+            Box::new(|| {
+                single
+                    .iter()
+                    .map(|&p| surface.signed_distance(p).unwrap_or(0.0))
+                    .sum()
+            }),
         ),
         (
             "signed, batch",
             Box::new(|| {
                 let mut out = vec![None; points.len()];
-                sdf.signed_closest_points(&points, &mut out).map_or(0.0, |()| out.len() as f64)
+                sdf.signed_closest_points(&points, &mut out)
+                    .map_or(0.0, |()| out.len() as f64)
             }),
             Box::new(|| {
                 surface
@@ -76,7 +93,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ),
         (
             "winding, one by one",
-            Box::new(|| single.iter().map(|&p| winding.winding_number(p, WindingAccuracy::FAST)).sum()),
+            Box::new(|| {
+                single
+                    .iter()
+                    .map(|&p| winding.winding_number(p, WindingAccuracy::FAST))
+                    .sum()
+            }),
             Box::new(|| single.iter().map(|&p| surface.winding_number(p)).sum()),
         ),
         (
