@@ -86,6 +86,16 @@ pub enum SmoothError {
         /// μ.
         mu: f64,
     },
+    /// The Taubin pair grows the highest frequency of the uniform Laplacian:
+    /// `|(1 − 2λ)(1 − 2μ)| > 1` (see [`Taubin`](crate::Taubin)). Names λ
+    /// when `λ ≥ 1/√2`, where no `μ < −λ` passes, and μ otherwise.
+    #[error("{}", high_frequency_message(*lambda, *mu))]
+    HighFrequencyGrowth {
+        /// λ.
+        lambda: f64,
+        /// μ.
+        mu: f64,
+    },
     /// τ must be positive.
     #[error("tau = {0} must be greater than 0")]
     TauNotPositive(f64),
@@ -128,6 +138,27 @@ pub enum SmoothError {
     },
 }
 
+/// The message of [`SmoothError::HighFrequencyGrowth`], starting with the
+/// parameter it names.
+fn high_frequency_message(lambda: f64, mu: f64) -> String {
+    let gain = crate::Taubin::top_gain(lambda, mu).abs();
+    if lambda >= std::f64::consts::FRAC_1_SQRT_2 {
+        format!(
+            "lambda = {lambda} is too large for a Taubin pair: with mu = {mu} it grows the highest \
+             frequency by |(1 - 2 lambda)(1 - 2 mu)| = {gain} > 1, and so does every mu < -lambda \
+             once lambda >= 1/sqrt(2) = 0.7071"
+        )
+    } else {
+        // The bound from |f(2)| <= 1; λ = ½ never gets here (f(2) = 0).
+        let least = 0.5 * (1.0 - 1.0 / (1.0 - 2.0 * lambda).abs());
+        format!(
+            "mu = {mu} grows the highest frequency by |(1 - 2 lambda)(1 - 2 mu)| = {gain} > 1 \
+             with lambda = {lambda}: mu must be in [{least}, {})",
+            -lambda
+        )
+    }
+}
+
 impl SmoothError {
     /// The parameter the error is about, so that a caller can point at its
     /// own name for it (a command-line flag, a form field) without reading
@@ -143,6 +174,11 @@ impl SmoothError {
             Self::NotFinite { parameter, .. } => Some(*parameter),
             Self::LambdaOutOfRange(_) => Some(Parameter::Lambda),
             Self::NotBandPass { .. } => Some(Parameter::Mu),
+            Self::HighFrequencyGrowth { lambda, .. } => Some(if *lambda >= std::f64::consts::FRAC_1_SQRT_2 {
+                Parameter::Lambda
+            } else {
+                Parameter::Mu
+            }),
             Self::TauNotPositive(_) => Some(Parameter::Tau),
             Self::MaskLength { .. } => Some(Parameter::Mask),
             Self::FeatureAngle(_) => Some(Parameter::FeatureAngle),
@@ -172,6 +208,14 @@ mod tests {
                 mu: -0.4,
             },
             SmoothError::TauNotPositive(-1.0),
+            SmoothError::HighFrequencyGrowth {
+                lambda: 0.3,
+                mu: -5.0,
+            },
+            SmoothError::HighFrequencyGrowth {
+                lambda: 1.0,
+                mu: -1.05,
+            },
             SmoothError::FeatureAngle(190.0),
             SmoothError::DegenerateArea(-1.0),
             SmoothError::NoVolume,
@@ -182,6 +226,8 @@ mod tests {
             Parameter::Lambda,
             Parameter::Mu,
             Parameter::Tau,
+            Parameter::Mu,
+            Parameter::Lambda,
             Parameter::FeatureAngle,
             Parameter::DegenerateArea,
             Parameter::PreserveVolume,

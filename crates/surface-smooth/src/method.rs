@@ -32,10 +32,34 @@ pub struct Explicit {
 /// the high ones (noise). [`Taubin::DEFAULT`] is λ = 0.5, μ = −0.53 and 5
 /// pairs.
 ///
+/// # Which pairs are accepted
+///
+/// The eigenvalues of the uniform `K = I − W` lie in `[0, 2]`, and one pair
+/// scales frequency `k` by the transfer function
+/// `f(k) = (1 − λk)(1 − μk) = 1 − (λ + μ)k + λμk²`. With `μ < −λ < 0`,
+/// `λμ < 0`: `f` is a downward parabola with `f(0) = 1`, its maximum at
+/// `k* = (λ + μ)/(2λμ) = (1/λ + 1/μ)/2 > 0`, where the peak gain is
+/// `f(k*) = 1 + (λ + μ)²/(−4λμ)` (slightly above 1: 1.00085 for the
+/// default, the pass band Taubin's filter is built with), and its minimum on
+/// `[0, 2]` at an end. [`Method::validate`] bounds the top of the spectrum
+/// only: it refuses a pair with
+///
+/// `|f(2)| = |(1 − 2λ)(1 − 2μ)| > 1`,
+///
+/// which grows the highest frequency (the noise) by that factor per pair
+/// ([`SmoothError::HighFrequencyGrowth`]). For λ ≠ ½ this means
+/// `μ ≥ μ_min(λ) = (1 − 1/|1 − 2λ|)/2` (`−λ/(1 − 2λ)` below ½,
+/// `−(1 − λ)/(2λ − 1)` above), and at λ = ½ `f(2) = 0` for every μ. Together
+/// with `μ < −λ` no μ is left once `λ ≥ 1/√2` (there `|f(2)| > 4λ² − 1 ≥ 1`),
+/// and the error then names λ. The peak gain at `k*` is not bounded: for
+/// λ < ½ a pair at the limit `μ = μ_min(λ)` has the peak gain
+/// `1 + λ²/(1 − 2λ)` (1.8 at λ = 0.4, μ = −2), which grows the middle of the
+/// spectrum over many pairs.
+///
 /// ```
 /// use surface_smooth::{Method, Taubin};
 ///
-/// let strong = Method::Taubin(Taubin::new(0.7, -0.75, 10));
+/// let strong = Method::Taubin(Taubin::new(0.6307, -0.6732, 10));
 /// assert_eq!(strong.laplacian_applications(), 20);
 /// assert_eq!(Taubin::DEFAULT.with_iterations(10).mu, -0.53);
 /// ```
@@ -44,7 +68,9 @@ pub struct Explicit {
 pub struct Taubin {
     /// The shrinking step, in `(0, 1]`.
     pub lambda: f64,
-    /// The inflating step, `< −λ` (the band-pass condition).
+    /// The inflating step, `< −λ` (the band-pass condition) and with
+    /// `|(1 − 2λ)(1 − 2μ)| ≤ 1` (the highest frequency does not grow; see
+    /// the type's notes).
     pub mu: f64,
     /// Number of `(λ, μ)` pairs, at least 1.
     pub iterations: u32,
@@ -139,6 +165,15 @@ impl Taubin {
     }
 }
 
+impl Taubin {
+    /// `f(2) = (1 − 2λ)(1 − 2μ)`: the factor by which one pair scales the
+    /// highest frequency of the uniform Laplacian (see the type's notes).
+    #[must_use]
+    pub fn top_gain(lambda: f64, mu: f64) -> f64 {
+        (1.0 - 2.0 * lambda) * (1.0 - 2.0 * mu)
+    }
+}
+
 impl Default for Taubin {
     fn default() -> Self {
         Self::DEFAULT
@@ -216,6 +251,12 @@ fn iterations_ok(iterations: u32) -> Result<(), SmoothError> {
 impl Method {
     /// Checks the parameters against the rules documented on each field.
     ///
+    /// An explicit step scales frequency `k ∈ [0, 2]` of `K = I − W` by
+    /// `1 − λk`, whose largest magnitude is `max(1, |1 − 2λ|)`: for every
+    /// λ in `(0, 1]`, `|1 − 2λ| ≤ 1`, so the range of λ is the whole rule
+    /// and no explicit step grows any frequency. A Taubin pair must also keep
+    /// `|(1 − 2λ)(1 − 2μ)| ≤ 1` ([`Taubin`]'s notes derive it).
+    ///
     /// # Errors
     /// The first rule broken, as a [`SmoothError`].
     pub fn validate(&self) -> Result<(), SmoothError> {
@@ -238,6 +279,9 @@ impl Method {
                 }
                 if mu >= -lambda {
                     return Err(SmoothError::NotBandPass { lambda, mu });
+                }
+                if Taubin::top_gain(lambda, mu).abs() > 1.0 {
+                    return Err(SmoothError::HighFrequencyGrowth { lambda, mu });
                 }
                 iterations_ok(iterations)
             }

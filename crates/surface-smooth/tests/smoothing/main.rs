@@ -11,6 +11,7 @@ mod cache;
 mod constraints;
 mod operators;
 mod quality;
+mod stability;
 mod transfer;
 
 use glam::DVec3;
