@@ -6,7 +6,9 @@ use std::time::Instant;
 use serde_json::json;
 use surface::SurfaceError;
 use surface::core::StlFormat;
-use surface::smooth::{Boundary, Explicit, Implicit, Method, Parameter, SmoothError, SmoothOptions, Taubin};
+use surface::smooth::{
+    Boundary, Explicit, Implicit, Method, Parameter, SmoothError, SmoothOptions, Status, Taubin,
+};
 
 /// The smoothers, by name.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -150,6 +152,11 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     };
     crate::file::save(&surface, &args.output, format)?;
     let drift = 100.0 * (after.volume - before.volume) / before.volume;
+    // Preserved only if the rescale was made and the volume measured after
+    // it is the one before, to the library's tolerance.
+    let preserved = options.preserve_volume
+        && report.volume_scale.is_some()
+        && (after.volume - before.volume).abs() <= Status::VOLUME_TOLERANCE * before.volume.abs();
     let drop = 100.0 * (before.area - after.area) / before.area;
     if args.json {
         println!(
@@ -169,7 +176,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
                 "laplacian_applications": report.laplacian_applications,
                 "solves": report.solves,
                 "pinned_vertices": report.pinned_vertices,
-                "volume_preserved": options.preserve_volume,
+                "volume_preserved": preserved,
                 "volume_scale": report.volume_scale,
                 "closed": surface.is_closed(),
                 "setup_seconds": setup,
@@ -183,10 +190,10 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             args.output.display(),
             method.name()
         );
-        let rescaled = if options.preserve_volume {
-            "  (rescaled to the volume before)"
-        } else {
-            ""
+        let rescaled = match (options.preserve_volume, preserved) {
+            (true, true) => "  (rescaled to the volume before)",
+            (true, false) => "  (not preserved: see the status)",
+            (false, _) => "",
         };
         println!(
             "  volume  {} -> {}  ({drift:+.4}%){rescaled}",

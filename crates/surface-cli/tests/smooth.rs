@@ -251,3 +251,72 @@ fn open_surfaces_are_not_rescaled_unless_asked_and_then_refused() {
     assert_eq!(both.status.code(), Some(2));
     assert!(!out.exists());
 }
+
+/// A corpus mesh's path, if the corpus is present.
+fn corpus_file(name: &str) -> Option<String> {
+    let corpus = surface_testkit::Corpus::open()?;
+    Some(corpus.path(corpus.entry(name)).to_str()?.to_owned())
+}
+
+#[test]
+fn implicit_tau_past_the_bound_is_an_error_in_our_words_and_below_it_is_honest() {
+    let Some(sphere) = corpus_file("trimesh-unit_sphere") else {
+        return;
+    };
+    let out = scratch("tau.stl");
+    let o = out.to_str().unwrap();
+    for tau in ["1e9", "1e20", "1e300"] {
+        let run = surface(&[
+            "smooth", &sphere, "-o", o, "--method", "implicit", "--tau", tau, "--json",
+        ]);
+        assert_eq!(run.status.code(), Some(2), "{tau}");
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(stderr.starts_with("surface: --tau: tau = "), "{stderr}");
+        assert!(
+            stderr.contains("1000000") && !stderr.contains("Pivot"),
+            "{stderr}"
+        );
+        assert_eq!(stderr.lines().count(), 1);
+        assert!(!out.exists());
+    }
+    let run = surface(&[
+        "smooth", &sphere, "-o", o, "--method", "implicit", "--tau", "1e5", "--json",
+    ]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let r: Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(r["status"], "ok");
+    assert_eq!(r["degenerate_triangles"], 0);
+    let (v0, v1) = (
+        r["volume_before"].as_f64().unwrap(),
+        r["volume_after"].as_f64().unwrap(),
+    );
+    // Preserved is claimed only within the tolerance, and here it holds.
+    assert_eq!(r["volume_preserved"], true);
+    assert!((v1 - v0).abs() <= 1e-9 * v0, "{v1} vs {v0}");
+}
+
+#[test]
+fn taubin_pairs_that_grow_the_noise_are_refused_by_the_flag_to_blame() {
+    let out = scratch("growth.stl");
+    let o = out.to_str().unwrap();
+    for (lambda, mu, iterations, flag) in [("1", "-1.05", "200", "--lambda"), ("0.3", "-5", "20", "--mu")] {
+        let run = surface(&[
+            "smooth",
+            BUNNY,
+            "-o",
+            o,
+            "--lambda",
+            lambda,
+            "--mu",
+            mu,
+            "--iterations",
+            iterations,
+        ]);
+        assert_eq!(run.status.code(), Some(2), "{lambda} {mu}");
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(stderr.starts_with(&format!("surface: {flag}: ")), "{stderr}");
+        assert!(stderr.contains("highest frequency"), "{stderr}");
+        assert_eq!(stderr.lines().count(), 1);
+        assert!(!out.exists());
+    }
+}

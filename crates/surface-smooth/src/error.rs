@@ -99,6 +99,25 @@ pub enum SmoothError {
     /// τ must be positive.
     #[error("tau = {0} must be greater than 0")]
     TauNotPositive(f64),
+    /// τ is above [`Implicit::TAU_MAX`](crate::Implicit::TAU_MAX), where the
+    /// implicit solve stops being numerically meaningful.
+    #[error(
+        "tau = {tau} is too large: above {limit} (mean edge lengths squared) the implicit system \
+         is too ill-conditioned for its solution to mean anything"
+    )]
+    TauTooLarge {
+        /// τ.
+        tau: f64,
+        /// The largest τ accepted.
+        limit: f64,
+    },
+    /// The implicit system `M − τL` was not positive definite in floating
+    /// point (a pivot of its Cholesky factorisation was not positive): τ is
+    /// too large for this surface's triangles.
+    #[error(
+        "tau = {0} is too large for this surface: the implicit system lost its positive definiteness in rounding"
+    )]
+    TauIllConditioned(f64),
     /// The mask does not have one entry per vertex.
     #[error("the mask has {mask} entries for {vertices} vertices")]
     MaskLength {
@@ -124,8 +143,9 @@ pub enum SmoothError {
         /// Vertices of the surface.
         vertices: usize,
     },
-    /// The implicit system could not be factored (it should not happen for
-    /// a valid surface: the pinned vertices are eliminated so that it is SPD).
+    /// The implicit system could not be assembled or analysed (out of
+    /// memory, or more entries than the solver's indices hold); the text
+    /// says which. A numeric failure is [`SmoothError::TauIllConditioned`].
     #[error("the implicit system could not be factored: {0}")]
     Factorization(String),
     /// The surface has more vertices than the smoother addresses.
@@ -179,7 +199,9 @@ impl SmoothError {
             } else {
                 Parameter::Mu
             }),
-            Self::TauNotPositive(_) => Some(Parameter::Tau),
+            Self::TauNotPositive(_) | Self::TauTooLarge { .. } | Self::TauIllConditioned(_) => {
+                Some(Parameter::Tau)
+            }
             Self::MaskLength { .. } => Some(Parameter::Mask),
             Self::FeatureAngle(_) => Some(Parameter::FeatureAngle),
             Self::DegenerateArea(_) => Some(Parameter::DegenerateArea),
@@ -208,6 +230,8 @@ mod tests {
                 mu: -0.4,
             },
             SmoothError::TauNotPositive(-1.0),
+            SmoothError::TauTooLarge { tau: 1e9, limit: 1e6 },
+            SmoothError::TauIllConditioned(1e5),
             SmoothError::HighFrequencyGrowth {
                 lambda: 0.3,
                 mu: -5.0,
@@ -225,6 +249,8 @@ mod tests {
             Parameter::Tau,
             Parameter::Lambda,
             Parameter::Mu,
+            Parameter::Tau,
+            Parameter::Tau,
             Parameter::Tau,
             Parameter::Mu,
             Parameter::Lambda,

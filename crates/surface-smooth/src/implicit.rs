@@ -10,8 +10,9 @@
 //! that the system left is symmetric positive definite for any `τ > 0`.
 
 use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::LltError;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::{CreationError, FaerError, SparseColMat, Triplet};
 use faer::{Mat, Side};
 use glam::DVec3;
 use surface_core::Mesh;
@@ -30,6 +31,27 @@ pub(crate) fn mean_edge_length(mesh: &Mesh, positions: &[DVec3]) -> f64 {
         .map(|&[a, b]| positions[a as usize].distance(positions[b as usize]))
         .sum();
     total / edges.len() as f64
+}
+
+/// A failure of faer's that is about resources, in our words.
+fn resources(e: FaerError) -> SmoothError {
+    SmoothError::Factorization(
+        match e {
+            FaerError::OutOfMemory => "out of memory",
+            FaerError::IndexOverflow => "more entries than the solver's indices hold",
+            _ => "the solver failed",
+        }
+        .to_owned(),
+    )
+}
+
+/// A failed Cholesky factorisation: a pivot that is not positive names τ
+/// (in the caller's units); the rest is about resources.
+fn factor_error(e: LltError, tau: f64) -> SmoothError {
+    match e {
+        LltError::Numeric(_) => SmoothError::TauIllConditioned(tau),
+        LltError::Generic(e) => resources(e),
+    }
 }
 
 /// The system of one implicit run, factored.
@@ -60,6 +82,7 @@ impl System {
     ) -> Result<(Self, usize), SmoothError> {
         let ops = Operators::at(mesh, positions, relative_min_area);
         let h = mean_edge_length(mesh, positions);
+        let tau_units = tau;
         let tau = tau * h * h;
         let n = positions.len();
         let mut unknown = vec![None; n];
@@ -88,12 +111,13 @@ impl System {
             }
         }
         let m = free.len();
-        let matrix = SparseColMat::try_new_from_triplets(m, m, &triplets)
-            .map_err(|e| SmoothError::Factorization(format!("{e:?}")))?;
-        let symbolic = SymbolicLlt::try_new(matrix.symbolic(), Side::Lower)
-            .map_err(|e| SmoothError::Factorization(format!("{e:?}")))?;
+        let matrix = SparseColMat::try_new_from_triplets(m, m, &triplets).map_err(|e| match e {
+            CreationError::Generic(e) => resources(e),
+            CreationError::OutOfBounds { .. } => unreachable!("the unknowns are in range"),
+        })?;
+        let symbolic = SymbolicLlt::try_new(matrix.symbolic(), Side::Lower).map_err(resources)?;
         let llt = Llt::try_new_with_symbolic(symbolic, matrix.as_ref(), Side::Lower)
-            .map_err(|e| SmoothError::Factorization(format!("{e:?}")))?;
+            .map_err(|e| factor_error(e, tau_units))?;
         let mass = free.iter().map(|&v| ops.mass[v]).collect();
         Ok((
             Self {
@@ -199,6 +223,21 @@ mod tests {
             rr = next;
         }
         x
+    }
+
+    #[test]
+    fn a_pivot_that_is_not_positive_names_tau_in_our_words() {
+        let e = factor_error(
+            LltError::Numeric(faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index: 642 }),
+            1e20,
+        );
+        assert_eq!(e, SmoothError::TauIllConditioned(1e20));
+        assert_eq!(e.parameter(), Some(crate::Parameter::Tau));
+        let text = e.to_string();
+        assert!(text.starts_with("tau = 100000000000000000000 "), "{text}");
+        assert!(!text.contains("Pivot"), "{text}");
+        let oom = factor_error(LltError::Generic(FaerError::OutOfMemory), 1.0);
+        assert_eq!(oom, SmoothError::Factorization("out of memory".into()));
     }
 
     #[test]

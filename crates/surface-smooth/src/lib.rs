@@ -7,7 +7,8 @@
 //!   a fixed [`Boundary`], a vertex mask, a feature lock by dihedral angle,
 //!   volume preservation.
 //! - [`Smoother`] runs a method on positions and returns a [`SmoothReport`]
-//!   (its [`Status`] says whether degenerate triangles were met), or a
+//!   (its [`Status`] says whether degenerate triangles were met or remain,
+//!   whether the result collapsed, whether the volume could be kept), or a
 //!   [`SmoothError`] naming the bad input, and then the positions are untouched.
 //! - [`SmootherCache`] holds what a [`Smoother`] built for one topology
 //!   (vertex order, neighbour arrays, buffers), owned: a holder of a mesh
@@ -57,6 +58,6 @@ pub use cotangent::Operators;
 pub use curvature::{gaussian_curvature, mean_curvature};
 pub use error::{Parameter, SmoothError};
 pub use method::{Explicit, Implicit, Method, Taubin};
-pub use options::{Boundary, SmoothOptions, SmoothReport, Status};
+pub use options::{Boundary, SmoothOptions, SmoothReport, Status, VolumeFailure};
 pub use smooth::{Smoother, SmootherCache, smooth};
 pub use sparse::SparseMatrix;

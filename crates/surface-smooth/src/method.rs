@@ -95,7 +95,8 @@ pub struct Taubin {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub struct Implicit {
-    /// The time step in units of the mean edge length squared, `> 0`.
+    /// The time step in units of the mean edge length squared, in
+    /// `(0, TAU_MAX]` ([`Implicit::TAU_MAX`]).
     pub tau: f64,
     /// Number of solves, at least 1.
     pub iterations: u32,
@@ -183,6 +184,21 @@ impl Default for Taubin {
 impl Implicit {
     /// τ = 1 mean squared edge length, one solve (not 5: see the type's notes).
     pub const DEFAULT: Self = Self::new(1.0, 1);
+
+    /// The largest τ accepted, 10⁶ mean edge lengths squared.
+    ///
+    /// The system `M − τh²L` (h the mean edge length) has the condition
+    /// number `κ ≤ (m_max + τh²·λ_max(−L))/m_min`. On well-shaped triangles
+    /// both are scale-free in units of h: a vertex's mass is about `0.87h²`
+    /// (six equilateral facets, a third each) and Gershgorin bounds
+    /// `λ_max(−L)` by `2·max L_ii ≈ 2·6·cot 60° ≈ 6.9`, so `κ ≈ 1 + 8τ`.
+    /// The solve loses about `log₁₀ κ` of a double's 16 digits; at τ = 10⁶,
+    /// κ ≈ 10⁷ ≤ 1/√ε: half the digits are left. Beyond, the result (which
+    /// the flow shrinks towards a point, every solve dividing the shape's
+    /// size by about `1 + τh²k₁`, `k₁ ~ 2/R²` on a sphere of radius R)
+    /// drowns in round-off: on a decimated knight at τ = 10⁹ the volume
+    /// rescaled afterwards is off by 98%.
+    pub const TAU_MAX: f64 = 1e6;
 
     /// `iterations` solves with time step `tau` (checked when a run starts,
     /// or by [`Method::validate`]).
@@ -294,6 +310,12 @@ impl Method {
                 }
                 if tau <= 0.0 {
                     return Err(SmoothError::TauNotPositive(tau));
+                }
+                if tau > Implicit::TAU_MAX {
+                    return Err(SmoothError::TauTooLarge {
+                        tau,
+                        limit: Implicit::TAU_MAX,
+                    });
                 }
                 iterations_ok(iterations)
             }

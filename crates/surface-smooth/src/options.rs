@@ -106,54 +106,135 @@ impl Default for SmoothOptions {
 
 /// How a smoothing run ended.
 ///
-/// Its [`Display`](fmt::Display) is `ok`, or `degenerate (N triangles in M
-/// steps)`.
+/// Its [`Display`](fmt::Display) is `ok`, `degenerate (N triangles in M
+/// steps)`, `collapsed (N degenerate triangles)` or `volume not preserved
+/// (the reason)`. When several apply, a collapse is reported first, then a
+/// volume that could not be preserved, then degenerate triangles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Status {
-    /// No degenerate triangle was met.
+    /// No degenerate triangle was met, none is left, nothing collapsed and
+    /// the volume, if asked for, was preserved.
     Ok,
-    /// Some steps met degenerate triangles and went on without them.
+    /// Some steps met degenerate triangles and went on without them, or some
+    /// are degenerate at the end (by the rule of
+    /// [`SmoothOptions::degenerate_area`], relative to the mesh's box).
     Degenerate {
-        /// The largest number of degenerate triangles met in one step.
+        /// The largest number of degenerate triangles met in one step or
+        /// left at the end.
         triangles: usize,
-        /// In how many steps any were met.
+        /// In how many steps any were met (0 if they appear at the end only).
         steps: usize,
+    },
+    /// The result shrank to nothing: the bounding-box diagonal of the
+    /// smoothed positions (before any volume rescale) is below
+    /// [`Status::COLLAPSE`] times the input's or not finite, or every facet
+    /// is degenerate there (uniform steps leave the edges of degenerate
+    /// facets out, so a shape shrinking to a point stops at about the
+    /// degenerate size, a little above the diagonal rule). Such a result
+    /// is not rescaled ([`SmoothReport::volume_scale`] is `None`): what is
+    /// left of the shape is at the scale of round-off.
+    Collapsed {
+        /// Degenerate triangles at the end.
+        triangles: usize,
+    },
+    /// [`SmoothOptions::preserve_volume`] was asked for and could not be
+    /// honoured.
+    VolumeNotPreserved {
+        /// Why.
+        reason: VolumeFailure,
+        /// Degenerate triangles at the end.
+        triangles: usize,
     },
 }
 
+/// Why the volume could not be preserved ([`Status::VolumeNotPreserved`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum VolumeFailure {
+    /// The smoothed volume is zero or of the other sign than the input's:
+    /// no scale brings it back. Nothing was rescaled.
+    SignChanged,
+    /// The rescale factor `∛(V₀/V₁)` is not finite. Nothing was rescaled.
+    NotFinite,
+    /// The rescale was applied but the volume after it differs from the
+    /// input's by more than [`Status::VOLUME_TOLERANCE`] of it (the smoothed
+    /// volume was lost in round-off).
+    Inexact,
+}
+
+impl VolumeFailure {
+    /// A few words: `the volume changed sign`, `the rescale factor is not
+    /// finite`, `the rescaled volume is off`.
+    #[must_use]
+    pub const fn as_str(&self) -> &'static str {
+        match self {
+            Self::SignChanged => "the volume changed sign",
+            Self::NotFinite => "the rescale factor is not finite",
+            Self::Inexact => "the rescaled volume is off",
+        }
+    }
+}
+
 impl Status {
-    /// `"ok"` or `"degenerate"`.
+    /// The collapse threshold: a result whose bounding-box diagonal is below
+    /// this fraction of the input's is [`Status::Collapsed`]. At a millionth
+    /// of its size the shape lives in the last digits of its coordinates
+    /// (one part in 10¹⁰ of a double's 16); a sphere shrunk by implicit
+    /// smoothing at the largest τ accepted keeps well above it.
+    pub const COLLAPSE: f64 = 1e-6;
+
+    /// The relative volume error allowed after the rescale of
+    /// [`SmoothOptions::preserve_volume`]: beyond, the status is
+    /// [`Status::VolumeNotPreserved`] with [`VolumeFailure::Inexact`].
+    pub const VOLUME_TOLERANCE: f64 = 1e-9;
+
+    /// `"ok"`, `"degenerate"`, `"collapsed"` or `"volume not preserved"`.
     #[must_use]
     pub const fn as_str(&self) -> &'static str {
         match self {
             Self::Ok => "ok",
             Self::Degenerate { .. } => "degenerate",
+            Self::Collapsed { .. } => "collapsed",
+            Self::VolumeNotPreserved { .. } => "volume not preserved",
         }
     }
 
-    /// The largest number of degenerate triangles met in one step (0 when `Ok`).
+    /// The degenerate triangles the status counts: the largest number met in
+    /// one step or left at the end (0 when `Ok`).
     #[must_use]
     pub const fn degenerate_triangles(&self) -> usize {
         match self {
             Self::Ok => 0,
-            Self::Degenerate { triangles, .. } => *triangles,
+            Self::Degenerate { triangles, .. }
+            | Self::Collapsed { triangles }
+            | Self::VolumeNotPreserved { triangles, .. } => *triangles,
         }
     }
 }
 
 impl fmt::Display for Status {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let plural = |n: usize| if n == 1 { "" } else { "s" };
         match *self {
             Self::Ok => f.write_str("ok"),
             Self::Degenerate { triangles, steps } => {
-                let plural = |n: usize| if n == 1 { "" } else { "s" };
                 write!(
                     f,
                     "degenerate ({triangles} triangle{} in {steps} step{})",
                     plural(triangles),
                     plural(steps)
                 )
+            }
+            Self::Collapsed { triangles } => {
+                write!(
+                    f,
+                    "collapsed ({triangles} degenerate triangle{})",
+                    plural(triangles)
+                )
+            }
+            Self::VolumeNotPreserved { reason, .. } => {
+                write!(f, "volume not preserved ({})", reason.as_str())
             }
         }
     }
@@ -172,8 +253,13 @@ pub struct SmoothReport {
     /// Vertices that did not move because of the boundary mode, the mask, the
     /// feature lock, or because they have no neighbour.
     pub pinned_vertices: usize,
-    /// The factor applied about the centroid when the volume was preserved.
+    /// The factor applied about the centroid when the volume was rescaled;
+    /// `None` when it was not asked for or could not be applied (the
+    /// [`Status`] then says why).
     pub volume_scale: Option<f64>,
+    /// Degenerate triangles at the final positions (after any rescale), by
+    /// the rule of [`SmoothOptions::degenerate_area`].
+    pub degenerate_facets: usize,
 }
 
 impl SmoothOptions {
@@ -226,6 +312,15 @@ mod tests {
         };
         assert_eq!(many.to_string(), "degenerate (3 triangles in 10 steps)");
         assert!(many.to_string().starts_with(many.as_str()));
+        let gone = Status::Collapsed { triangles: 1280 };
+        assert_eq!(gone.to_string(), "collapsed (1280 degenerate triangles)");
+        assert_eq!(gone.degenerate_triangles(), 1280);
+        let lost = Status::VolumeNotPreserved {
+            reason: VolumeFailure::SignChanged,
+            triangles: 0,
+        };
+        assert_eq!(lost.to_string(), "volume not preserved (the volume changed sign)");
+        assert!(lost.to_string().starts_with(lost.as_str()));
     }
 
     #[test]

@@ -10,7 +10,9 @@ use rayon::prelude::*;
 use surface_core::{Aabb, Mesh};
 
 use crate::uniform::{Limits, P4, Rings, Target, Uniform};
-use crate::{Implicit, Method, Parameter, SmoothError, SmoothOptions, SmoothReport, Status, implicit};
+use crate::{
+    Implicit, Method, Parameter, SmoothError, SmoothOptions, SmoothReport, Status, VolumeFailure, implicit,
+};
 
 pub use cache::SmootherCache;
 use pins::pins;
@@ -125,10 +127,15 @@ impl<'m> Smoother<'m> {
         } else {
             None
         };
+        let d0 = diagonal(positions.par_iter().copied());
         let moving: Vec<bool> = self.pinned.iter().map(|&p| !p).collect();
         let (degenerate, pinned) =
             implicit::run(self.mesh, positions, &moving, imp, self.options.degenerate_area)?;
-        let mut report = SmoothReport {
+        let volume = before.map(|(v0, r)| {
+            let (v1, centre) = volume_and_centroid(self.mesh.facets(), positions, r, true);
+            (v0, r, v1, centre)
+        });
+        let report = SmoothReport {
             status: if degenerate > 0 {
                 Status::Degenerate {
                     triangles: degenerate,
@@ -141,17 +148,79 @@ impl<'m> Smoother<'m> {
             solves: imp.iterations as usize,
             pinned_vertices: pinned,
             volume_scale: None,
+            degenerate_facets: 0,
         };
-        if let Some((v0, r)) = before {
-            let (v1, centre) = volume_and_centroid(self.mesh.facets(), positions, r, true);
-            report.volume_scale = rescale_factor(v0, v1);
-            if let Some(s) = report.volume_scale {
-                positions
-                    .par_iter_mut()
-                    .for_each(|p| *p = centre + s * (*p - centre));
+        Ok(self.finish(positions, report, d0, volume))
+    }
+
+    /// Completes `report` from the smoothed `positions`, whose input had the
+    /// bounding-box diagonal `d0`: decides whether they collapsed (the rule
+    /// of [`Status::Collapsed`]: the diagonal below [`Status::COLLAPSE`]
+    /// times `d0`, or every facet degenerate), rescales them if `volume`
+    /// (`V₀`, the reference point of its sums, `V₁` and the centroid) asks
+    /// and they did not, counts the degenerate facets at the final positions
+    /// (one pass over the facets; two with a volume), and sets the status.
+    fn finish(
+        &self,
+        positions: &mut [DVec3],
+        mut report: SmoothReport,
+        d0: f64,
+        volume: Option<(f64, DVec3, f64, DVec3)>,
+    ) -> SmoothReport {
+        let facets = self.mesh.facets();
+        let mut collapsed = has_collapsed(d0, diagonal(positions.par_iter().copied()));
+        let mut failure = None;
+        if let Some((v0, r, v1, centre)) = volume {
+            // Before a rescale, which would blow round-off up to full size.
+            if !collapsed {
+                collapsed =
+                    degenerate_and_volume(facets, positions, self.twice_min_area, None).0 == facets.len();
             }
+            match if collapsed {
+                Ok(None)
+            } else {
+                rescale_factor(v0, v1)
+            } {
+                Ok(Some(s)) => {
+                    positions
+                        .par_iter_mut()
+                        .for_each(|p| *p = centre + s * (*p - centre));
+                    report.volume_scale = Some(s);
+                }
+                Ok(None) => {}
+                Err(why) => failure = Some(why),
+            }
+            let (remaining, v2) = degenerate_and_volume(facets, positions, self.twice_min_area, Some(r));
+            report.degenerate_facets = remaining;
+            if report.volume_scale.is_some() && (v2 - v0).abs() > Status::VOLUME_TOLERANCE * v0.abs() {
+                failure = Some(VolumeFailure::Inexact);
+            }
+        } else {
+            report.degenerate_facets = degenerate_and_volume(facets, positions, self.twice_min_area, None).0;
+            collapsed |= report.degenerate_facets == facets.len();
         }
-        Ok(report)
+        let remaining = report.degenerate_facets;
+        report.status = if collapsed {
+            Status::Collapsed { triangles: remaining }
+        } else if let Some(reason) = failure {
+            Status::VolumeNotPreserved {
+                reason,
+                triangles: remaining,
+            }
+        } else {
+            match report.status {
+                Status::Degenerate { triangles, steps } => Status::Degenerate {
+                    triangles: triangles.max(remaining),
+                    steps,
+                },
+                _ if remaining > 0 => Status::Degenerate {
+                    triangles: remaining,
+                    steps: 0,
+                },
+                other => other,
+            }
+        };
+        report
     }
 
     /// Runs an explicit or Taubin method, and the volume rescale if asked,
@@ -197,7 +266,8 @@ impl<'m> Smoother<'m> {
         } else {
             None
         };
-        let (mut report, written) = self.apply(
+        let d0 = diagonal(positions.par_iter().copied());
+        let (report, written) = self.apply(
             applications,
             &factor,
             [cur, next],
@@ -205,20 +275,17 @@ impl<'m> Smoother<'m> {
             &mut work.rings,
             before.is_none(),
         );
-        match before {
-            None if written => {}
-            None => u.scatter(cur, positions, |p| p),
-            Some((v0, r)) => {
-                debug_assert!(!written, "the result stays in engine order");
-                let (v1, centre) = u.volume(cur, r, true);
-                report.volume_scale = rescale_factor(v0, v1);
-                match report.volume_scale {
-                    Some(s) => u.scatter(cur, positions, |p| centre + s * (p - centre)),
-                    None => u.scatter(cur, positions, |p| p),
-                }
-            }
+        // The volume and centroid in engine order (the fast order), then
+        // the result in the caller's.
+        let volume = before.map(|(v0, r)| {
+            debug_assert!(!written, "the result stays in engine order");
+            let (v1, centre) = u.volume(cur, r, true);
+            (v0, r, v1, centre)
+        });
+        if !written {
+            u.scatter(cur, positions, |p| p);
         }
-        Ok(report)
+        Ok(self.finish(positions, report, d0, volume))
     }
 
     /// Makes the applications on `cur` (engine order), `next` being scratch,
@@ -299,6 +366,7 @@ impl<'m> Smoother<'m> {
             solves: 0,
             pinned_vertices: u.pinned_count(),
             volume_scale: None,
+            degenerate_facets: 0,
         };
         *rings = plan.into_rings();
         (report, written)
@@ -324,9 +392,89 @@ fn not_finite(positions: &[DVec3]) -> SmoothError {
     }
 }
 
-/// The scale that brings volume `v1` back to `v0`, if they have one sign.
-fn rescale_factor(v0: f64, v1: f64) -> Option<f64> {
-    (v1 != 0.0 && v1.signum() == v0.signum()).then(|| (v0 / v1).cbrt())
+/// The scale that brings volume `v1` back to `v0`: none if they do not
+/// have one sign or the factor is not finite.
+fn rescale_factor(v0: f64, v1: f64) -> Result<Option<f64>, VolumeFailure> {
+    if !(v1 != 0.0 && v1.signum() == v0.signum()) {
+        return Err(if v1.is_nan() {
+            VolumeFailure::NotFinite
+        } else {
+            VolumeFailure::SignChanged
+        });
+    }
+    let s = (v0 / v1).cbrt();
+    if s.is_finite() {
+        Ok(Some(s))
+    } else {
+        Err(VolumeFailure::NotFinite)
+    }
+}
+
+/// The bounding-box diagonal of `points` (NaN if one is not finite, 0 for none).
+fn diagonal(points: impl ParallelIterator<Item = DVec3>) -> f64 {
+    let (lo, hi) = points
+        .fold(
+            || (DVec3::INFINITY, DVec3::NEG_INFINITY),
+            |(lo, hi), p| {
+                if p.is_finite() {
+                    (lo.min(p), hi.max(p))
+                } else {
+                    (DVec3::NAN, DVec3::NAN)
+                }
+            },
+        )
+        .reduce(
+            || (DVec3::INFINITY, DVec3::NEG_INFINITY),
+            |(a, b), (c, d)| {
+                if a.is_nan() || c.is_nan() {
+                    (DVec3::NAN, DVec3::NAN)
+                } else {
+                    (a.min(c), b.max(d))
+                }
+            },
+        );
+    if lo.is_nan() {
+        f64::NAN
+    } else if lo.x > hi.x {
+        0.0
+    } else {
+        (hi - lo).length()
+    }
+}
+
+/// The collapse rule of [`Status::Collapsed`]: the smoothed diagonal `d1`
+/// is below [`Status::COLLAPSE`] times the input's `d0`, or not finite.
+fn has_collapsed(d0: f64, d1: f64) -> bool {
+    !d1.is_finite() || d1 < Status::COLLAPSE * d0
+}
+
+/// The facets degenerate at `positions` (doubled area NaN or at most
+/// `twice_min_area`, the rule of the operators), and, if `about` is set, the
+/// signed volume summed about that point, in one pass over the facets. The
+/// chunks are fixed, so the result does not depend on threads.
+fn degenerate_and_volume(
+    facets: &[[u32; 3]],
+    positions: &[DVec3],
+    twice_min_area: f64,
+    about: Option<DVec3>,
+) -> (usize, f64) {
+    let r = about.unwrap_or(DVec3::ZERO);
+    let parts: Vec<(usize, f64)> = facets
+        .par_chunks(1 << 14)
+        .map(|chunk| {
+            chunk.iter().fold((0, 0.0), |(n, v), f| {
+                let [p, q, s] = f.map(|i| positions[i as usize] - r);
+                let twice = (q - p).cross(s - p).length();
+                let bad = twice.is_nan() || twice <= twice_min_area;
+                let v = if about.is_some() { v + p.dot(q.cross(s)) } else { v };
+                (n + usize::from(bad), v)
+            })
+        })
+        .collect();
+    let (n, v) = parts
+        .into_iter()
+        .fold((0, 0.0), |(n, v), (pn, pv)| (n + pn, v + pv));
+    (n, v / 6.0)
 }
 
 /// What a run of the uniform methods keeps for the next.
@@ -441,6 +589,24 @@ mod tests {
             f.push([a, mid, b]);
         }
         Mesh::from_indexed(p, f).expect("a valid mesh")
+    }
+
+    #[test]
+    fn the_rescale_factor_says_why_there_is_none() {
+        assert_eq!(rescale_factor(8.0, 1.0), Ok(Some(2.0)));
+        assert_eq!(rescale_factor(-8.0, -1.0), Ok(Some(2.0)));
+        assert_eq!(rescale_factor(1.0, -1.0), Err(VolumeFailure::SignChanged));
+        assert_eq!(rescale_factor(1.0, 0.0), Err(VolumeFailure::SignChanged));
+        assert_eq!(rescale_factor(1.0, f64::NAN), Err(VolumeFailure::NotFinite));
+        assert_eq!(rescale_factor(1e300, 1e-300), Err(VolumeFailure::NotFinite));
+    }
+
+    #[test]
+    fn the_diagonal_is_the_boxes_and_nan_when_a_point_is_not_finite() {
+        let p = [DVec3::ZERO, DVec3::new(3.0, 4.0, 0.0), DVec3::new(1.0, 1.0, 12.0)];
+        assert_eq!(diagonal(p.par_iter().copied()), 13.0);
+        assert!(diagonal([DVec3::ZERO, DVec3::NAN].into_par_iter()).is_nan());
+        assert!(has_collapsed(1.0, f64::NAN) && has_collapsed(1.0, 1e-7) && !has_collapsed(1.0, 1e-5));
     }
 
     #[test]

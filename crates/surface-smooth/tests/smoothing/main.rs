@@ -10,6 +10,7 @@
 mod cache;
 mod constraints;
 mod operators;
+mod outcomes;
 mod quality;
 mod stability;
 mod transfer;
