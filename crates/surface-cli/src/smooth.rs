@@ -32,20 +32,22 @@ pub(crate) struct Args {
     /// The smoother.
     #[arg(long, value_enum, default_value = "taubin")]
     method: MethodName,
-    /// Step size λ in (0, 1] (taubin, explicit).
-    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
-    lambda: f64,
-    /// Inflating step μ < −λ (taubin).
-    #[arg(long, default_value_t = -0.53, allow_negative_numbers = true)]
-    mu: f64,
+    /// Step size λ in (0, 1] (taubin, explicit; default 0.5).
+    #[arg(long, allow_negative_numbers = true)]
+    lambda: Option<f64>,
+    /// Inflating step μ < −λ with |(1 − 2λ)(1 − 2μ)| ≤ 1 (taubin; default
+    /// -0.53).
+    #[arg(long, allow_negative_numbers = true)]
+    mu: Option<f64>,
     /// Pairs (taubin), steps (explicit) or solves (implicit); default 5 pairs
     /// or steps, and 1 solve for implicit (each solve is a full stable step:
     /// its strength is --tau).
     #[arg(long)]
     iterations: Option<u32>,
-    /// Time step in units of the mean edge length squared, > 0 (implicit).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    tau: f64,
+    /// Time step in units of the mean edge length squared, in (0, 1e6]
+    /// (implicit; default 1).
+    #[arg(long, allow_negative_numbers = true)]
+    tau: Option<f64>,
     /// Keep the vertices on boundary edges exactly in place.
     #[arg(long)]
     fix_boundary: bool,
@@ -71,18 +73,40 @@ pub(crate) struct Args {
 fn method(args: &Args) -> Method {
     match args.method {
         MethodName::Taubin => Method::Taubin(Taubin::new(
-            args.lambda,
-            args.mu,
+            args.lambda.unwrap_or(Taubin::DEFAULT.lambda),
+            args.mu.unwrap_or(Taubin::DEFAULT.mu),
             args.iterations.unwrap_or(Taubin::DEFAULT.iterations),
         )),
         MethodName::Explicit => Method::Explicit(Explicit::new(
-            args.lambda,
+            args.lambda.unwrap_or(Explicit::DEFAULT.lambda),
             args.iterations.unwrap_or(Explicit::DEFAULT.iterations),
         )),
         MethodName::Implicit => Method::Implicit(Implicit::new(
-            args.tau,
+            args.tau.unwrap_or(Implicit::DEFAULT.tau),
             args.iterations.unwrap_or(Implicit::DEFAULT.iterations),
         )),
+    }
+}
+
+/// Refuses an option the chosen method does not use: `--lambda` (taubin,
+/// explicit), `--mu` (taubin), `--tau` (implicit).
+fn options_of_the_method(args: &Args) -> Result<(), String> {
+    let name = match args.method {
+        MethodName::Taubin => "taubin",
+        MethodName::Explicit => "explicit",
+        MethodName::Implicit => "implicit",
+    };
+    let unused =
+        |flag: &str, users: &str| Err(format!("{flag}: used by {users} only, not by --method {name}"));
+    match args.method {
+        MethodName::Implicit if args.lambda.is_some() => {
+            unused("--lambda", "--method taubin and --method explicit")
+        }
+        MethodName::Explicit | MethodName::Implicit if args.mu.is_some() => unused("--mu", "--method taubin"),
+        MethodName::Taubin | MethodName::Explicit if args.tau.is_some() => {
+            unused("--tau", "--method implicit")
+        }
+        _ => Ok(()),
     }
 }
 
@@ -110,6 +134,7 @@ fn explain(args: &Args, e: &SmoothError) -> String {
 }
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
+    options_of_the_method(args)?;
     let method = method(args);
     // Parameters are checked before any file is read or written.
     method.validate().map_err(|e| explain(args, &e))?;

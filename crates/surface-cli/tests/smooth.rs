@@ -320,3 +320,70 @@ fn taubin_pairs_that_grow_the_noise_are_refused_by_the_flag_to_blame() {
         assert!(!out.exists());
     }
 }
+
+#[test]
+fn an_option_the_method_ignores_is_an_error_naming_the_method_that_uses_it() {
+    let out = scratch("ignored.stl");
+    let o = out.to_str().unwrap();
+    let missing = scratch("no-such-input.stl");
+    let missing = missing.to_str().unwrap();
+    for (method, flag, value, expected) in [
+        (
+            "explicit",
+            "--mu",
+            "-0.6",
+            "--mu: used by --method taubin only, not by --method explicit",
+        ),
+        (
+            "implicit",
+            "--mu",
+            "-0.6",
+            "--mu: used by --method taubin only, not by --method implicit",
+        ),
+        (
+            "implicit",
+            "--lambda",
+            "0.5",
+            "--lambda: used by --method taubin and --method explicit only, not by --method implicit",
+        ),
+        (
+            "taubin",
+            "--tau",
+            "-1",
+            "--tau: used by --method implicit only, not by --method taubin",
+        ),
+        (
+            "explicit",
+            "--tau",
+            "2",
+            "--tau: used by --method implicit only, not by --method explicit",
+        ),
+    ] {
+        // Checked before any file is read: the same line for a missing input.
+        for input in [BUNNY, missing] {
+            let run = surface(&["smooth", input, "-o", o, "--method", method, flag, value]);
+            assert_eq!(run.status.code(), Some(2), "{method} {flag}");
+            let stderr = String::from_utf8_lossy(&run.stderr);
+            assert_eq!(stderr.trim_end(), format!("surface: {expected}"));
+            assert!(!out.exists());
+        }
+    }
+    // The default method is taubin, and each method takes its own options.
+    let run = surface(&["smooth", BUNNY, "-o", o, "--tau", "2"]);
+    assert!(String::from_utf8_lossy(&run.stderr).contains("not by --method taubin"));
+    for args in [
+        &["--method", "taubin", "--lambda", "0.33", "--mu", "-0.34"][..],
+        &["--method", "explicit", "--lambda", "0.25"][..],
+        &["--method", "implicit", "--tau", "2"][..],
+    ] {
+        let mut all = vec!["smooth", BUNNY, "-o", o];
+        all.extend_from_slice(args);
+        let run = surface(&all);
+        assert!(
+            run.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        std::fs::remove_file(&out).unwrap();
+    }
+}
