@@ -30,7 +30,7 @@ fn degenerate(mesh: &Mesh, p: &[DVec3]) -> usize {
         .filter(|f| {
             let [a, b, c] = f.map(|v| p[v as usize]);
             let area = 0.5 * (b - a).cross(c - a).length();
-            !(area > 1e-14 * d * d)
+            area.is_nan() || area <= 1e-14 * d * d
         })
         .count()
 }
