@@ -271,9 +271,12 @@ fn implicit_tau_past_the_bound_is_an_error_in_our_words_and_below_it_is_honest()
         ]);
         assert_eq!(run.status.code(), Some(2), "{tau}");
         let stderr = String::from_utf8_lossy(&run.stderr);
-        assert!(stderr.starts_with("surface: --tau: tau = "), "{stderr}");
         assert!(
-            stderr.contains("1000000") && !stderr.contains("Pivot"),
+            stderr.starts_with(&format!("surface: --tau: tau = {tau} ")),
+            "{stderr}"
+        );
+        assert!(
+            stderr.contains("above 1e6 ") && !stderr.contains("Pivot"),
             "{stderr}"
         );
         assert_eq!(stderr.lines().count(), 1);

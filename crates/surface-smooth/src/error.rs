@@ -102,7 +102,7 @@ pub enum SmoothError {
     /// τ is above [`Implicit::TAU_MAX`](crate::Implicit::TAU_MAX), where the
     /// implicit solve stops being numerically meaningful.
     #[error(
-        "tau = {tau} is too large: above {limit} (mean edge lengths squared) the implicit system \
+        "tau = {tau:e} is too large: above {limit:e} (mean edge lengths squared) the implicit system \
          is too ill-conditioned for its solution to mean anything"
     )]
     TauTooLarge {
@@ -115,7 +115,7 @@ pub enum SmoothError {
     /// point (a pivot of its Cholesky factorisation was not positive): τ is
     /// too large for this surface's triangles.
     #[error(
-        "tau = {0} is too large for this surface: the implicit system lost its positive definiteness in rounding"
+        "tau = {0:e} is too large for this surface: the implicit system lost its positive definiteness in rounding"
     )]
     TauIllConditioned(f64),
     /// The mask does not have one entry per vertex.

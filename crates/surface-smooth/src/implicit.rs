@@ -234,7 +234,7 @@ mod tests {
         assert_eq!(e, SmoothError::TauIllConditioned(1e20));
         assert_eq!(e.parameter(), Some(crate::Parameter::Tau));
         let text = e.to_string();
-        assert!(text.starts_with("tau = 100000000000000000000 "), "{text}");
+        assert!(text.starts_with("tau = 1e20 "), "{text}");
         assert!(!text.contains("Pivot"), "{text}");
         let oom = factor_error(LltError::Generic(FaerError::OutOfMemory), 1.0);
         assert_eq!(oom, SmoothError::Factorization("out of memory".into()));

@@ -54,7 +54,10 @@ fn tau_beyond_the_bound_is_refused_by_name_and_bound() {
         );
         assert_eq!(err.parameter(), Some(Parameter::Tau));
         let text = err.to_string();
-        assert!(text.starts_with("tau = ") && text.contains("1000000"), "{text}");
+        assert!(
+            text.starts_with(&format!("tau = {tau:e} ")) && text.contains("above 1e6 "),
+            "{text}"
+        );
     }
     assert!(
         Method::Implicit(Implicit::new(Implicit::TAU_MAX, 1))
