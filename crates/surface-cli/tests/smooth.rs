@@ -251,3 +251,142 @@ fn open_surfaces_are_not_rescaled_unless_asked_and_then_refused() {
     assert_eq!(both.status.code(), Some(2));
     assert!(!out.exists());
 }
+
+/// A corpus mesh's path, if the corpus is present.
+fn corpus_file(name: &str) -> Option<String> {
+    let corpus = surface_testkit::Corpus::open()?;
+    Some(corpus.path(corpus.entry(name)).to_str()?.to_owned())
+}
+
+#[test]
+fn implicit_tau_past_the_bound_is_an_error_in_our_words_and_below_it_is_honest() {
+    let Some(sphere) = corpus_file("trimesh-unit_sphere") else {
+        return;
+    };
+    let out = scratch("tau.stl");
+    let o = out.to_str().unwrap();
+    for tau in ["1e9", "1e20", "1e300"] {
+        let run = surface(&[
+            "smooth", &sphere, "-o", o, "--method", "implicit", "--tau", tau, "--json",
+        ]);
+        assert_eq!(run.status.code(), Some(2), "{tau}");
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(
+            stderr.starts_with(&format!("surface: --tau: tau = {tau} ")),
+            "{stderr}"
+        );
+        assert!(
+            stderr.contains("above 1e6 ") && !stderr.contains("Pivot"),
+            "{stderr}"
+        );
+        assert_eq!(stderr.lines().count(), 1);
+        assert!(!out.exists());
+    }
+    let run = surface(&[
+        "smooth", &sphere, "-o", o, "--method", "implicit", "--tau", "1e5", "--json",
+    ]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let r: Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(r["status"], "ok");
+    assert_eq!(r["degenerate_triangles"], 0);
+    let (v0, v1) = (
+        r["volume_before"].as_f64().unwrap(),
+        r["volume_after"].as_f64().unwrap(),
+    );
+    // Preserved is claimed only within the tolerance, and here it holds.
+    assert_eq!(r["volume_preserved"], true);
+    assert!((v1 - v0).abs() <= 1e-9 * v0, "{v1} vs {v0}");
+}
+
+#[test]
+fn taubin_pairs_that_grow_the_noise_are_refused_by_the_flag_to_blame() {
+    let out = scratch("growth.stl");
+    let o = out.to_str().unwrap();
+    for (lambda, mu, iterations, flag) in [("1", "-1.05", "200", "--lambda"), ("0.3", "-5", "20", "--mu")] {
+        let run = surface(&[
+            "smooth",
+            BUNNY,
+            "-o",
+            o,
+            "--lambda",
+            lambda,
+            "--mu",
+            mu,
+            "--iterations",
+            iterations,
+        ]);
+        assert_eq!(run.status.code(), Some(2), "{lambda} {mu}");
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(stderr.starts_with(&format!("surface: {flag}: ")), "{stderr}");
+        assert!(stderr.contains("highest frequency"), "{stderr}");
+        assert_eq!(stderr.lines().count(), 1);
+        assert!(!out.exists());
+    }
+}
+
+#[test]
+fn an_option_the_method_ignores_is_an_error_naming_the_method_that_uses_it() {
+    let out = scratch("ignored.stl");
+    let o = out.to_str().unwrap();
+    let missing = scratch("no-such-input.stl");
+    let missing = missing.to_str().unwrap();
+    for (method, flag, value, expected) in [
+        (
+            "explicit",
+            "--mu",
+            "-0.6",
+            "--mu: used by --method taubin only, not by --method explicit",
+        ),
+        (
+            "implicit",
+            "--mu",
+            "-0.6",
+            "--mu: used by --method taubin only, not by --method implicit",
+        ),
+        (
+            "implicit",
+            "--lambda",
+            "0.5",
+            "--lambda: used by --method taubin and --method explicit only, not by --method implicit",
+        ),
+        (
+            "taubin",
+            "--tau",
+            "-1",
+            "--tau: used by --method implicit only, not by --method taubin",
+        ),
+        (
+            "explicit",
+            "--tau",
+            "2",
+            "--tau: used by --method implicit only, not by --method explicit",
+        ),
+    ] {
+        // Checked before any file is read: the same line for a missing input.
+        for input in [BUNNY, missing] {
+            let run = surface(&["smooth", input, "-o", o, "--method", method, flag, value]);
+            assert_eq!(run.status.code(), Some(2), "{method} {flag}");
+            let stderr = String::from_utf8_lossy(&run.stderr);
+            assert_eq!(stderr.trim_end(), format!("surface: {expected}"));
+            assert!(!out.exists());
+        }
+    }
+    // The default method is taubin, and each method takes its own options.
+    let run = surface(&["smooth", BUNNY, "-o", o, "--tau", "2"]);
+    assert!(String::from_utf8_lossy(&run.stderr).contains("not by --method taubin"));
+    for args in [
+        &["--method", "taubin", "--lambda", "0.33", "--mu", "-0.34"][..],
+        &["--method", "explicit", "--lambda", "0.25"][..],
+        &["--method", "implicit", "--tau", "2"][..],
+    ] {
+        let mut all = vec!["smooth", BUNNY, "-o", o];
+        all.extend_from_slice(args);
+        let run = surface(&all);
+        assert!(
+            run.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        std::fs::remove_file(&out).unwrap();
+    }
+}

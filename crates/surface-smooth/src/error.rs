@@ -86,9 +86,38 @@ pub enum SmoothError {
         /// μ.
         mu: f64,
     },
+    /// The Taubin pair grows the highest frequency of the uniform Laplacian:
+    /// `|(1 − 2λ)(1 − 2μ)| > 1` (see [`Taubin`](crate::Taubin)). Names λ
+    /// when `λ ≥ 1/√2`, where no `μ < −λ` passes, and μ otherwise.
+    #[error("{}", high_frequency_message(*lambda, *mu))]
+    HighFrequencyGrowth {
+        /// λ.
+        lambda: f64,
+        /// μ.
+        mu: f64,
+    },
     /// τ must be positive.
     #[error("tau = {0} must be greater than 0")]
     TauNotPositive(f64),
+    /// τ is above [`Implicit::TAU_MAX`](crate::Implicit::TAU_MAX), where the
+    /// implicit solve stops being numerically meaningful.
+    #[error(
+        "tau = {tau:e} is too large: above {limit:e} (mean edge lengths squared) the implicit system \
+         is too ill-conditioned for its solution to mean anything"
+    )]
+    TauTooLarge {
+        /// τ.
+        tau: f64,
+        /// The largest τ accepted.
+        limit: f64,
+    },
+    /// The implicit system `M − τL` was not positive definite in floating
+    /// point (a pivot of its Cholesky factorisation was not positive): τ is
+    /// too large for this surface's triangles.
+    #[error(
+        "tau = {0:e} is too large for this surface: the implicit system lost its positive definiteness in rounding"
+    )]
+    TauIllConditioned(f64),
     /// The mask does not have one entry per vertex.
     #[error("the mask has {mask} entries for {vertices} vertices")]
     MaskLength {
@@ -114,8 +143,9 @@ pub enum SmoothError {
         /// Vertices of the surface.
         vertices: usize,
     },
-    /// The implicit system could not be factored (it should not happen for
-    /// a valid surface: the pinned vertices are eliminated so that it is SPD).
+    /// The implicit system could not be assembled or analysed (out of
+    /// memory, or more entries than the solver's indices hold); the text
+    /// says which. A numeric failure is [`SmoothError::TauIllConditioned`].
     #[error("the implicit system could not be factored: {0}")]
     Factorization(String),
     /// The surface has more vertices than the smoother addresses.
@@ -126,6 +156,27 @@ pub enum SmoothError {
         /// The most the smoother takes.
         limit: usize,
     },
+}
+
+/// The message of [`SmoothError::HighFrequencyGrowth`], starting with the
+/// parameter it names.
+fn high_frequency_message(lambda: f64, mu: f64) -> String {
+    let gain = crate::Taubin::top_gain(lambda, mu).abs();
+    if lambda >= std::f64::consts::FRAC_1_SQRT_2 {
+        format!(
+            "lambda = {lambda} is too large for a Taubin pair: with mu = {mu} it grows the highest \
+             frequency by |(1 - 2 lambda)(1 - 2 mu)| = {gain} > 1, and so does every mu < -lambda \
+             once lambda >= 1/sqrt(2) = 0.7071"
+        )
+    } else {
+        // The bound from |f(2)| <= 1; λ = ½ never gets here (f(2) = 0).
+        let least = 0.5 * (1.0 - 1.0 / (1.0 - 2.0 * lambda).abs());
+        format!(
+            "mu = {mu} grows the highest frequency by |(1 - 2 lambda)(1 - 2 mu)| = {gain} > 1 \
+             with lambda = {lambda}: mu must be in [{least}, {})",
+            -lambda
+        )
+    }
 }
 
 impl SmoothError {
@@ -143,7 +194,14 @@ impl SmoothError {
             Self::NotFinite { parameter, .. } => Some(*parameter),
             Self::LambdaOutOfRange(_) => Some(Parameter::Lambda),
             Self::NotBandPass { .. } => Some(Parameter::Mu),
-            Self::TauNotPositive(_) => Some(Parameter::Tau),
+            Self::HighFrequencyGrowth { lambda, .. } => Some(if *lambda >= std::f64::consts::FRAC_1_SQRT_2 {
+                Parameter::Lambda
+            } else {
+                Parameter::Mu
+            }),
+            Self::TauNotPositive(_) | Self::TauTooLarge { .. } | Self::TauIllConditioned(_) => {
+                Some(Parameter::Tau)
+            }
             Self::MaskLength { .. } => Some(Parameter::Mask),
             Self::FeatureAngle(_) => Some(Parameter::FeatureAngle),
             Self::DegenerateArea(_) => Some(Parameter::DegenerateArea),
@@ -172,6 +230,16 @@ mod tests {
                 mu: -0.4,
             },
             SmoothError::TauNotPositive(-1.0),
+            SmoothError::TauTooLarge { tau: 1e9, limit: 1e6 },
+            SmoothError::TauIllConditioned(1e5),
+            SmoothError::HighFrequencyGrowth {
+                lambda: 0.3,
+                mu: -5.0,
+            },
+            SmoothError::HighFrequencyGrowth {
+                lambda: 1.0,
+                mu: -1.05,
+            },
             SmoothError::FeatureAngle(190.0),
             SmoothError::DegenerateArea(-1.0),
             SmoothError::NoVolume,
@@ -182,6 +250,10 @@ mod tests {
             Parameter::Lambda,
             Parameter::Mu,
             Parameter::Tau,
+            Parameter::Tau,
+            Parameter::Tau,
+            Parameter::Mu,
+            Parameter::Lambda,
             Parameter::FeatureAngle,
             Parameter::DegenerateArea,
             Parameter::PreserveVolume,

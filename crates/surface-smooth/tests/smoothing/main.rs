@@ -10,7 +10,9 @@
 mod cache;
 mod constraints;
 mod operators;
+mod outcomes;
 mod quality;
+mod stability;
 mod transfer;
 
 use glam::DVec3;
