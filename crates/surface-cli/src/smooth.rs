@@ -183,8 +183,18 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         && report.volume_scale.is_some()
         && (after.volume - before.volume).abs() <= Status::VOLUME_TOLERANCE * before.volume.abs();
     let drop = 100.0 * (before.area - after.area) / before.area;
+    // With the surface on standard output (`-o -`), the summary goes to
+    // standard error, so that the output stays a valid STL file.
+    let to_stderr = crate::file::is_stdout(&args.output);
+    let say = |line: String| {
+        if to_stderr {
+            eprintln!("{line}");
+        } else {
+            println!("{line}");
+        }
+    };
     if args.json {
-        println!(
+        say(format!(
             "{}",
             json!({
                 "input": args.input.display().to_string(),
@@ -207,39 +217,44 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
                 "setup_seconds": setup,
                 "seconds": seconds,
             })
-        );
+        ));
     } else {
-        println!(
+        say(format!(
             "{} -> {} ({})",
             args.input.display(),
             args.output.display(),
             method.name()
-        );
+        ));
         let rescaled = match (options.preserve_volume, preserved) {
             (true, true) => "  (rescaled to the volume before)",
             (true, false) => "  (not preserved: see the status)",
             (false, _) => "",
         };
-        println!(
+        say(format!(
             "  volume  {} -> {}  ({drift:+.4}%){rescaled}",
             before.volume, after.volume
-        );
-        println!("  area    {} -> {}  (-{drop:.4}%)", before.area, after.area);
-        println!(
+        ));
+        say(format!(
+            "  area    {} -> {}  (-{drop:.4}%)",
+            before.area, after.area
+        ));
+        say(format!(
             "  status  {} ({} degenerate triangles), {} Laplacian applications, {} solves, {} pinned vertices",
             report.status.as_str(),
             report.status.degenerate_triangles(),
             report.laplacian_applications,
             report.solves,
             report.pinned_vertices
-        );
-        println!(
+        ));
+        say(format!(
             "  time    set-up {:.2} ms, smoothing {:.2} ms",
             setup * 1e3,
             seconds * 1e3
-        );
+        ));
         if !surface.is_closed() {
-            println!("  note    the surface is not closed: its volume depends on the reference point");
+            say(format!(
+                "  note    the surface is not closed: its volume depends on the reference point"
+            ));
         }
     }
     Ok(())

@@ -390,3 +390,16 @@ fn an_option_the_method_ignores_is_an_error_naming_the_method_that_uses_it() {
         std::fs::remove_file(&out).unwrap();
     }
 }
+
+#[test]
+fn to_standard_output_the_surface_is_alone_there_and_the_summary_goes_to_stderr() {
+    let run = surface(&["smooth", BUNNY, "-o", "-", "--json"]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    // A binary STL of the bunny's 3674 facets, and nothing else.
+    assert_eq!(run.stdout.len(), 84 + 50 * 3674);
+    let count = u32::from_le_bytes(run.stdout[80..84].try_into().unwrap());
+    assert_eq!(count, 3674);
+    let summary: Value = serde_json::from_slice(&run.stderr).unwrap();
+    assert_eq!(summary["output"], "-");
+    assert_eq!(summary["status"], "ok");
+}
