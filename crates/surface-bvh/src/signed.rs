@@ -3,22 +3,23 @@
 //! generalized winding number (Barill et al. 2018), negative inside.
 //!
 //! The pseudo-normal sign is exact and costs nothing beyond the closest
-//! point, but only on a closed, consistently oriented surface: across a hole
-//! or a misoriented edge it flips arbitrarily. The winding number (inside
-//! when `w > 0.5`) degrades gracefully on open, non-manifold and
-//! self-intersecting meshes. [`SignMethod::Auto`] picks the pseudo-normal
-//! when [`Connectivity::is_closed`](surface_core::Connectivity::is_closed)
-//! and [`is_oriented`](surface_core::Connectivity::is_oriented) hold and the
-//! signed volume is positive (facets face outward), the winding number
-//! otherwise; so `Auto` always agrees with the winding number's definition
-//! of inside (`w > 0.5`) except where closed components overlap.
+//! point, but only on a closed, manifold, consistently oriented surface that
+//! does not cross itself: across a hole or a misoriented edge it flips
+//! arbitrarily. The winding number (inside when `w > 0.5`) degrades
+//! gracefully on open, non-manifold and self-intersecting meshes.
 //!
 //! Both follow the facets' orientation. On a closed surface oriented inward
 //! (negative volume), the pseudo-normal gives the sign of the complement
-//! (negative outside the shape) while the winding number is −1 inside it,
-//! hence "outside" by `w > 0.5`; on overlapping closed components, a point
-//! inside one component but nearest to another one from its outside is
-//! inside by the winding number and outside by the pseudo-normal.
+//! (negative outside the shape, far away included) while the winding number
+//! is −1 inside it, hence "outside" by `w > 0.5`. [`SignMethod::Auto`] does
+//! not: on a closed, oriented mesh it takes the pseudo-normal with the sign
+//! of the signed volume ([`SignMethod::PseudoNormal`] when positive,
+//! [`SignMethod::ReversedPseudoNormal`] when negative), so a solid is
+//! negative inside whichever way its facets face, and it agrees with
+//! `|w| > 0.5`; on any other mesh it takes the winding number (`w > 0.5`).
+//! Where closed components overlap, a point inside one component but
+//! nearest to another one from its outside is inside by the winding number
+//! and outside by the pseudo-normal.
 
 use std::sync::Arc;
 
@@ -31,22 +32,58 @@ use crate::closest::Seed;
 use crate::{BuildError, Bvh, ClosestPoint, PseudoNormals, QueryError, WindingAccuracy, WindingNumbers};
 
 /// Where the sign of a signed distance comes from.
+///
+/// The explicit methods follow the facets' orientation: on a closed surface
+/// whose facets face inward, [`PseudoNormal`](Self::PseudoNormal) gives the
+/// complement's sign (negative outside) and
+/// [`WindingNumber`](Self::WindingNumber) sees `w = −1` inside, not above
+/// 0.5, so positive there. [`Auto`](Self::Auto) signs a closed, oriented
+/// surface by the solid it bounds, whichever way it faces.
+///
+/// ```
+/// use surface_bvh::{SignMethod, SignOptions, SignedDistance};
+/// use surface_core::{Mesh, glam::DVec3};
+///
+/// // A tetrahedron with every facet facing inward.
+/// let positions = vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z];
+/// let mesh = Mesh::from_indexed(positions, vec![[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]])?;
+/// assert_eq!(SignMethod::Auto.resolve(&mesh), SignMethod::ReversedPseudoNormal);
+/// let inside = DVec3::new(0.1, 0.2, 0.3);
+/// let sign = |options: &SignOptions| {
+///     let sdf = SignedDistance::new(&mesh, options).unwrap();
+///     sdf.signed_closest_point(inside).unwrap().signed_distance.signum()
+/// };
+/// assert_eq!(sign(&SignOptions::AUTO), -1.0);
+/// assert_eq!(sign(&SignOptions::PSEUDO_NORMAL), 1.0); // the complement's sign
+/// assert_eq!(sign(&SignOptions::WINDING_NUMBER), 1.0); // w = −1 is not > 0.5
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum SignMethod {
-    /// The angle-weighted pseudo-normal at the closest point: exact on closed,
-    /// consistently oriented surfaces, unreliable elsewhere.
+    /// The angle-weighted pseudo-normal `n` at the closest point `q`: inside
+    /// when `(p − q) · n < 0`. Exact on closed, manifold, consistently
+    /// oriented surfaces that do not cross themselves; unreliable elsewhere.
     PseudoNormal,
+    /// [`PseudoNormal`](Self::PseudoNormal) with the sign reversed (inside
+    /// when `(p − q) · n > 0`): the sign of a closed surface whose facets
+    /// face inward, as if every facet were flipped.
+    ReversedPseudoNormal,
     /// The generalized winding number: inside when `w > 0.5`.
     WindingNumber,
-    /// The pseudo-normal when the mesh is closed, oriented and faces
-    /// outward (positive volume), else the winding number.
+    /// By the mesh: on a closed, consistently oriented one, the pseudo-normal
+    /// with the sign of its signed volume ([`PseudoNormal`](Self::PseudoNormal)
+    /// when positive, [`ReversedPseudoNormal`](Self::ReversedPseudoNormal)
+    /// when negative), so negative inside the solid whichever way the facets
+    /// face, as `|w| > 0.5` says; on any other mesh (or a volume of exactly
+    /// 0), the [`WindingNumber`](Self::WindingNumber).
     Auto,
 }
 
 impl SignMethod {
     /// The method this one stands for on `mesh`: `Auto` resolved by its rule
     /// (closed, oriented and a positive signed volume give
-    /// [`PseudoNormal`](Self::PseudoNormal), anything else
+    /// [`PseudoNormal`](Self::PseudoNormal), a negative one
+    /// [`ReversedPseudoNormal`](Self::ReversedPseudoNormal), anything else
     /// [`WindingNumber`](Self::WindingNumber)); the others as they are.
     /// Costs one pass over the facets for `Auto` on a closed oriented mesh.
     #[must_use]
@@ -54,13 +91,17 @@ impl SignMethod {
         match self {
             Self::Auto => {
                 let topology = mesh.connectivity();
-                let outward = topology.is_closed() && topology.is_oriented() && {
+                let volume = if topology.is_closed() && topology.is_oriented() {
                     let pool = mesh.pool();
                     let centre = Aabb::of_points(pool.positions()).map_or(DVec3::ZERO, |b| b.center());
-                    signed_volume_about(pool, centre) > 0.0
+                    signed_volume_about(pool, centre)
+                } else {
+                    f64::NAN
                 };
-                if outward {
+                if volume > 0.0 {
                     Self::PseudoNormal
+                } else if volume < 0.0 {
+                    Self::ReversedPseudoNormal
                 } else {
                     Self::WindingNumber
                 }
@@ -138,12 +179,22 @@ pub struct SignedClosestPoint {
     pub closest: ClosestPoint,
 }
 
-/// The sign data: pseudo-normals or winding-number expansions, shared so
-/// that a holder of the tree (such as a facade) need not build it twice.
+/// The sign data: pseudo-normals (reversed or not) or winding-number
+/// expansions, shared so that a holder of the tree (such as a facade) need
+/// not build it twice.
 #[derive(Clone, Debug)]
 enum Sign {
-    Pseudo(Arc<Bvh>, Arc<PseudoNormals>),
+    Pseudo(Arc<Bvh>, Arc<PseudoNormals>, Orientation),
     Winding(Arc<WindingNumbers>, WindingAccuracy),
+}
+
+/// Which way pseudo-normals point from the inside.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Orientation {
+    /// Out of it: [`SignMethod::PseudoNormal`].
+    Outward,
+    /// Into it: [`SignMethod::ReversedPseudoNormal`].
+    Inward,
 }
 
 /// Signed distances to a mesh: a [`Bvh`] and what its [`SignMethod`] needs.
@@ -169,7 +220,8 @@ pub struct SignedDistance {
 
 impl SignedDistance {
     /// Builds the tree, then the pseudo-normals or the winding-number
-    /// expansions, as `options.method` resolves on `mesh`.
+    /// expansions, as `options.method` resolves on `mesh`
+    /// ([`SignMethod::resolve`]).
     ///
     /// # Errors
     /// As [`Bvh::new`].
@@ -188,20 +240,46 @@ impl SignedDistance {
                 mesh: mesh.facets().len(),
             });
         }
-        let sign = if options.method.resolve(mesh) == SignMethod::PseudoNormal {
-            Sign::Pseudo(Arc::new(bvh), Arc::new(PseudoNormals::new(mesh)))
-        } else {
-            Sign::Winding(Arc::new(WindingNumbers::from_bvh(bvh)), options.winding)
+        let orientation = match options.method.resolve(mesh) {
+            SignMethod::PseudoNormal => Some(Orientation::Outward),
+            SignMethod::ReversedPseudoNormal => Some(Orientation::Inward),
+            _ => None,
+        };
+        let sign = match orientation {
+            Some(o) => Sign::Pseudo(Arc::new(bvh), Arc::new(PseudoNormals::new(mesh)), o),
+            None => Sign::Winding(Arc::new(WindingNumbers::from_bvh(bvh)), options.winding),
         };
         Ok(Self { sign })
     }
 
-    /// Pseudo-normal signs from a shared tree and the pseudo-normals of the
-    /// same mesh (whatever the mesh's topology: the caller chose the method).
+    /// Pseudo-normal signs ([`SignMethod::PseudoNormal`]) from a shared tree
+    /// and the pseudo-normals of the same mesh (whatever the mesh's topology:
+    /// the caller chose the method).
     ///
     /// # Errors
     /// [`BuildError::OtherMesh`] when the two have not as many facets.
     pub fn with_pseudo_normals(bvh: Arc<Bvh>, normals: Arc<PseudoNormals>) -> Result<Self, BuildError> {
+        Self::pseudo(bvh, normals, Orientation::Outward)
+    }
+
+    /// Reversed pseudo-normal signs ([`SignMethod::ReversedPseudoNormal`],
+    /// what `Auto` resolves to on a closed surface facing inward) from a
+    /// shared tree and the pseudo-normals of the same mesh.
+    ///
+    /// # Errors
+    /// [`BuildError::OtherMesh`] when the two have not as many facets.
+    pub fn with_reversed_pseudo_normals(
+        bvh: Arc<Bvh>,
+        normals: Arc<PseudoNormals>,
+    ) -> Result<Self, BuildError> {
+        Self::pseudo(bvh, normals, Orientation::Inward)
+    }
+
+    fn pseudo(
+        bvh: Arc<Bvh>,
+        normals: Arc<PseudoNormals>,
+        orientation: Orientation,
+    ) -> Result<Self, BuildError> {
         if normals.facet_count() != bvh.facet_count() {
             return Err(BuildError::OtherMesh {
                 tree: bvh.facet_count(),
@@ -209,7 +287,7 @@ impl SignedDistance {
             });
         }
         Ok(Self {
-            sign: Sign::Pseudo(bvh, normals),
+            sign: Sign::Pseudo(bvh, normals, orientation),
         })
     }
 
@@ -221,12 +299,14 @@ impl SignedDistance {
         }
     }
 
-    /// The method in use ([`SignMethod::PseudoNormal`] or
-    /// [`SignMethod::WindingNumber`], never `Auto`).
+    /// The method in use ([`SignMethod::PseudoNormal`],
+    /// [`SignMethod::ReversedPseudoNormal`] or [`SignMethod::WindingNumber`],
+    /// never `Auto`).
     #[must_use]
     pub fn method(&self) -> SignMethod {
         match self.sign {
-            Sign::Pseudo(..) => SignMethod::PseudoNormal,
+            Sign::Pseudo(_, _, Orientation::Outward) => SignMethod::PseudoNormal,
+            Sign::Pseudo(_, _, Orientation::Inward) => SignMethod::ReversedPseudoNormal,
             Sign::Winding(..) => SignMethod::WindingNumber,
         }
     }
@@ -235,7 +315,7 @@ impl SignedDistance {
     #[must_use]
     pub fn bvh(&self) -> &Bvh {
         match &self.sign {
-            Sign::Pseudo(bvh, _) => bvh,
+            Sign::Pseudo(bvh, ..) => bvh,
             Sign::Winding(w, _) => w.bvh(),
         }
     }
@@ -262,8 +342,12 @@ impl SignedDistance {
         let closest = self.bvh().closest_seeded(p, seed)?;
         let distance = closest.distance();
         let inside = match &self.sign {
-            Sign::Pseudo(_, normals) => {
-                (p - closest.point).dot(normals.normal(closest.facet, closest.feature)) < 0.0
+            Sign::Pseudo(_, normals, orientation) => {
+                let dot = (p - closest.point).dot(normals.normal(closest.facet, closest.feature));
+                match orientation {
+                    Orientation::Outward => dot < 0.0,
+                    Orientation::Inward => dot > 0.0,
+                }
             }
             Sign::Winding(w, accuracy) => w.winding_number(p, *accuracy) > 0.5,
         };
@@ -296,7 +380,7 @@ impl SignedDistance {
     /// A message naming the first broken invariant.
     pub fn validate(&self) -> Result<(), String> {
         match &self.sign {
-            Sign::Pseudo(bvh, normals) => {
+            Sign::Pseudo(bvh, normals, _) => {
                 bvh.validate()?;
                 if normals.facet_count() != bvh.facet_count() {
                     return Err("pseudo-normals and tree differ in facet count".into());

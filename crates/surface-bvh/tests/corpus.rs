@@ -43,9 +43,15 @@ fn probe_points_match_the_catalog_on_closed_oriented_meshes() {
                 (got_d - want_d).abs() <= 1e-9 * want_d.max(f64::MIN_POSITIVE),
                 "{name} {label}: d {got_d} vs {want_d}"
             );
-            // The catalog signs by the winding number (inside when w > 0.5).
-            if (want_w - 0.5).abs() > 0.25 && got_d > 0.0 {
-                assert_eq!(s.signed_distance < 0.0, want_w > 0.5, "{name} {label}: sign");
+            // `Auto` signs a closed oriented mesh by the solid it bounds,
+            // whichever way it faces: inside where the catalog's winding
+            // number is ±1 (c3d-horse faces inward, w = −1 inside).
+            if (want_w.abs() - 0.5).abs() > 0.25 && got_d > 0.0 {
+                assert_eq!(
+                    s.signed_distance < 0.0,
+                    want_w.abs() > 0.5,
+                    "{name} {label}: sign"
+                );
             }
         }
         checked += 1;
