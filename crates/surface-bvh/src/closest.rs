@@ -1,7 +1,9 @@
 //! Exact closest points: a nearest-child-first traversal of the [`Bvh`]'s
 //! four-wide copy (see `wide`) with squared box-distance pruning, and the
 //! leaf test of Ericson's *Real-Time Collision Detection* (2005, §5.1.5) in
-//! `f64`.
+//! `f64`. Points far from the mesh (see `far`) take a traversal of the
+//! binary tree in a scaled frame instead, comparing candidates by a key that
+//! keeps its precision at any distance.
 //!
 //! The result equals brute force over all facets ([`closest_point_brute_force`])
 //! bit for bit: both run the test of [`closest_point_on_triangle`] (the tree
@@ -10,12 +12,15 @@
 //! only when its distance exceeds the best one by more than any rounding error
 //! of the leaf test and of the `f32` box distance can explain (a margin of
 //! `2⁻²⁰` relative to the coordinate magnitude, far below the size of a leaf
-//! box, so it hardly changes which boxes are visited).
+//! box, so it hardly changes which boxes are visited). Far points: the same
+//! holds with the far key in place of the squared distance, in both.
 
 use glam::{DVec3, Vec4};
-use surface_core::Mesh;
+use obvhs::bvh2::node::Bvh2Node;
+use surface_core::{Aabb, Mesh};
 
 use crate::batch::for_each_point;
+use crate::far::{self, FarClosest, Frame};
 use crate::stack::Stack;
 use crate::tree::f32_up;
 use crate::triangle::closest_with_sides;
@@ -27,8 +32,15 @@ use crate::{Bvh, Feature, QueryError, TriangleClosest, closest_point_on_triangle
 pub struct ClosestPoint {
     /// The closest point on the surface.
     pub point: DVec3,
-    /// The squared distance from the query point to `point`.
+    /// The squared distance from the query point `p` to `point`, computed
+    /// as `(p − point) · (p − point)`: +∞ when that overflows (beyond a
+    /// distance of about `1.3 × 10¹⁵⁴`; `distance` is finite there), and
+    /// rounded to 0 or a subnormal below about `1.5 × 10⁻¹⁵⁴`.
     pub squared_distance: f64,
+    /// The distance `|p − point|`: `√squared_distance` when that is a normal
+    /// number, else from `p − point` scaled by a power of two, so it is
+    /// finite and accurate wherever the true distance is.
+    pub distance: f64,
     /// The facet that holds `point` (the lowest index among equally close facets).
     pub facet: usize,
     /// Where on that facet `point` lies.
@@ -36,17 +48,19 @@ pub struct ClosestPoint {
 }
 
 impl ClosestPoint {
-    /// The distance, `√squared_distance`.
+    /// The distance, the field [`distance`](Self::distance) (`√squared_distance`
+    /// unless the square overflowed or underflowed).
     #[must_use]
     pub fn distance(&self) -> f64 {
-        self.squared_distance.sqrt()
+        self.distance
     }
 }
 
-/// The best candidate so far; `better` decides ties by the lowest facet index.
+/// The best candidate so far; `offer` decides ties by the lowest facet index.
 #[derive(Clone, Copy)]
 struct Best {
-    squared: f64,
+    /// The squared distance (near queries) or the far key (far ones).
+    key: f64,
     facet: u32,
     /// Where the facet was found: its position in the tree's leaf order (in
     /// the mesh for brute force).
@@ -58,13 +72,23 @@ struct Best {
 impl Best {
     #[inline(always)]
     fn offer(&mut self, c: TriangleClosest, facet: u32, at: u32) -> bool {
-        if c.squared_distance < self.squared || (c.squared_distance == self.squared && facet < self.facet) {
+        self.offer_key(c.squared_distance, c.point, c.feature, facet, at)
+    }
+
+    #[inline(always)]
+    fn offer_far(&mut self, c: FarClosest, facet: u32, at: u32) -> bool {
+        self.offer_key(c.key, c.point, c.feature, facet, at)
+    }
+
+    #[inline(always)]
+    fn offer_key(&mut self, key: f64, point: DVec3, feature: Feature, facet: u32, at: u32) -> bool {
+        if key < self.key || (key == self.key && facet < self.facet) {
             *self = Self {
-                squared: c.squared_distance,
+                key,
                 facet,
                 at,
-                point: c.point,
-                feature: c.feature,
+                point,
+                feature,
             };
             true
         } else {
@@ -72,12 +96,30 @@ impl Best {
         }
     }
 
-    fn result(self) -> Option<ClosestPoint> {
-        (self.facet != u32::MAX).then_some(ClosestPoint {
+    /// The closest point of a near query from `p`, whose key is its squared
+    /// distance.
+    fn result(self, p: DVec3) -> Option<ClosestPoint> {
+        (self.facet != u32::MAX).then(|| ClosestPoint {
             point: self.point,
-            squared_distance: self.squared,
+            squared_distance: self.key,
+            distance: far::distance(p - self.point, self.key),
             facet: self.facet as usize,
             feature: self.feature,
+        })
+    }
+
+    /// The closest point of a far query from `p`.
+    fn result_far(self, p: DVec3) -> Option<ClosestPoint> {
+        (self.facet != u32::MAX).then(|| {
+            let d = p - self.point;
+            let squared = d.dot(d);
+            ClosestPoint {
+                point: self.point,
+                squared_distance: squared,
+                distance: far::distance(d, squared),
+                facet: self.facet as usize,
+                feature: self.feature,
+            }
         })
     }
 }
@@ -94,7 +136,7 @@ impl Default for Seed {
 }
 
 const EMPTY: Best = Best {
-    squared: f64::INFINITY,
+    key: f64::INFINITY,
     facet: u32::MAX,
     at: u32::MAX,
     point: DVec3::ZERO,
@@ -145,13 +187,16 @@ impl Bvh {
         if !p.is_finite() {
             return None;
         }
+        if let Some(frame) = Frame::of(self.bounding_box(), p) {
+            return self.closest_far(p, &frame, seed);
+        }
         let facets = self.leaf_facets();
         let slack = (self.magnitude() + p.abs().max_element()) * SLACK_RELATIVE;
         let mut best = EMPTY;
         let mut bound = f32::INFINITY;
         if let Some(f) = facets.get(seed.0 as usize) {
             best.offer(closest_with_sides(p, f.corners, f.sides), f.facet, seed.0);
-            bound = prune_bound(best.squared, slack);
+            bound = prune_bound(best.key, slack);
         }
         let q = splat(p.as_vec3a());
         // A wide node pushes at most three of its children: in place for
@@ -178,7 +223,7 @@ impl Bvh {
                     );
                 }
                 if improved {
-                    bound = prune_bound(best.squared, slack);
+                    bound = prune_bound(best.key, slack);
                 }
                 continue;
             }
@@ -219,7 +264,51 @@ impl Bvh {
             current = Some(entry(keys[0]).0);
         }
         seed.0 = best.at;
-        best.result()
+        best.result(p)
+    }
+
+    /// [`closest_seeded`](Self::closest_seeded) for a far point (`frame` is
+    /// its frame): a nearest-child-first walk of the binary tree, pruning
+    /// a node when the least key over its box exceeds the best key by more
+    /// than the frame's rounding margin, so that, as near, every facet that
+    /// may tie or beat the best is tried.
+    fn closest_far(&self, p: DVec3, frame: &Frame, seed: &mut Seed) -> Option<ClosestPoint> {
+        let nodes = self.nodes();
+        let root = nodes.first()?;
+        let facets = self.leaf_facets();
+        let bound = |n: &Bvh2Node| frame.box_key(DVec3::from(n.min), DVec3::from(n.max));
+        let margin = frame.margin(DVec3::from(root.min), DVec3::from(root.max));
+        let mut best = EMPTY;
+        if let Some(f) = facets.get(seed.0 as usize) {
+            best.offer_far(frame.closest(f.corners), f.facet, seed.0);
+        }
+        // A node pushes its two children and the walk pops one: at most one
+        // waiting sibling per level.
+        let mut stack: Stack<(u32, f64), 128> = Stack::with_capacity(self.depth() + 1);
+        stack.push_first([(0, bound(root))], 1);
+        while let Some((i, least)) = stack.pop() {
+            if least > best.key + margin {
+                continue;
+            }
+            let n = &nodes[i as usize];
+            if n.is_leaf() {
+                let start = n.first_index as usize;
+                for (k, f) in facets[start..start + n.prim_count as usize].iter().enumerate() {
+                    best.offer_far(frame.closest(f.corners), f.facet, (start + k) as u32);
+                }
+                continue;
+            }
+            let (l, r) = (n.first_index, n.first_index + 1);
+            let (kl, kr) = (bound(&nodes[l as usize]), bound(&nodes[r as usize]));
+            let (near, far) = if kl <= kr {
+                ((l, kl), (r, kr))
+            } else {
+                ((r, kr), (l, kl))
+            };
+            stack.push_first([far, near], 2);
+        }
+        seed.0 = best.at;
+        best.result_far(p)
     }
 
     /// The closest points of many points, in parallel (in a cache-friendly
@@ -252,21 +341,36 @@ fn sort4(k: &mut [u64; 4]) {
 /// The closest point by brute force over all facets of `mesh`, in facet
 /// order: the reference that [`Bvh::closest_point`] equals bit for bit.
 /// `None` when the mesh has no facets or `p` is not finite.
+///
+/// Like the tree, it compares squared distances from
+/// [`closest_point_on_triangle`] for points near the mesh, and for points
+/// more than 2¹⁶ half-extents of its bounding box from the box's centre a
+/// key that keeps its precision at any distance (where squared distances
+/// no longer tell the nearest facet from the farthest one, and overflow
+/// beyond 10¹⁵⁴).
 #[must_use]
 pub fn closest_point_brute_force(mesh: &Mesh, p: DVec3) -> Option<ClosestPoint> {
     if !p.is_finite() {
         return None;
     }
     let positions = mesh.positions();
+    let corners = |f: &[u32; 3]| f.map(|v| positions[v as usize]);
+    let bounds = if mesh.facets().is_empty() {
+        None
+    } else {
+        Aabb::of_points(positions)
+    };
     let mut best = EMPTY;
-    for (i, f) in mesh.facets().iter().enumerate() {
-        best.offer(
-            closest_point_on_triangle(p, f.map(|v| positions[v as usize])),
-            i as u32,
-            i as u32,
-        );
+    if let Some(frame) = Frame::of(bounds, p) {
+        for (i, f) in mesh.facets().iter().enumerate() {
+            best.offer_far(frame.closest(corners(f)), i as u32, i as u32);
+        }
+        return best.result_far(p);
     }
-    best.result()
+    for (i, f) in mesh.facets().iter().enumerate() {
+        best.offer(closest_point_on_triangle(p, corners(f)), i as u32, i as u32);
+    }
+    best.result(p)
 }
 
 #[cfg(test)]

@@ -53,6 +53,7 @@ mod batch;
 mod closest;
 mod error;
 mod expansion;
+mod far;
 mod pseudo_normal;
 mod ray;
 mod signed;

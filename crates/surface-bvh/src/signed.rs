@@ -20,6 +20,11 @@
 //! Where closed components overlap, a point inside one component but
 //! nearest to another one from its outside is inside by the winding number
 //! and outside by the pseudo-normal.
+//!
+//! Far from the mesh (beyond 2¹⁶ half-extents of its box) the closest point,
+//! the pseudo-normal test and the winding number are computed in scaled
+//! coordinates (see `far`): the sign outside a closed surface stays
+//! positive, and the distance finite, up to the end of the `f64` range.
 
 use std::sync::Arc;
 
@@ -29,6 +34,7 @@ use surface_core::{Aabb, Mesh};
 
 use crate::batch::for_each_point;
 use crate::closest::Seed;
+use crate::far::facing;
 use crate::{BuildError, Bvh, ClosestPoint, PseudoNormals, QueryError, WindingAccuracy, WindingNumbers};
 
 /// Where the sign of a signed distance comes from.
@@ -330,7 +336,8 @@ impl SignedDistance {
     }
 
     /// The signed distance from `p` to the surface with its closest point;
-    /// `None` when the mesh has no facets or `p` is not finite.
+    /// `None` when the mesh has no facets or `p` is not finite. Finite for
+    /// every finite `p` whose distance is (and exactly `±closest.distance`).
     #[must_use]
     pub fn signed_closest_point(&self, p: DVec3) -> Option<SignedClosestPoint> {
         self.signed_seeded(p, &mut Seed::default())
@@ -343,7 +350,7 @@ impl SignedDistance {
         let distance = closest.distance();
         let inside = match &self.sign {
             Sign::Pseudo(_, normals, orientation) => {
-                let dot = (p - closest.point).dot(normals.normal(closest.facet, closest.feature));
+                let dot = facing(p - closest.point, normals.normal(closest.facet, closest.feature));
                 match orientation {
                     Orientation::Outward => dot < 0.0,
                     Orientation::Inward => dot > 0.0,
