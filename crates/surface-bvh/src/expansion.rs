@@ -208,6 +208,30 @@ impl FarField {
         (order01 + (quad + cubic * inv2) * inv2) * inv3
     }
 
+    /// The far field at `r = unit / s` for `unit` of about unit size and `s`
+    /// a power of two (`far::unit_scaled`), for points so far that `r`'s
+    /// powers overflow: the terms of degree −2, −3 and −4 in `r` are
+    /// evaluated at `unit` and scaled by `s²`, `s³` and `s⁴` one factor at a
+    /// time (so the smaller ones underflow to 0, never to NaN).
+    pub(crate) fn evaluate_far(&self, unit: DVec3, s: f64) -> f64 {
+        let (x, y, z) = (unit.x, unit.y, unit.z);
+        let inv = 1.0 / unit.length();
+        let inv2 = inv * inv;
+        let inv3 = inv2 * inv;
+        let [a0, a1, a2] = self.a;
+        let [m0, m1, m2, m3, m4, m5] = self.m;
+        let [g0, g1, g2] = self.g;
+        let c = &self.c;
+        let quadratic = x * (m0 * x + m1 * y + m2 * z) + y * (m3 * y + m4 * z) + m5 * z * z;
+        let cubic = x * (x * (c[0] * x + c[1] * y + c[2] * z) + y * (c[3] * y + c[4] * z) + c[5] * z * z)
+            + y * (y * (c[6] * y + c[7] * z) + c[8] * z * z)
+            + c[9] * z * z * z;
+        let degree2 = (a0 * x + a1 * y + a2 * z) * inv3;
+        let degree3 = (self.t + quadratic * inv2) * inv3;
+        let degree4 = (g0 * x + g1 * y + g2 * z + cubic * inv2) * inv2 * inv3;
+        degree2 * s * s + degree3 * s * s * s + degree4 * s * s * s * s
+    }
+
     /// [`evaluate_xyz`](Self::evaluate_xyz) for `P` points side by side
     /// (the same operations per lane, so the same results bit for bit).
     #[inline(always)]
@@ -273,6 +297,40 @@ mod tests {
             );
             assert!(rel < last / 6.0, "{d}: {rel:e} after {last:e}");
             last = rel;
+        }
+    }
+
+    #[test]
+    fn scaled_far_fields_equal_the_plain_ones_and_scale_beyond_overflow() {
+        let t = [
+            DVec3::new(0.1, 0.0, 0.0),
+            DVec3::new(1.0, 0.2, 0.1),
+            DVec3::new(0.3, 0.9, -0.2),
+        ];
+        let f = FarField::of(&Expansion::of_triangles(
+            [t].iter(),
+            DVec3::splat(-1.0),
+            DVec3::splat(1.0),
+        ));
+        for r in [
+            DVec3::new(3.0, -5.0, 8.0),
+            DVec3::new(-40.0, 0.5, 1.0),
+            DVec3::splat(1e3),
+        ] {
+            let s = 2f64.powi(-(r.abs().max_element().log2().floor() as i32));
+            let (plain, scaled) = (f.evaluate(r), f.evaluate_far(r * s, s));
+            assert!(
+                (plain - scaled).abs() <= 1e-12 * plain.abs(),
+                "{r}: {plain:e} {scaled:e}"
+            );
+            // Far enough the leading term (degree −2) is all: w |r|² is the
+            // same at 2²⁰⁰ and 2⁴⁵⁰ times the distance.
+            let (m, n) = (2f64.powi(-200), 2f64.powi(-450));
+            let (a, b) = (
+                f.evaluate_far(r * s, s * m) / m / m,
+                f.evaluate_far(r * s, s * n) / n / n,
+            );
+            assert!(a != 0.0 && (a - b).abs() <= 1e-12 * a.abs(), "{r}: {a:e} {b:e}");
         }
     }
 

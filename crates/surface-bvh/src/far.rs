@@ -19,7 +19,9 @@
 //! key's exact minimum over their box; the triangle test is Ericson's with
 //! its region determinants in a form linear in `p` (no product of two dot
 //! products with `p`, whose cancellation is what fails near the mesh's scale).
-//! Distances come from the difference vector with a scaled length.
+//! The solid angle takes its determinant as `(a − q) · ((b − a) × (c − a))`,
+//! free of the cancellation of `A · (B × C)`, from vectors scaled to unit
+//! size. Distances come from the difference vector with a scaled length.
 //!
 //! Points within [`FAR`] half-extents take the near paths, bit for bit as
 //! they always have.
@@ -330,10 +332,39 @@ fn on_sides(p: DVec3, c: [DVec3; 3]) -> Place {
     best.1
 }
 
+/// The signed solid angle of `[a, b, c]` seen from `q`, as
+/// [`solid_angle`](crate::solid_angle) defines it, for a far `q`: the
+/// vectors `a − q`, … scaled by a power of two to unit size (no overflow),
+/// and the determinant as `(a − q) · ((b − a) × (c − a))` (no cancellation
+/// of terms of size `|a − q|³`), so the angle keeps its relative accuracy
+/// and tends to 0 with the distance, as an underflow to 0 at worst.
+pub(crate) fn solid_angle_far(q: DVec3, [a, b, c]: [DVec3; 3]) -> f64 {
+    let (ra, rb, rc) = (a - q, b - q, c - q);
+    let m = ra.abs().max(rb.abs()).max(rc.abs()).max_element();
+    if m == 0.0 {
+        return 0.0;
+    }
+    let s = pow2((-exponent(m)).clamp(-1000, 1000));
+    let (ra, rb, rc) = (ra * s, rb * s, rc * s);
+    let normal = (b - a).cross(c - a);
+    let det = ra.dot(normal) * s * s;
+    let (la, lb, lc) = (ra.length(), rb.length(), rc.length());
+    let den = la * lb * lc + ra.dot(rb) * lc + rb.dot(rc) * la + rc.dot(ra) * lb;
+    2.0 * det.atan2(den)
+}
+
+/// `r` scaled by a power of two to a largest coordinate in `[1, 2)`, with
+/// that power (`r` finite and not zero).
+#[inline]
+pub(crate) fn unit_scaled(r: DVec3) -> (DVec3, f64) {
+    let s = pow2((-exponent(r.abs().max_element())).clamp(-1000, 1000));
+    (r * s, s)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::closest_point_on_triangle;
+    use crate::{closest_point_on_triangle, solid_angle};
 
     #[test]
     fn lengths_and_distances_survive_overflow_and_underflow() {
@@ -418,5 +449,28 @@ mod tests {
             }] += 1;
         }
         assert!(regions.iter().all(|&n| n > 1000), "{regions:?}");
+    }
+
+    #[test]
+    fn far_solid_angles_agree_with_the_plain_formula_and_scale() {
+        let mut rng = surface_testkit::Rng::new(0xa9_1e);
+        for _ in 0..5_000 {
+            let t = [rng.cube(), rng.cube(), rng.cube()];
+            let q = rng.direction() * 10f64.powf(1.0 + 3.0 * rng.unit());
+            let (near, far) = (solid_angle(q, t), solid_angle_far(q, t));
+            assert!(
+                (near - far).abs() <= 1e-13 * near.abs().max(1e-300) + 1e-15,
+                "{near} {far}"
+            );
+            // Far enough, Ω falls as the inverse square of the distance, on
+            // either side of where the plain formula overflows.
+            let (m, n) = (2f64.powi(200), 2f64.powi(450));
+            let (a, b) = (
+                solid_angle_far(q * m, t) * m * m,
+                solid_angle_far(q * n, t) * n * n,
+            );
+            assert!(a != 0.0 && (a - b).abs() <= 1e-12 * a.abs(), "{a} {b}");
+        }
+        assert_eq!(solid_angle_far(DVec3::ZERO, [DVec3::ZERO; 3]), 0.0);
     }
 }

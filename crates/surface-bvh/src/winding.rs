@@ -18,6 +18,10 @@
 //! evaluating one); the far fields sit in a separate array, read only where
 //! they are used. The near leaves' solid angles take the crate's own
 //! branch-free `atan2` (`atan`, the same bits in AVX2 and in scalar code).
+//!
+//! Points far from the mesh (see the crate's `far`) sum solid angles and
+//! evaluate far fields in scaled coordinates instead (`far` below), exactly
+//! and fast alike, so that neither overflows and both tend to 0.
 
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -28,9 +32,12 @@ use surface_core::Mesh;
 
 use crate::batch::for_each_packet;
 use crate::expansion::{Expansion, FarField};
+use crate::far::{is_far, solid_angle_far};
 use crate::tree::{CHUNK, box_of};
 use crate::triangle::solid_angle_fast;
 use crate::{BuildError, Bvh, QueryError, solid_angle};
+
+mod far;
 
 /// How winding numbers are computed: exactly, or fast with accuracy `β`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -230,12 +237,19 @@ impl WindingNumbers {
 impl Bvh {
     /// The exact winding number at `q`: the sum of the signed solid angles of
     /// all facets over 4π, in leaf order. NaN when `q` is not finite (0 on a
-    /// mesh without facets, whatever `q`).
+    /// mesh without facets, whatever `q`). Far from the mesh (beyond 2¹⁶
+    /// half-extents of its box) each solid angle is taken in scaled
+    /// coordinates, so the sum neither overflows nor loses its precision.
     #[must_use]
     pub fn winding_number_exact(&self, q: DVec3) -> f64 {
+        let angle = if is_far(self.bounding_box(), q) {
+            solid_angle_far
+        } else {
+            solid_angle
+        };
         self.leaf_facets()
             .iter()
-            .map(|f| solid_angle(q, f.corners))
+            .map(|f| angle(q, f.corners))
             // From +0, so that no facets give +0 (`sum` starts from −0).
             .fold(0.0, |s, a| s + a)
             / (4.0 * PI)
@@ -243,13 +257,24 @@ impl Bvh {
 }
 
 /// The exact winding number by brute force over the facets of `mesh`, in
-/// facet order: an independent reference for tests.
+/// facet order: an independent reference for tests (with the far-point
+/// solid angles of [`Bvh::winding_number_exact`] where it takes them).
 #[must_use]
 pub fn winding_number_brute_force(mesh: &Mesh, q: DVec3) -> f64 {
     let positions = mesh.positions();
+    let bounds = if mesh.facets().is_empty() {
+        None
+    } else {
+        surface_core::Aabb::of_points(positions)
+    };
+    let angle = if is_far(bounds, q) {
+        solid_angle_far
+    } else {
+        solid_angle
+    };
     mesh.facets()
         .iter()
-        .map(|f| solid_angle(q, f.map(|v| positions[v as usize])))
+        .map(|f| angle(q, f.map(|v| positions[v as usize])))
         // From +0, so that no facets give +0 (`sum` starts from −0).
         .fold(0.0, |s, a| s + a)
         / (4.0 * PI)
@@ -392,6 +417,9 @@ impl WindingNumbers {
         if !q.is_finite() {
             return f64::NAN;
         }
+        if is_far(self.bvh.bounding_box(), q) {
+            return self.fast_far(q, beta);
+        }
         let nodes = &self.nodes[..];
         let facets = self.bvh.leaf_facets();
         let beta2 = beta * beta;
@@ -464,7 +492,11 @@ impl WindingNumbers {
         let beta2 = beta * beta;
         let mut total = [0.0; PACKET];
         let mut exact = [0.0; PACKET];
-        let mut until = q.map(|p| if p.is_finite() { 0 } else { end });
+        // Far points (as non-finite ones) take no part in the walk: they
+        // are computed on their own, as `fast` computes them.
+        let bounds = self.bvh.bounding_box();
+        let far = q.map(|p| is_far(bounds, p));
+        let mut until = std::array::from_fn(|l| if q[l].is_finite() && !far[l] { 0 } else { end });
         let (qx, qy, qz) = (q.map(|p| p.x), q.map(|p| p.y), q.map(|p| p.z));
         let mut i = 0;
         while i < end {
@@ -502,7 +534,9 @@ impl WindingNumbers {
             };
         }
         std::array::from_fn(|l| {
-            if q[l].is_finite() {
+            if far[l] {
+                self.fast_far(q[l], beta)
+            } else if q[l].is_finite() {
                 total[l] + exact[l] / (4.0 * PI)
             } else {
                 f64::NAN
