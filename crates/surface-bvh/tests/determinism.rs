@@ -1,5 +1,6 @@
 //! Results are bit-identical for 1, 2 and 8 threads: builds, closest points,
-//! signed distances (both sign methods) and fast winding numbers.
+//! signed distances (both sign methods) and fast winding numbers, near the
+//! mesh and far from it.
 
 mod common;
 
@@ -43,7 +44,10 @@ fn results_are_the_same_for_any_thread_count() {
     // Large enough for obvhs's parallel build paths (≥ 500k primitives).
     let mesh = sphere(400, 700);
     assert!(mesh.facets().len() >= 500_000);
-    let points = query_points(&mesh, 5_000, 5_000, 5);
+    let mut points = query_points(&mesh, 5_000, 5_000, 5);
+    // And far ones (10⁵ to 10³⁰⁰ away), which take paths of their own.
+    let mut rng = common::Rng::new(6);
+    points.extend((0..300).map(|_| rng.direction() * 10f64.powf(5.0 + 295.0 * rng.unit())));
     let results: Vec<_> = [1, 2, 8]
         .iter()
         .map(|&threads| {
