@@ -2,14 +2,16 @@
 //!
 //! - [`Bvh`]: an AABB tree over the facets of a [`surface_core::Mesh`], built
 //!   by obvhs's PLOC builder. [`Bvh::closest_point`] returns a
-//!   [`ClosestPoint`] (squared distance, point, facet, [`Feature`]) equal to
-//!   brute force ([`closest_point_brute_force`]) bit for bit;
+//!   [`ClosestPoint`] (point, squared distance, distance, facet, [`Feature`])
+//!   equal to brute force ([`closest_point_brute_force`]) bit for bit;
 //!   [`Bvh::first_hit`], [`Bvh::any_hit`] and [`Bvh::all_hits`] trace a
 //!   [`Ray`] to [`RayHit`]s with a watertight `f64` test;
 //!   [`Bvh::winding_number_exact`] sums solid angles.
 //! - [`SignedDistance`]: signed distance (negative inside) with the sign from
 //!   [`PseudoNormals`] or from the winding number, as [`SignOptions`] says
-//!   ([`SignMethod::Auto`]: pseudo-normals on closed oriented meshes).
+//!   ([`SignMethod::Auto`]: pseudo-normals on closed oriented meshes,
+//!   reversed when the facets face inward, so a solid is negative inside
+//!   whichever way it is oriented; the winding number elsewhere).
 //! - [`WindingNumbers`]: exact and fast (Barill et al. 2018) generalized
 //!   winding numbers with [`WindingAccuracy`], and `is_inside`.
 //!
@@ -42,6 +44,15 @@
 //! assert!(w.winding_number(DVec3::splat(10.0), WindingAccuracy::FAST).abs() < 1e-6);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+//!
+//! Points far from the mesh (more than 2¹⁶ half-extents of its bounding box
+//! from the box's centre) are answered in coordinates scaled by a power of
+//! two, so that closest points, signs and winding numbers stay right up to
+//! the largest finite coordinates: the sign outside a closed surface stays
+//! positive, the distance finite wherever the true one is
+//! ([`ClosestPoint::squared_distance`] is +∞ where the square overflows),
+//! and winding numbers tend to 0. Nearer points are answered as they always
+//! were, bit for bit.
 //!
 //! This crate depends on `surface-core` alone; obvhs's `f32` boxes and
 //! primitive-index remaps stay inside it.
