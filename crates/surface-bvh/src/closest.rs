@@ -182,14 +182,26 @@ impl Bvh {
     /// most as far as the best so far, so the lowest-index closest facet is
     /// always found; a good seed only prunes sooner.
     pub(crate) fn closest_seeded(&self, p: DVec3, seed: &mut Seed) -> Option<ClosestPoint> {
-        let wide = self.wide();
-        let root = wide.root?;
         if !p.is_finite() {
             return None;
         }
-        if let Some(frame) = Frame::of(self.bounding_box(), p) {
-            return self.closest_far(p, &frame, seed);
+        match Frame::of(self.bounding_box(), p) {
+            Some(frame) => self.closest_far(p, &frame, seed),
+            None => self.closest_near(p, seed).result(p),
         }
+    }
+
+    /// The best candidate of [`closest_seeded`](Self::closest_seeded) for a
+    /// finite point that is not far: the four-wide traversal, in a function
+    /// of its own so that the far path and the distance stay out of its
+    /// loop's registers (a third fewer extra instructions per query than
+    /// with both inlined).
+    #[inline(never)]
+    fn closest_near(&self, p: DVec3, seed: &mut Seed) -> Best {
+        let wide = self.wide();
+        let Some(root) = wide.root else {
+            return EMPTY;
+        };
         let facets = self.leaf_facets();
         let slack = (self.magnitude() + p.abs().max_element()) * SLACK_RELATIVE;
         let mut best = EMPTY;
@@ -264,7 +276,7 @@ impl Bvh {
             current = Some(entry(keys[0]).0);
         }
         seed.0 = best.at;
-        best.result(p)
+        best
     }
 
     /// [`closest_seeded`](Self::closest_seeded) for a far point (`frame` is
