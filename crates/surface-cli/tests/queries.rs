@@ -103,10 +103,18 @@ fn winding_exact_and_distance_reproduce_the_catalog_probes() {
                     "{name} {extra:?}: distance {got} vs {want}"
                 );
                 let w = p["winding_number"].as_f64().unwrap();
+                // The automatic sign takes a closed oriented mesh as the solid
+                // it bounds, whichever way it faces (c3d-horse faces inward:
+                // w = −1 inside); the winding-number sign is w > 0.5.
+                let inside = if extra.len() == 1 { w.abs() } else { w };
                 if extra.is_empty() {
                     assert!(got >= 0.0);
-                } else if (w - 0.5).abs() > 0.25 {
-                    assert_eq!(got < 0.0, w > 0.5, "{name} {extra:?}: sign of {got} with w = {w}");
+                } else if (inside - 0.5).abs() > 0.25 {
+                    assert_eq!(
+                        got < 0.0,
+                        inside > 0.5,
+                        "{name} {extra:?}: sign of {got} with w = {w}"
+                    );
                 }
                 assert!(row[4] >= 0.0 && row[4].fract() == 0.0, "{name}: facet index");
             }
