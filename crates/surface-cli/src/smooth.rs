@@ -252,9 +252,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             seconds * 1e3
         ));
         if !surface.is_closed() {
-            say(format!(
-                "  note    the surface is not closed: its volume depends on the reference point"
-            ));
+            say("  note    the surface is not closed: its volume depends on the reference point".to_string());
         }
     }
     Ok(())

@@ -25,6 +25,8 @@ pub(crate) struct Derived {
     auto_sign: OnceLock<SignMethod>,
     /// Signed distances with pseudo-normal signs, sharing `bvh` and `normals`.
     pseudo_signed: OnceLock<SignedDistance>,
+    /// The same with reversed pseudo-normal signs (inward-facing surfaces).
+    reversed_signed: OnceLock<SignedDistance>,
     /// Signed distances with fast winding-number signs, sharing `winding`.
     winding_signed: OnceLock<SignedDistance>,
 }
@@ -71,6 +73,13 @@ impl Derived {
                 )
                 .expect("tree and pseudo-normals of one mesh")
             })),
+            SignMethod::ReversedPseudoNormal => Signed::Cached(self.reversed_signed.get_or_init(|| {
+                SignedDistance::with_reversed_pseudo_normals(
+                    Arc::clone(self.bvh(mesh)),
+                    Arc::clone(self.normals(mesh)),
+                )
+                .expect("tree and pseudo-normals of one mesh")
+            })),
             _ if accuracy == WindingAccuracy::FAST => Signed::Cached(self.winding_signed.get_or_init(|| {
                 SignedDistance::with_winding_numbers(Arc::clone(self.winding(mesh)), accuracy)
             })),
@@ -96,10 +105,13 @@ impl Derived {
             self.normals(mesh);
         }
         if what.auto_sign {
-            if self.resolve(mesh, SignMethod::Auto) == SignMethod::PseudoNormal {
-                self.normals(mesh);
-            } else {
-                self.winding(mesh);
+            match self.resolve(mesh, SignMethod::Auto) {
+                SignMethod::PseudoNormal | SignMethod::ReversedPseudoNormal => {
+                    self.normals(mesh);
+                }
+                _ => {
+                    self.winding(mesh);
+                }
             }
         }
     }

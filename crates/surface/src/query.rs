@@ -49,8 +49,9 @@ impl Surface {
     }
 
     /// The signed distance (negative inside) with [`SignOptions::AUTO`]:
-    /// pseudo-normal signs on a closed, oriented, outward surface, fast
-    /// winding-number signs otherwise (the choice is made once per state).
+    /// pseudo-normal signs on a closed, oriented surface (reversed when it
+    /// faces inward), fast winding-number signs otherwise (the choice is made
+    /// once per state).
     #[must_use]
     pub fn signed_distance(&self, p: DVec3) -> Option<f64> {
         self.signed_distance_with(p, &SignOptions::AUTO)
@@ -74,7 +75,8 @@ impl Surface {
     }
 
     /// What `method` resolves to on this surface: [`SignMethod::Auto`]
-    /// becomes [`SignMethod::PseudoNormal`] or [`SignMethod::WindingNumber`]
+    /// becomes [`SignMethod::PseudoNormal`],
+    /// [`SignMethod::ReversedPseudoNormal`] or [`SignMethod::WindingNumber`]
     /// (decided once per state); the others are returned as they are.
     #[must_use]
     pub fn sign_method(&self, method: SignMethod) -> SignMethod {
