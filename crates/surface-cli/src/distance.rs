@@ -13,7 +13,7 @@ use crate::points::{read_points, seconds};
 /// Where the sign comes from (with `--signed`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub(crate) enum SignArg {
-    /// The pseudo-normal on closed, oriented, outward meshes, else the winding number.
+    /// The pseudo-normal on closed, oriented meshes (reversed when they face inward), else the winding number.
     Auto,
     /// The angle-weighted pseudo-normal at the closest point.
     Pseudo,
