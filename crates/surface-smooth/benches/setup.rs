@@ -6,82 +6,16 @@
 //!
 //! The mesh: the icosahedron subdivided 8 times (655,362 vertices, 1,310,720
 //! facets), the size of ico8, the largest input of the `smooth` bench,
-//! generated here so that the bench needs no file.
+//! generated (`surface_testkit::icosphere`) so that the bench needs no file.
 
-use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use glam::DVec3;
-use surface_core::Mesh;
 use surface_smooth::{Method, SmoothOptions, Smoother, Taubin};
-
-/// The unit icosahedron subdivided `levels` times, on the unit sphere.
-fn icosphere(levels: u32) -> Mesh {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let mut p: Vec<DVec3> = [
-        (-1.0, t, 0.0),
-        (1.0, t, 0.0),
-        (-1.0, -t, 0.0),
-        (1.0, -t, 0.0),
-        (0.0, -1.0, t),
-        (0.0, 1.0, t),
-        (0.0, -1.0, -t),
-        (0.0, 1.0, -t),
-        (t, 0.0, -1.0),
-        (t, 0.0, 1.0),
-        (-t, 0.0, -1.0),
-        (-t, 0.0, 1.0),
-    ]
-    .iter()
-    .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
-    .collect();
-    let mut f: Vec<[u32; 3]> = vec![
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    for _ in 0..levels {
-        let mut mid = HashMap::new();
-        let mut midpoint = |a: u32, b: u32, p: &mut Vec<DVec3>| {
-            *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
-                p.push(((p[a as usize] + p[b as usize]) / 2.0).normalize());
-                (p.len() - 1) as u32
-            })
-        };
-        let mut next = Vec::with_capacity(f.len() * 4);
-        for &[a, b, c] in &f {
-            let (ab, bc, ca) = (
-                midpoint(a, b, &mut p),
-                midpoint(b, c, &mut p),
-                midpoint(c, a, &mut p),
-            );
-            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-        }
-        f = next;
-    }
-    Mesh::from_indexed(p, f).expect("a valid mesh")
-}
+use surface_testkit::icosphere;
 
 fn setup(c: &mut Criterion) {
-    let mut mesh = icosphere(8);
+    let mut mesh = icosphere(8, 1.0);
     let name = format!("ico8_{}v", mesh.positions().len());
     let taubin = Method::Taubin(Taubin::DEFAULT);
     let mut group = c.benchmark_group("setup_reuse");

@@ -188,6 +188,76 @@ pub fn uv_sphere(rings: usize, segments: usize) -> Mesh {
     Mesh::adopt_facets(&facets, &WeldOptions::EXACT).expect("finite facets weld")
 }
 
+/// The unit icosahedron subdivided `levels` times (each facet into four),
+/// projected on the sphere of `radius`: `20 · 4^levels` facets, closed and
+/// outward.
+///
+/// # Panics
+/// Never.
+#[must_use]
+pub fn icosphere(levels: u32, radius: f64) -> Mesh {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut p: Vec<DVec3> = [
+        (-1.0, t, 0.0),
+        (1.0, t, 0.0),
+        (-1.0, -t, 0.0),
+        (1.0, -t, 0.0),
+        (0.0, -1.0, t),
+        (0.0, 1.0, t),
+        (0.0, -1.0, -t),
+        (0.0, 1.0, -t),
+        (t, 0.0, -1.0),
+        (t, 0.0, 1.0),
+        (-t, 0.0, -1.0),
+        (-t, 0.0, 1.0),
+    ]
+    .iter()
+    .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
+    .collect();
+    let mut f: Vec<[u32; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..levels {
+        let mut mid = std::collections::HashMap::new();
+        let mut midpoint = |a: u32, b: u32, p: &mut Vec<DVec3>| {
+            *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                p.push(((p[a as usize] + p[b as usize]) / 2.0).normalize());
+                (p.len() - 1) as u32
+            })
+        };
+        let mut next = Vec::with_capacity(f.len() * 4);
+        for &[a, b, c] in &f {
+            let (ab, bc, ca) = (
+                midpoint(a, b, &mut p),
+                midpoint(b, c, &mut p),
+                midpoint(c, a, &mut p),
+            );
+            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        f = next;
+    }
+    Mesh::from_indexed(p.into_iter().map(|q| q * radius).collect(), f).expect("a valid mesh")
+}
+
 /// Whether the catalog says the mesh is closed and consistently oriented.
 #[must_use]
 pub fn closed_oriented(entry: &Value) -> bool {
