@@ -2,10 +2,11 @@
 //! only when stderr is a terminal (never in pipes, logs or tests).
 
 use std::io::IsTerminal;
-use std::ops::Range;
+use std::ops::{ControlFlow, Range};
 use std::time::Duration;
 
 use indicatif::{ProgressBar, ProgressStyle};
+use surface::smooth::Progress;
 
 /// Pieces a batch is cut into, so that the bar can move.
 const PIECES: usize = 64;
@@ -33,6 +34,43 @@ impl Phase {
 }
 
 impl Drop for Phase {
+    fn drop(&mut self) {
+        if let Some(bar) = &self.0 {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+/// A bar over the steps of a smoothing run, fed by its observer; `None`
+/// when hidden.
+pub(crate) struct Steps(Option<ProgressBar>);
+
+impl Steps {
+    pub(crate) fn start(message: &str, total: usize) -> Self {
+        if !visible() {
+            return Self(None);
+        }
+        let bar = ProgressBar::new(total as u64);
+        bar.set_style(
+            ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} steps ({eta})")
+                .expect("a valid template")
+                .progress_chars("=> "),
+        );
+        bar.set_message(message.to_string());
+        Self(Some(bar))
+    }
+
+    /// Moves the bar to `p`; never stops the run (`SIGINT` ends the process).
+    pub(crate) fn observe(&self, p: Progress) -> ControlFlow<()> {
+        if let Some(bar) = &self.0 {
+            bar.set_length(p.total as u64);
+            bar.set_position(p.done as u64);
+        }
+        ControlFlow::Continue(())
+    }
+}
+
+impl Drop for Steps {
     fn drop(&mut self) {
         if let Some(bar) = &self.0 {
             bar.finish_and_clear();

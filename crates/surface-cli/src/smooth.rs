@@ -153,9 +153,16 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         args.preserve_volume
             || (!args.no_preserve_volume && c.is_closed() && c.is_oriented() && before.volume != 0.0),
     );
-    let phase = crate::progress::Phase::start(method.name());
+    let phase = crate::progress::Phase::start("preparing");
     let explain_surface = |e: SurfaceError| match e {
         SurfaceError::Smooth(e) => explain(args, &e),
+        SurfaceError::Diverged { .. } => {
+            format!(
+                "{}: {}; nothing was written",
+                args.input.display(),
+                crate::chain::one_line(&e)
+            )
+        }
         other => crate::chain::one_line(&other),
     };
     // The smoother's set-up (vertex order, neighbour arrays, buffers) apart
@@ -165,11 +172,21 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         .prepare_smoothing(&method, &options)
         .map_err(explain_surface)?;
     let setup = t0.elapsed().as_secs_f64();
-    let t1 = Instant::now();
-    let report = surface.smooth(&method, &options).map_err(explain_surface)?;
-    let seconds = t1.elapsed().as_secs_f64();
-    let after = surface.measures();
     drop(phase);
+    let total = match method {
+        Method::Taubin(t) => 2 * t.iterations as usize,
+        Method::Explicit(e) => e.iterations as usize,
+        Method::Implicit(i) => i.iterations as usize,
+        _ => 0,
+    };
+    let steps = crate::progress::Steps::start(method.name(), total);
+    let t1 = Instant::now();
+    let report = surface
+        .smooth_observed(&method, &options, &mut |p| steps.observe(p))
+        .map_err(explain_surface)?;
+    let seconds = t1.elapsed().as_secs_f64();
+    drop(steps);
+    let after = surface.measures();
     let format = if args.ascii {
         StlFormat::Ascii
     } else {

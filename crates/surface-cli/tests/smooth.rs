@@ -403,3 +403,68 @@ fn to_standard_output_the_surface_is_alone_there_and_the_summary_goes_to_stderr(
     assert_eq!(summary["output"], "-");
     assert_eq!(summary["status"], "ok");
 }
+
+#[test]
+fn a_run_that_blows_up_names_the_file_and_the_cause_and_writes_nothing() {
+    // λ = ½ passes the rule at the top of the spectrum; the huge μ grows
+    // the middle of it until a coordinate overflows.
+    for mu in ["-1e30", "-3"] {
+        let out = scratch(&format!("blown{mu}.stl"));
+        let run = surface(&[
+            "smooth",
+            BUNNY,
+            "-o",
+            out.to_str().unwrap(),
+            "--lambda",
+            "0.5",
+            "--mu",
+            mu,
+            "--iterations",
+            "60",
+        ]);
+        assert_eq!(run.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert!(
+            err.starts_with(&format!(
+                "surface: {BUNNY}: smoothing diverged: the surface grew "
+            )),
+            "{err}"
+        );
+        assert!(err.trim_end().ends_with("; nothing was written"), "{err}");
+        assert!(!out.exists());
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn a_long_run_interrupted_by_a_signal_writes_nothing() {
+    let out = scratch("interrupted.stl");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_surface"))
+        .args([
+            "smooth",
+            BUNNY,
+            "-o",
+            out.to_str().unwrap(),
+            "--iterations",
+            "100000000",
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130));
+    assert!(!out.exists());
+    let dir = out.parent().unwrap();
+    let left: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(Result::ok)
+        .filter(|e| e.file_name().to_string_lossy().contains("interrupted"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+}

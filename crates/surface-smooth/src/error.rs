@@ -148,6 +148,15 @@ pub enum SmoothError {
     /// says which. A numeric failure is [`SmoothError::TauIllConditioned`].
     #[error("the implicit system could not be factored: {0}")]
     Factorization(String),
+    /// The observer of [`Smoother::smooth_observed`](crate::Smoother::smooth_observed)
+    /// stopped the run; the positions are untouched.
+    #[error("stopped after {done} of {total} steps; nothing was changed")]
+    Interrupted {
+        /// Steps made (Laplacian applications, or implicit solves).
+        done: usize,
+        /// Steps the run would have made.
+        total: usize,
+    },
     /// The surface has more vertices than the smoother addresses.
     #[error("the surface has {vertices} vertices; the smoother takes at most {limit}")]
     TooManyVertices {
@@ -207,7 +216,10 @@ impl SmoothError {
             Self::DegenerateArea(_) => Some(Parameter::DegenerateArea),
             Self::NoVolume => Some(Parameter::PreserveVolume),
             Self::PositionCount { .. } => Some(Parameter::Positions),
-            Self::EmptySurface | Self::Factorization(_) | Self::TooManyVertices { .. } => None,
+            Self::EmptySurface
+            | Self::Factorization(_)
+            | Self::TooManyVertices { .. }
+            | Self::Interrupted { .. } => None,
         }
     }
 }

@@ -9,6 +9,8 @@
 //! without area, are eliminated (their terms move to the right-hand side), so
 //! that the system left is symmetric positive definite for any `τ > 0`.
 
+use std::ops::ControlFlow;
+
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::LltError;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
@@ -18,7 +20,7 @@ use glam::DVec3;
 use surface_core::Mesh;
 
 use crate::cotangent::Operators;
-use crate::{Implicit, SmoothError};
+use crate::{Implicit, Progress, SmoothError};
 
 /// The mean length of the unique edges at `positions`.
 pub(crate) fn mean_edge_length(mesh: &Mesh, positions: &[DVec3]) -> f64 {
@@ -159,17 +161,29 @@ impl System {
     }
 }
 
-/// Runs `implicit.iterations` steps; returns the facets left out as degenerate.
+/// Runs `implicit.iterations` steps, telling `observe` after each solve but
+/// the last; returns the facets left out as degenerate and the pinned count.
+/// When `observe` stops the run, `positions` are put back as they were.
 pub(crate) fn run(
     mesh: &Mesh,
     positions: &mut [DVec3],
     moving: &[bool],
     implicit: &Implicit,
     relative_min_area: f64,
+    observe: &mut dyn FnMut(Progress) -> ControlFlow<()>,
 ) -> Result<(usize, usize), SmoothError> {
     let (system, degenerate) = System::new(mesh, positions, moving, implicit.tau, relative_min_area)?;
-    for _ in 0..implicit.iterations {
+    let total = implicit.iterations as usize;
+    // Kept to undo an interrupted run (one copy, small beside the factor).
+    let original = (total > 1).then(|| positions.to_vec());
+    for done in 1..=total {
         system.step(positions);
+        if done < total && observe(crate::smooth::progress(done, total)).is_break() {
+            if let Some(original) = &original {
+                positions.copy_from_slice(original);
+            }
+            return Err(crate::smooth::interrupted(done, total));
+        }
     }
     let pinned = (0..positions.len()).filter(|&v| !system.is_free(v)).count();
     Ok((degenerate, pinned))

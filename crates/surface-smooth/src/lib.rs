@@ -58,6 +58,6 @@ pub use cotangent::Operators;
 pub use curvature::{gaussian_curvature, mean_curvature};
 pub use error::{Parameter, SmoothError};
 pub use method::{Explicit, Implicit, Method, Taubin};
-pub use options::{Boundary, SmoothOptions, SmoothReport, Status, VolumeFailure};
+pub use options::{Boundary, Progress, SmoothOptions, SmoothReport, Status, VolumeFailure};
 pub use smooth::{Smoother, SmootherCache, smooth};
 pub use sparse::SparseMatrix;

@@ -104,13 +104,28 @@ impl Default for SmoothOptions {
     }
 }
 
+/// How far a run has come, as [`Smoother::smooth_observed`](crate::Smoother::smooth_observed)
+/// tells its observer.
+///
+/// A step is one Laplacian application for the explicit and Taubin methods
+/// (a Taubin iteration is two) and one linear solve for the implicit method.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub struct Progress {
+    /// Steps made.
+    pub done: usize,
+    /// Steps the run makes in all.
+    pub total: usize,
+}
+
 /// How a smoothing run ended.
 ///
 /// Its [`Display`](fmt::Display) is `ok`, `degenerate (N triangles in M
-/// steps)`, `collapsed (N degenerate triangles)` or `volume not preserved
-/// (the reason)`. When several apply, a collapse is reported first, then a
-/// volume that could not be preserved, then degenerate triangles.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// steps)`, `collapsed (N degenerate triangles)`, `diverged (grew G-fold)`
+/// or `volume not preserved (the reason)`. When several apply, a divergence
+/// is reported first, then a collapse, then a volume that could not be
+/// preserved, then degenerate triangles.
+#[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum Status {
     /// No degenerate triangle was met, none is left, nothing collapsed and
@@ -137,6 +152,16 @@ pub enum Status {
     Collapsed {
         /// Degenerate triangles at the end.
         triangles: usize,
+    },
+    /// The result blew up: its bounding-box diagonal is not finite or more
+    /// than [`Status::DIVERGENCE`] times the input's. The parameters amplify
+    /// some frequency of the surface (for Taubin's λ|μ, the transfer
+    /// function `(1 − λk)(1 − μk)` exceeds 1 in magnitude somewhere on
+    /// `0 ≤ k ≤ 2`, compounding with every iteration); the positions are
+    /// meaningless and were not rescaled.
+    Diverged {
+        /// The diagonal's growth factor (infinite when a coordinate is not finite).
+        growth: f64,
     },
     /// [`SmoothOptions::preserve_volume`] was asked for and could not be
     /// honoured.
@@ -184,28 +209,36 @@ impl Status {
     /// smoothing at the largest τ accepted keeps well above it.
     pub const COLLAPSE: f64 = 1e-6;
 
+    /// The divergence threshold: a result whose bounding-box diagonal grew
+    /// beyond this many times the input's is [`Status::Diverged`]. No
+    /// smoothing method enlarges a shape (each is a low-pass filter, and the
+    /// volume rescale only restores the input's size), so tenfold growth is
+    /// amplified noise, not a smoothed surface.
+    pub const DIVERGENCE: f64 = 10.0;
+
     /// The relative volume error allowed after the rescale of
     /// [`SmoothOptions::preserve_volume`]: beyond, the status is
     /// [`Status::VolumeNotPreserved`] with [`VolumeFailure::Inexact`].
     pub const VOLUME_TOLERANCE: f64 = 1e-9;
 
-    /// `"ok"`, `"degenerate"`, `"collapsed"` or `"volume not preserved"`.
+    /// `"ok"`, `"degenerate"`, `"collapsed"`, `"diverged"` or `"volume not preserved"`.
     #[must_use]
     pub const fn as_str(&self) -> &'static str {
         match self {
             Self::Ok => "ok",
             Self::Degenerate { .. } => "degenerate",
             Self::Collapsed { .. } => "collapsed",
+            Self::Diverged { .. } => "diverged",
             Self::VolumeNotPreserved { .. } => "volume not preserved",
         }
     }
 
     /// The degenerate triangles the status counts: the largest number met in
-    /// one step or left at the end (0 when `Ok`).
+    /// one step or left at the end (0 when `Ok` or `Diverged`).
     #[must_use]
     pub const fn degenerate_triangles(&self) -> usize {
         match self {
-            Self::Ok => 0,
+            Self::Ok | Self::Diverged { .. } => 0,
             Self::Degenerate { triangles, .. }
             | Self::Collapsed { triangles }
             | Self::VolumeNotPreserved { triangles, .. } => *triangles,
@@ -233,6 +266,10 @@ impl fmt::Display for Status {
                     plural(triangles)
                 )
             }
+            Self::Diverged { growth } if growth.is_finite() => {
+                write!(f, "diverged (grew {growth:.3e}-fold)")
+            }
+            Self::Diverged { .. } => f.write_str("diverged (a coordinate is not finite)"),
             Self::VolumeNotPreserved { reason, .. } => {
                 write!(f, "volume not preserved ({})", reason.as_str())
             }
@@ -320,6 +357,15 @@ mod tests {
             triangles: 0,
         };
         assert_eq!(lost.to_string(), "volume not preserved (the volume changed sign)");
+        let blown = Status::Diverged { growth: 2.5e12 };
+        assert_eq!(blown.to_string(), "diverged (grew 2.500e12-fold)");
+        assert_eq!(
+            Status::Diverged {
+                growth: f64::INFINITY
+            }
+            .to_string(),
+            "diverged (a coordinate is not finite)"
+        );
         assert!(lost.to_string().starts_with(lost.as_str()));
     }
 

@@ -1,8 +1,10 @@
 //! [`Smoother`]: validation, pins, and the run of a [`Method`].
 
 mod cache;
+mod outcome;
 mod pins;
 
+use std::ops::ControlFlow;
 use std::sync::{Mutex, OnceLock};
 
 use glam::DVec3;
@@ -11,10 +13,11 @@ use surface_core::{Aabb, Mesh};
 
 use crate::uniform::{Limits, P4, Rings, Target, Uniform};
 use crate::{
-    Implicit, Method, Parameter, SmoothError, SmoothOptions, SmoothReport, Status, VolumeFailure, implicit,
+    Implicit, Method, Parameter, Progress, SmoothError, SmoothOptions, SmoothReport, Status, implicit,
 };
 
 pub use cache::SmootherCache;
+use outcome::{diagonal, volume_and_centroid};
 use pins::pins;
 
 /// A smoother for one mesh and one set of options.
@@ -88,6 +91,44 @@ impl<'m> Smoother<'m> {
     /// # Errors
     /// [`SmoothError`] for bad parameters; `positions` are then untouched.
     pub fn smooth(&self, method: &Method, positions: &mut [DVec3]) -> Result<SmoothReport, SmoothError> {
+        self.smooth_observed(method, positions, &mut |_| ControlFlow::Continue(()))
+    }
+
+    /// [`Smoother::smooth`], telling `observe` how far the run has come
+    /// after every block of steps (a few Laplacian applications, or one
+    /// implicit solve; never more often than the work itself allows, and
+    /// at most a few hundred times a second on large surfaces). When
+    /// `observe` returns [`ControlFlow::Break`] before the last step, the
+    /// run stops with [`SmoothError::Interrupted`] and `positions` are as
+    /// they were: this is how a long run is shown and cancelled.
+    ///
+    /// ```
+    /// use std::ops::ControlFlow;
+    /// use surface_smooth::{Method, SmoothError, SmoothOptions, Smoother, Taubin};
+    /// # let mesh = surface_core::Mesh::from_indexed(
+    /// #     vec![glam::DVec3::ZERO, glam::DVec3::X, glam::DVec3::Y, glam::DVec3::Z],
+    /// #     vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]],
+    /// # ).unwrap();
+    /// let smoother = Smoother::new(&mesh, &SmoothOptions::NONE)?;
+    /// let mut positions = mesh.positions().to_vec();
+    /// let method = Method::Taubin(Taubin::DEFAULT.with_iterations(1000));
+    /// let stop_halfway = &mut |p: surface_smooth::Progress| {
+    ///     if 2 * p.done >= p.total { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+    /// };
+    /// let stopped = smoother.smooth_observed(&method, &mut positions, stop_halfway);
+    /// assert!(matches!(stopped, Err(SmoothError::Interrupted { total: 2000, .. })));
+    /// assert_eq!(positions, mesh.positions());
+    /// # Ok::<(), SmoothError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Smoother::smooth`], and [`SmoothError::Interrupted`].
+    pub fn smooth_observed(
+        &self,
+        method: &Method,
+        positions: &mut [DVec3],
+        observe: &mut dyn FnMut(Progress) -> ControlFlow<()>,
+    ) -> Result<SmoothReport, SmoothError> {
         method.validate()?;
         let n = self.mesh.positions().len();
         if positions.len() != n {
@@ -97,8 +138,8 @@ impl<'m> Smoother<'m> {
             });
         }
         match method {
-            Method::Implicit(imp) => self.run_implicit(imp, positions),
-            _ => self.run_uniform(method, positions),
+            Method::Implicit(imp) => self.run_implicit(imp, positions, observe),
+            _ => self.run_uniform(method, positions, observe),
         }
     }
 
@@ -115,7 +156,12 @@ impl<'m> Smoother<'m> {
 
     /// Runs the implicit method, and the volume rescale if asked, in the
     /// mesh's order.
-    fn run_implicit(&self, imp: &Implicit, positions: &mut [DVec3]) -> Result<SmoothReport, SmoothError> {
+    fn run_implicit(
+        &self,
+        imp: &Implicit,
+        positions: &mut [DVec3],
+        observe: &mut dyn FnMut(Progress) -> ControlFlow<()>,
+    ) -> Result<SmoothReport, SmoothError> {
         if !positions.par_iter().all(|p| p.is_finite()) {
             return Err(not_finite(positions));
         }
@@ -129,8 +175,14 @@ impl<'m> Smoother<'m> {
         };
         let d0 = diagonal(positions.par_iter().copied());
         let moving: Vec<bool> = self.pinned.iter().map(|&p| !p).collect();
-        let (degenerate, pinned) =
-            implicit::run(self.mesh, positions, &moving, imp, self.options.degenerate_area)?;
+        let (degenerate, pinned) = implicit::run(
+            self.mesh,
+            positions,
+            &moving,
+            imp,
+            self.options.degenerate_area,
+            observe,
+        )?;
         let volume = before.map(|(v0, r)| {
             let (v1, centre) = volume_and_centroid(self.mesh.facets(), positions, r, true);
             (v0, r, v1, centre)
@@ -150,89 +202,31 @@ impl<'m> Smoother<'m> {
             volume_scale: None,
             degenerate_facets: 0,
         };
-        Ok(self.finish(positions, report, d0, volume))
-    }
-
-    /// Completes `report` from the smoothed `positions`, whose input had the
-    /// bounding-box diagonal `d0`: decides whether they collapsed (the rule
-    /// of [`Status::Collapsed`]: the diagonal below [`Status::COLLAPSE`]
-    /// times `d0`, or every facet degenerate), rescales them if `volume`
-    /// (`V₀`, the reference point of its sums, `V₁` and the centroid) asks
-    /// and they did not, counts the degenerate facets at the final positions
-    /// (one pass over the facets; two with a volume), and sets the status.
-    fn finish(
-        &self,
-        positions: &mut [DVec3],
-        mut report: SmoothReport,
-        d0: f64,
-        volume: Option<(f64, DVec3, f64, DVec3)>,
-    ) -> SmoothReport {
-        let facets = self.mesh.facets();
-        let mut collapsed = has_collapsed(d0, diagonal(positions.par_iter().copied()));
-        let mut failure = None;
-        if let Some((v0, r, v1, centre)) = volume {
-            // Before a rescale, which would blow round-off up to full size.
-            if !collapsed {
-                collapsed =
-                    degenerate_and_volume(facets, positions, self.twice_min_area, None).0 == facets.len();
-            }
-            match if collapsed {
-                Ok(None)
-            } else {
-                rescale_factor(v0, v1)
-            } {
-                Ok(Some(s)) => {
-                    positions
-                        .par_iter_mut()
-                        .for_each(|p| *p = centre + s * (*p - centre));
-                    report.volume_scale = Some(s);
-                }
-                Ok(None) => {}
-                Err(why) => failure = Some(why),
-            }
-            let (remaining, v2) = degenerate_and_volume(facets, positions, self.twice_min_area, Some(r));
-            report.degenerate_facets = remaining;
-            if report.volume_scale.is_some() && (v2 - v0).abs() > Status::VOLUME_TOLERANCE * v0.abs() {
-                failure = Some(VolumeFailure::Inexact);
-            }
-        } else {
-            report.degenerate_facets = degenerate_and_volume(facets, positions, self.twice_min_area, None).0;
-            collapsed |= report.degenerate_facets == facets.len();
-        }
-        let remaining = report.degenerate_facets;
-        report.status = if collapsed {
-            Status::Collapsed { triangles: remaining }
-        } else if let Some(reason) = failure {
-            Status::VolumeNotPreserved {
-                reason,
-                triangles: remaining,
-            }
-        } else {
-            match report.status {
-                Status::Degenerate { triangles, steps } => Status::Degenerate {
-                    triangles: triangles.max(remaining),
-                    steps,
-                },
-                _ if remaining > 0 => Status::Degenerate {
-                    triangles: remaining,
-                    steps: 0,
-                },
-                other => other,
-            }
-        };
-        report
+        Ok(outcome::finish(
+            self.mesh.facets(),
+            self.twice_min_area,
+            positions,
+            report,
+            d0,
+            volume,
+        ))
     }
 
     /// Runs an explicit or Taubin method, and the volume rescale if asked,
     /// in the engine's order.
-    fn run_uniform(&self, method: &Method, positions: &mut [DVec3]) -> Result<SmoothReport, SmoothError> {
+    fn run_uniform(
+        &self,
+        method: &Method,
+        positions: &mut [DVec3],
+        observe: &mut dyn FnMut(Progress) -> ControlFlow<()>,
+    ) -> Result<SmoothReport, SmoothError> {
         let u = self.uniform();
         let kept = self.work.try_lock().ok().and_then(|mut w| w.take());
         let mut work = kept.unwrap_or_else(|| Work {
             positions: u.buffers(),
             rings: Vec::new(),
         });
-        let result = self.run_uniform_with(u, method, positions, &mut work);
+        let result = self.run_uniform_with(u, method, positions, &mut work, observe);
         if let Ok(mut w) = self.work.try_lock() {
             *w = Some(work);
         }
@@ -246,6 +240,7 @@ impl<'m> Smoother<'m> {
         method: &Method,
         positions: &mut [DVec3],
         work: &mut Work,
+        observe: &mut dyn FnMut(Progress) -> ControlFlow<()>,
     ) -> Result<SmoothReport, SmoothError> {
         // The step factors, one per application, without a list: `iterations`
         // may be large.
@@ -274,7 +269,8 @@ impl<'m> Smoother<'m> {
             positions,
             &mut work.rings,
             before.is_none(),
-        );
+            observe,
+        )?;
         // The volume and centroid in engine order (the fast order), then
         // the result in the caller's.
         let volume = before.map(|(v0, r)| {
@@ -285,13 +281,23 @@ impl<'m> Smoother<'m> {
         if !written {
             u.scatter(cur, positions, |p| p);
         }
-        Ok(self.finish(positions, report, d0, volume))
+        Ok(outcome::finish(
+            self.mesh.facets(),
+            self.twice_min_area,
+            positions,
+            report,
+            d0,
+            volume,
+        ))
     }
 
     /// Makes the applications on `cur` (engine order), `next` being scratch,
     /// with the ring buffers of `rings` if they fit (and leaves the ones it
     /// used there). Returns whether the result went straight to `positions`
     /// (a final sweep writes there if `direct`); if not, it is in `cur`.
+    /// Stops with [`SmoothError::Interrupted`] when `observe` says so before
+    /// the last block, `positions` then untouched.
+    #[allow(clippy::too_many_arguments, reason = "the run's state, passed down once")]
     fn apply(
         &self,
         applications: usize,
@@ -300,7 +306,8 @@ impl<'m> Smoother<'m> {
         positions: &mut [DVec3],
         rings: &mut Rings,
         direct: bool,
-    ) -> (SmoothReport, bool) {
+        observe: &mut dyn FnMut(Progress) -> ControlFlow<()>,
+    ) -> Result<(SmoothReport, bool), SmoothError> {
         let u = self.uniform();
         let twice_min_area = self.twice_min_area;
         let (mut worst, mut steps) = (0usize, 0usize);
@@ -339,6 +346,10 @@ impl<'m> Smoother<'m> {
                         steps += len;
                     }
                     k += len;
+                    if k < applications && observe(progress(k, applications)).is_break() {
+                        *rings = plan.into_rings();
+                        return Err(interrupted(k, applications));
+                    }
                     continue;
                 }
                 block = 1;
@@ -352,6 +363,10 @@ impl<'m> Smoother<'m> {
                 std::mem::swap(cur, next);
             }
             k += len;
+            if k < applications && observe(progress(k, applications)).is_break() {
+                *rings = plan.into_rings();
+                return Err(interrupted(k, applications));
+            }
         }
         let report = SmoothReport {
             status: if steps == 0 {
@@ -369,8 +384,18 @@ impl<'m> Smoother<'m> {
             degenerate_facets: 0,
         };
         *rings = plan.into_rings();
-        (report, written)
+        Ok((report, written))
     }
+}
+
+/// `done` of `total` steps.
+pub(crate) fn progress(done: usize, total: usize) -> Progress {
+    Progress { done, total }
+}
+
+/// The error of a run its observer stopped after `done` of `total` steps.
+pub(crate) fn interrupted(done: usize, total: usize) -> SmoothError {
+    SmoothError::Interrupted { done, total }
 }
 
 /// The error for the first position that is not finite.
@@ -390,91 +415,6 @@ fn not_finite(positions: &[DVec3]) -> SmoothError {
         parameter: Parameter::Positions,
         value,
     }
-}
-
-/// The scale that brings volume `v1` back to `v0`: none if they do not
-/// have one sign or the factor is not finite.
-fn rescale_factor(v0: f64, v1: f64) -> Result<Option<f64>, VolumeFailure> {
-    if !(v1 != 0.0 && v1.signum() == v0.signum()) {
-        return Err(if v1.is_nan() {
-            VolumeFailure::NotFinite
-        } else {
-            VolumeFailure::SignChanged
-        });
-    }
-    let s = (v0 / v1).cbrt();
-    if s.is_finite() {
-        Ok(Some(s))
-    } else {
-        Err(VolumeFailure::NotFinite)
-    }
-}
-
-/// The bounding-box diagonal of `points` (NaN if one is not finite, 0 for none).
-fn diagonal(points: impl ParallelIterator<Item = DVec3>) -> f64 {
-    let (lo, hi) = points
-        .fold(
-            || (DVec3::INFINITY, DVec3::NEG_INFINITY),
-            |(lo, hi), p| {
-                if p.is_finite() {
-                    (lo.min(p), hi.max(p))
-                } else {
-                    (DVec3::NAN, DVec3::NAN)
-                }
-            },
-        )
-        .reduce(
-            || (DVec3::INFINITY, DVec3::NEG_INFINITY),
-            |(a, b), (c, d)| {
-                if a.is_nan() || c.is_nan() {
-                    (DVec3::NAN, DVec3::NAN)
-                } else {
-                    (a.min(c), b.max(d))
-                }
-            },
-        );
-    if lo.is_nan() {
-        f64::NAN
-    } else if lo.x > hi.x {
-        0.0
-    } else {
-        (hi - lo).length()
-    }
-}
-
-/// The collapse rule of [`Status::Collapsed`]: the smoothed diagonal `d1`
-/// is below [`Status::COLLAPSE`] times the input's `d0`, or not finite.
-fn has_collapsed(d0: f64, d1: f64) -> bool {
-    !d1.is_finite() || d1 < Status::COLLAPSE * d0
-}
-
-/// The facets degenerate at `positions` (doubled area NaN or at most
-/// `twice_min_area`, the rule of the operators), and, if `about` is set, the
-/// signed volume summed about that point, in one pass over the facets. The
-/// chunks are fixed, so the result does not depend on threads.
-fn degenerate_and_volume(
-    facets: &[[u32; 3]],
-    positions: &[DVec3],
-    twice_min_area: f64,
-    about: Option<DVec3>,
-) -> (usize, f64) {
-    let r = about.unwrap_or(DVec3::ZERO);
-    let parts: Vec<(usize, f64)> = facets
-        .par_chunks(1 << 14)
-        .map(|chunk| {
-            chunk.iter().fold((0, 0.0), |(n, v), f| {
-                let [p, q, s] = f.map(|i| positions[i as usize] - r);
-                let twice = (q - p).cross(s - p).length();
-                let bad = twice.is_nan() || twice <= twice_min_area;
-                let v = if about.is_some() { v + p.dot(q.cross(s)) } else { v };
-                (n + usize::from(bad), v)
-            })
-        })
-        .collect();
-    let (n, v) = parts
-        .into_iter()
-        .fold((0, 0.0), |(n, v), (pn, pv)| (n + pn, v + pv));
-    (n, v / 6.0)
 }
 
 /// What a run of the uniform methods keeps for the next.
@@ -508,39 +448,6 @@ pub fn smooth(
     let mut positions = mesh.positions().to_vec();
     let report = smoother.smooth(method, &mut positions)?;
     Ok((positions, report))
-}
-
-/// The signed volume enclosed by the facets, summed about the reference
-/// point `r` (near the surface, for precision), and, if `centroid`, the
-/// area-weighted centroid of the surface. Each chunk of facets sums
-/// `p · (q × s)`, the doubled areas and the doubled areas times the corner
-/// sums (relative to `r`), the divisions come once at the end, and the chunks
-/// are fixed, so the result does not depend on threads.
-fn volume_and_centroid(facets: &[[u32; 3]], positions: &[DVec3], r: DVec3, centroid: bool) -> (f64, DVec3) {
-    let parts: Vec<(f64, f64, DVec3)> = facets
-        .par_chunks(1 << 14)
-        .map(|chunk| {
-            let corners = |f: &[u32; 3]| f.map(|i| positions[i as usize] - r);
-            if !centroid {
-                let v = chunk.iter().map(|f| {
-                    let [p, q, s] = corners(f);
-                    p.dot(q.cross(s))
-                });
-                return (v.sum(), 0.0, DVec3::ZERO);
-            }
-            chunk.iter().fold((0.0, 0.0, DVec3::ZERO), |(v, a, c), f| {
-                let [p, q, s] = corners(f);
-                let twice = (q - p).cross(s - p).length();
-                (v + p.dot(q.cross(s)), a + twice, c + (p + q + s) * twice)
-            })
-        })
-        .collect();
-    let (v, a, c) = parts
-        .into_iter()
-        .fold((0.0, 0.0, DVec3::ZERO), |(v, a, c), (pv, pa, pc)| {
-            (v + pv, a + pa, c + pc)
-        });
-    (v / 6.0, if a > 0.0 { r + c / (3.0 * a) } else { r })
 }
 
 #[cfg(test)]
@@ -589,24 +496,6 @@ mod tests {
             f.push([a, mid, b]);
         }
         Mesh::from_indexed(p, f).expect("a valid mesh")
-    }
-
-    #[test]
-    fn the_rescale_factor_says_why_there_is_none() {
-        assert_eq!(rescale_factor(8.0, 1.0), Ok(Some(2.0)));
-        assert_eq!(rescale_factor(-8.0, -1.0), Ok(Some(2.0)));
-        assert_eq!(rescale_factor(1.0, -1.0), Err(VolumeFailure::SignChanged));
-        assert_eq!(rescale_factor(1.0, 0.0), Err(VolumeFailure::SignChanged));
-        assert_eq!(rescale_factor(1.0, f64::NAN), Err(VolumeFailure::NotFinite));
-        assert_eq!(rescale_factor(1e300, 1e-300), Err(VolumeFailure::NotFinite));
-    }
-
-    #[test]
-    fn the_diagonal_is_the_boxes_and_nan_when_a_point_is_not_finite() {
-        let p = [DVec3::ZERO, DVec3::new(3.0, 4.0, 0.0), DVec3::new(1.0, 1.0, 12.0)];
-        assert_eq!(diagonal(p.par_iter().copied()), 13.0);
-        assert!(diagonal([DVec3::ZERO, DVec3::NAN].into_par_iter()).is_nan());
-        assert!(has_collapsed(1.0, f64::NAN) && has_collapsed(1.0, 1e-7) && !has_collapsed(1.0, 1e-5));
     }
 
     #[test]

@@ -19,6 +19,17 @@ pub enum SurfaceError {
     /// Smoothing refused its parameters.
     #[error(transparent)]
     Smooth(#[from] SmoothError),
+    /// Smoothing blew the surface up ([`Status::Diverged`](surface_smooth::Status::Diverged)):
+    /// the result is not kept.
+    #[error(
+        "smoothing diverged: the surface grew {}, so the parameters amplify some frequency instead of \
+         damping it (for Taubin: |(1 - lambda k)(1 - mu k)| > 1 for some k in [0, 2])",
+        growth_words(*growth)
+    )]
+    Diverged {
+        /// The growth of the bounding-box diagonal (infinite when a coordinate overflowed).
+        growth: f64,
+    },
     /// Sanitizing refused its options.
     #[error(transparent)]
     Sanitize(#[from] SanitizeError),
@@ -54,4 +65,13 @@ pub enum SurfaceError {
         /// 0-based index of the point in the batch.
         index: usize,
     },
+}
+
+/// `3.2e12-fold` or `until a coordinate overflowed`.
+fn growth_words(growth: f64) -> String {
+    if growth.is_finite() {
+        format!("{growth:.2e}-fold")
+    } else {
+        "until a coordinate overflowed".to_string()
+    }
 }

@@ -13,9 +13,13 @@
 //! Either way, everything derived from the old state is dropped, and a
 //! refused call changes nothing.
 
+use std::ops::ControlFlow;
+
 use glam::{DMat3, DVec3};
 use surface_core::{Facet, Mesh, SanitizeOptions, SanitizeReport, VertexMap, WeldOptions, sanitize};
-use surface_smooth::{Method, Operators, SmoothOptions, SmoothReport, Smoother, SmootherCache};
+use surface_smooth::{
+    Method, Operators, Progress, SmoothOptions, SmoothReport, Smoother, SmootherCache, Status,
+};
 
 use crate::derived::Derived;
 use crate::surface::out_of_range;
@@ -100,13 +104,34 @@ impl Surface {
     /// a smoother built afresh, bit for bit.
     ///
     /// # Errors
-    /// [`SurfaceError::Smooth`] for bad parameters; the surface is unchanged.
+    /// [`SurfaceError::Smooth`] for bad parameters, [`SurfaceError::Diverged`]
+    /// for a result that blew up; the surface is then unchanged.
     pub fn smooth(&mut self, method: &Method, options: &SmoothOptions) -> Result<SmoothReport, SurfaceError> {
+        self.smooth_observed(method, options, &mut |_| ControlFlow::Continue(()))
+    }
+
+    /// [`Surface::smooth`], telling `observe` how far the run has come
+    /// (see [`Smoother::smooth_observed`]); when it returns
+    /// [`ControlFlow::Break`], the run stops with
+    /// [`SmoothError::Interrupted`](surface_smooth::SmoothError::Interrupted)
+    /// inside [`SurfaceError::Smooth`] and the surface is unchanged.
+    ///
+    /// # Errors
+    /// As [`Surface::smooth`].
+    pub fn smooth_observed(
+        &mut self,
+        method: &Method,
+        options: &SmoothOptions,
+        observe: &mut dyn FnMut(Progress) -> ControlFlow<()>,
+    ) -> Result<SmoothReport, SurfaceError> {
         let smoother = smoother(&self.mesh, &mut self.smoothing, method, options)?;
         let mut positions = self.mesh.positions().to_vec();
-        let result = smoother.smooth(method, &mut positions);
+        let result = smoother.smooth_observed(method, &mut positions, observe);
         self.smoothing = smoother.into_cache();
         let report = result?;
+        if let Status::Diverged { growth } = report.status {
+            return Err(SurfaceError::Diverged { growth });
+        }
         self.set_positions(&positions)?;
         Ok(report)
     }

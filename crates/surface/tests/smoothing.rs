@@ -48,3 +48,51 @@ fn bad_parameters_change_nothing_and_keep_reuse_exact() {
     fresh.smooth(&Method::default(), &SmoothOptions::NONE).unwrap();
     assert_eq!(s.positions(), fresh.positions());
 }
+
+#[test]
+fn a_diverging_run_is_refused_and_an_interrupted_one_changes_nothing() {
+    use std::ops::ControlFlow;
+    let mut s = Surface::load_from_file(NOISY).unwrap();
+    let before = s.positions().to_vec();
+    let volume = s.volume();
+    // λ = ½ passes the rule at the top of the spectrum, but f(1) = ½(1 − μ) ≫ 1.
+    let blow_up = Method::Taubin(Taubin::new(0.5, -1e10, 3));
+    let err = s.smooth(&blow_up, &SmoothOptions::NONE).unwrap_err();
+    let SurfaceError::Diverged { growth } = err else {
+        panic!("{err:?}");
+    };
+    assert!(growth > 10.0, "{growth}");
+    assert!(
+        err.to_string()
+            .starts_with("smoothing diverged: the surface grew "),
+        "{err}"
+    );
+    assert_eq!((s.positions(), s.volume()), (&before[..], volume));
+    let mut told = 0;
+    let stop = s.smooth_observed(
+        &Method::Taubin(Taubin::DEFAULT.with_iterations(50)),
+        &SmoothOptions::NONE,
+        &mut |p| {
+            told += 1;
+            if p.done >= 10 {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        },
+    );
+    assert!(
+        matches!(
+            stop,
+            Err(SurfaceError::Smooth(SmoothError::Interrupted { total: 100, .. }))
+        ),
+        "{stop:?}"
+    );
+    assert!(told >= 1);
+    assert_eq!((s.positions(), s.volume()), (&before[..], volume));
+    // And the surface smooths as a fresh one afterwards.
+    let mut fresh = Surface::from_indexed(before.clone(), s.facets().to_vec()).unwrap();
+    s.smooth(&Method::default(), &SmoothOptions::NONE).unwrap();
+    fresh.smooth(&Method::default(), &SmoothOptions::NONE).unwrap();
+    assert_eq!(s.positions(), fresh.positions());
+}

@@ -11,6 +11,7 @@ mod cache;
 mod constraints;
 mod operators;
 mod outcomes;
+mod progress;
 mod quality;
 mod stability;
 mod transfer;

@@ -167,3 +167,52 @@ fn the_degenerate_facets_at_the_end_are_counted_by_every_method() {
         );
     }
 }
+
+#[test]
+fn a_taubin_pair_that_passes_the_top_of_the_spectrum_but_blows_up_midway_diverged() {
+    // λ = ½ zeroes f(2), so the k = 2 rule accepts any μ; but a huge |μ|
+    // gives f(1) = ½ (1 − μ) ≫ 1, which compounds with every iteration.
+    let mesh = noisy(&icosphere(3, 1.0), 0.001, 9);
+    let d0 = diagonal(mesh.positions());
+    for (mu, iterations) in [(-1e10, 5), (-1e300, 1), (-3.0, 60)] {
+        let method = Method::Taubin(surface_smooth::Taubin::new(0.5, mu, iterations));
+        for options in [
+            SmoothOptions::NONE,
+            SmoothOptions::NONE.with_preserve_volume(true),
+        ] {
+            let (p, report) = smooth(&mesh, &method, &options).unwrap();
+            let Status::Diverged { growth } = report.status else {
+                panic!("mu {mu}: {:?}", report.status);
+            };
+            let d1 = if p.iter().all(|q| q.is_finite()) {
+                diagonal(&p)
+            } else {
+                f64::INFINITY
+            };
+            assert!(growth > Status::DIVERGENCE, "mu {mu}: growth {growth}");
+            if d1.is_finite() {
+                assert!(
+                    (growth - d1 / d0).abs() <= 1e-12 * growth,
+                    "{growth} vs {}",
+                    d1 / d0
+                );
+            } else {
+                assert_eq!(growth, f64::INFINITY);
+            }
+            assert_eq!(report.volume_scale, None, "a blown-up result is not rescaled");
+            assert_eq!(report.status.as_str(), "diverged");
+        }
+    }
+    // The same λ with a moderate μ is fine.
+    let (_, report) = smooth(
+        &mesh,
+        &Method::Taubin(surface_smooth::Taubin::new(0.5, -0.53, 60)),
+        &SmoothOptions::NONE,
+    )
+    .unwrap();
+    assert!(
+        !matches!(report.status, Status::Diverged { .. }),
+        "{:?}",
+        report.status
+    );
+}
