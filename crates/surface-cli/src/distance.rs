@@ -42,7 +42,7 @@ pub(crate) struct Args {
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
     let phase = crate::progress::Phase::start("reading");
-    let surface = crate::file::load_surface(&args.mesh)?;
+    let surface = crate::file::load_queryable(&args.mesh)?;
     let points = read_points(&args.points)?;
     drop(phase);
     let failed = |e| crate::file::line(&args.mesh, &e);
@@ -84,8 +84,13 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         method = None;
         rows = out.iter().map(|r| r.map(|c| (c.distance(), c))).collect();
     }
-    if rows.iter().any(Option::is_none) {
-        return Err(format!("{}: the mesh has no facets", args.mesh.display()));
+    // A surface with facets has a closest point for every finite point.
+    if let Some(i) = rows.iter().position(Option::is_none) {
+        return Err(format!(
+            "{}: point {}: no closest point",
+            args.points.display(),
+            i + 1
+        ));
     }
     let stdout = std::io::stdout();
     let mut w = BufWriter::new(stdout.lock());

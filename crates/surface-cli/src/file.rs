@@ -24,6 +24,19 @@ pub(crate) fn load_surface(path: &Path) -> Result<Surface, String> {
     load(path, &LoadOptions::STRICT).map(|loaded| loaded.surface)
 }
 
+/// Loads `path` as [`load_surface`] does, refusing a surface without facets
+/// (what `distance` and `winding` measure points against).
+pub(crate) fn load_queryable(path: &Path) -> Result<Surface, String> {
+    let surface = load_surface(path)?;
+    if surface.facet_count() == 0 {
+        return Err(format!(
+            "{}: the surface has no facets: there is nothing to measure the points against",
+            path.display()
+        ));
+    }
+    Ok(surface)
+}
+
 /// Whether `path` names standard output (`-`).
 pub(crate) fn is_stdout(path: &Path) -> bool {
     path.as_os_str() == "-"

@@ -121,5 +121,9 @@ fn print_text(file: &std::path::Path, r: &Value) {
         "   (not closed and oriented: depends on the reference point)"
     };
     println!("  volume      {}{note}", r["volume"]);
-    println!("  bbox        {} .. {}", r["bbox_min"], r["bbox_max"]);
+    if r["bbox_min"].is_null() {
+        println!("  bbox        none: the file holds no facets");
+    } else {
+        println!("  bbox        {} .. {}", r["bbox_min"], r["bbox_max"]);
+    }
 }

@@ -28,6 +28,8 @@ pub(crate) fn read_points(path: &Path) -> Result<Vec<DVec3>, String> {
 
 /// Parses points; the error gives the 1-based line and what is wrong.
 pub(crate) fn parse_points(text: &str) -> Result<Vec<DVec3>, (usize, String)> {
+    // A byte-order mark (some Windows tools write one) opens the text only.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut points = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let content = line.split('#').next().unwrap_or("").trim();
@@ -80,6 +82,15 @@ mod tests {
                 DVec3::new(7.0, 8.0, 0.9)
             ]
         );
+    }
+
+    #[test]
+    fn a_byte_order_mark_may_open_the_text_only() {
+        assert_eq!(
+            parse_points("\u{feff}1 2 3\n").unwrap(),
+            [DVec3::new(1.0, 2.0, 3.0)]
+        );
+        assert_eq!(parse_points("1 2 3\n\u{feff}4 5 6\n").unwrap_err().0, 2);
     }
 
     #[test]

@@ -35,7 +35,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     } else {
         WindingAccuracy::fast(args.beta).map_err(|e| format!("--beta: {e}"))?
     };
-    let surface = crate::file::load_surface(&args.mesh)?;
+    let surface = crate::file::load_queryable(&args.mesh)?;
     let points = read_points(&args.points)?;
     let build = Instant::now();
     surface.prepare(&Prepare::WINDING);

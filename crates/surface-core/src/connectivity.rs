@@ -340,10 +340,15 @@ impl Connectivity {
         self.vertex_count as i64 - self.edges.len() as i64 + self.facet_component.len() as i64
     }
 
-    /// No boundary edges, no non-manifold edges and no collapsed facets.
+    /// At least one facet, no boundary edges, no non-manifold edges and no
+    /// collapsed facets. A surface without facets is not closed: it bounds
+    /// nothing (its volume is 0 and no point is inside it).
     #[must_use]
     pub fn is_closed(&self) -> bool {
-        self.boundary_edges == 0 && self.nonmanifold_edges == 0 && self.collapsed_facets == 0
+        !self.facet_component.is_empty()
+            && self.boundary_edges == 0
+            && self.nonmanifold_edges == 0
+            && self.collapsed_facets == 0
     }
 
     /// No edge is used by three or more facet sides.
@@ -445,6 +450,14 @@ mod tests {
     fn tetra() -> VertexPool {
         let p = vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z];
         VertexPool::from_indexed(p, vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]]).unwrap()
+    }
+
+    #[test]
+    fn a_surface_without_facets_is_not_closed() {
+        let pool = VertexPool::from_indexed(Vec::new(), Vec::new()).unwrap();
+        let c = Connectivity::new(&pool);
+        assert!(!c.is_closed() && c.is_manifold() && c.is_oriented());
+        assert_eq!((c.edge_count(), c.euler_characteristic()), (0, 0));
     }
 
     #[test]
