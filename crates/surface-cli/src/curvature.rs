@@ -31,6 +31,12 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             ));
         }
     };
+    if crate::file::is_same_file(&args.mesh, &args.output) {
+        return Err(format!(
+            "{}: the output is the input surface; curvature would replace it with a table",
+            args.output.display()
+        ));
+    }
     let phase = crate::progress::Phase::start("curvature");
     let surface = crate::file::load_surface(&args.mesh)?;
     let (h, k) = (surface.mean_curvature(), surface.gaussian_curvature());

@@ -37,6 +37,38 @@ pub(crate) fn load_queryable(path: &Path) -> Result<Surface, String> {
     Ok(surface)
 }
 
+/// Whether `output` names the file `input` is, by any path or link (so
+/// that saving replaces the input). Checked before the save, which gives
+/// the path a new file.
+pub(crate) fn is_same_file(input: &Path, output: &Path) -> bool {
+    if is_stdout(output) {
+        return false;
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        match (std::fs::metadata(input), std::fs::metadata(output)) {
+            (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+            _ => false,
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        matches!(
+            (std::fs::canonicalize(input), std::fs::canonicalize(output)),
+            (Ok(a), Ok(b)) if a == b
+        )
+    }
+}
+
+/// Says on stderr that the input `path` was replaced by the output.
+pub(crate) fn note_replaced_input(path: &Path) {
+    eprintln!(
+        "surface: note: {} was both input and output; it was replaced only once the new file was complete",
+        path.display()
+    );
+}
+
 /// Whether `path` names standard output (`-`).
 pub(crate) fn is_stdout(path: &Path) -> bool {
     path.as_os_str() == "-"

@@ -192,7 +192,11 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     } else {
         StlFormat::Binary
     };
+    let replacing = crate::file::is_same_file(&args.input, &args.output);
     crate::file::save(&surface, &args.output, format)?;
+    if replacing {
+        crate::file::note_replaced_input(&args.output);
+    }
     let drift = 100.0 * (after.volume - before.volume) / before.volume;
     // Preserved only if the rescale was made and the volume measured after
     // it is the one before, to the library's tolerance.

@@ -115,6 +115,27 @@ fn the_input_can_be_its_own_output() {
         stl.facets.len()
     );
     assert_eq!(dir.names(), ["part.stl"]);
+    // Smoothing in place says so.
+    let run = surface(&["smooth", s(&part), "-o", s(&part)]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    assert!(
+        text(&run.stderr).contains(&format!("note: {} was both input and output;", s(&part))),
+        "{}",
+        text(&run.stderr)
+    );
+    assert_eq!(dir.names(), ["part.stl"]);
+    // Curvature would replace a surface by a table: refused, nothing changed.
+    let csv = dir.path("part.csv");
+    fs::copy(&part, &csv).unwrap();
+    let before = fs::read(&csv).unwrap();
+    let run = surface(&["curvature", s(&csv), "-o", s(&csv)]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(
+        text(&run.stderr).contains("the output is the input surface"),
+        "{}",
+        text(&run.stderr)
+    );
+    assert_eq!(fs::read(&csv).unwrap(), before);
 }
 
 #[cfg(unix)]
