@@ -60,8 +60,9 @@ pub use measure::{Aabb, Measures};
 pub use mesh::{Mesh, TopologyId};
 pub use sanitize::{SanitizeError, SanitizeOptions, SanitizeReport, Sanitized, sanitize};
 pub use stl::{
-    ReadOptions, ReadWarning, Recovery, Solid, StlError, StlErrorKind, StlFile, StlFormat, WriteError,
-    read_stl, read_stl_as, read_stl_bytes, read_stl_bytes_as, read_stl_from, write_stl,
+    Compression, ReadOptions, ReadWarning, Recovery, Solid, StlError, StlErrorKind, StlFile, StlFormat,
+    WriteError, read_stl, read_stl_as, read_stl_bytes, read_stl_bytes_as, read_stl_from,
+    read_stl_with_compression, write_stl,
 };
 pub use vertex_map::VertexMap;
 pub use weld::{PoolError, VertexPool, WeldOptions};

@@ -22,12 +22,33 @@
 //!    bytes (some writers append a newline); this gives [`ReadWarning::TrailingBytes`].
 //! 4. Anything shorter is [`StlErrorKind::Empty`] or [`StlErrorKind::UnknownFormat`].
 //!
+//! # Bounded input
+//! A regular file is read to its size (a binary file whose length matches its
+//! count is streamed in blocks; anything else is read whole into a buffer
+//! reserved at the file's size). Any other input, whose size is not known in
+//! advance (a pipe, standard input through [`read_stl_from`], a device such as
+//! `/dev/zero`), is read at most [`ReadOptions::max_bytes`] bytes (8 GiB unless
+//! changed with [`ReadOptions::with_max_bytes`]) into a buffer that grows as
+//! the bytes come and never past that limit; one byte more is
+//! [`StlErrorKind::TooLong`]. Nothing is ever allocated for the facet count
+//! of a binary header beyond the whole records actually present.
+//!
+//! # Gzip
+//! An input starting with the gzip magic bytes `1f 8b` (a `.stl.gz` file,
+//! whatever its name) is decompressed first, and detection runs on the
+//! decompressed bytes; [`read_stl_with_compression`] tells that it was gzip.
+//! The decompressed size is bounded by the same [`ReadOptions::max_bytes`]
+//! (a gzip bomb is [`StlErrorKind::TooLong`]), and a corrupt stream is
+//! [`StlErrorKind::Gzip`]. A file whose length matches its binary count is
+//! binary even if its header starts with those two bytes.
+//!
 //! Stored normals are ignored: normals are always recomputed from the corners.
 //! Non-finite coordinates are rejected with the facet index
 //! ([`StlErrorKind::NonFinite`]); the lenient reading drops those facets instead.
 
 mod ascii;
 mod binary;
+mod input;
 mod write;
 
 use std::error::Error;
@@ -39,6 +60,7 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 
+pub use input::Compression;
 pub use write::{WriteError, write_stl, write_stl_to};
 
 /// The two encodings of STL.
@@ -77,22 +99,49 @@ pub enum Recovery {
     Lenient,
 }
 
-/// Options of the STL readers; use a preset.
+/// Options of the STL readers; use a preset, changed with
+/// [`with_max_bytes`](Self::with_max_bytes).
+///
+/// ```
+/// use surface_core::ReadOptions;
+///
+/// let options = ReadOptions::LENIENT.with_max_bytes(512 << 20);
+/// assert_eq!(options.max_bytes, 512 << 20);
+/// assert_eq!(ReadOptions::STRICT.max_bytes, ReadOptions::DEFAULT_MAX_BYTES);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct ReadOptions {
     /// What to do on a broken file.
     pub recovery: Recovery,
+    /// The most bytes read from an input of unknown size (a pipe, standard
+    /// input, a device) and the most a gzip stream may decompress to; past it
+    /// the reading is [`StlErrorKind::TooLong`]. A regular file is read to its
+    /// size whatever this is. [`DEFAULT_MAX_BYTES`](Self::DEFAULT_MAX_BYTES)
+    /// in the presets.
+    pub max_bytes: u64,
 }
 
 impl ReadOptions {
+    /// The presets' [`max_bytes`](Self::max_bytes): 8 GiB, a binary STL of
+    /// about 170 million facets.
+    pub const DEFAULT_MAX_BYTES: u64 = 8 << 30;
     /// Errors on the first problem.
     pub const STRICT: Self = Self {
         recovery: Recovery::Strict,
+        max_bytes: Self::DEFAULT_MAX_BYTES,
     };
     /// Reads what can be read and reports what was skipped.
     pub const LENIENT: Self = Self {
         recovery: Recovery::Lenient,
+        ..Self::STRICT
     };
+
+    /// These options, reading at most `max_bytes` from an input of unknown
+    /// size or out of a gzip stream (see [`max_bytes`](Self::max_bytes)).
+    #[must_use]
+    pub const fn with_max_bytes(self, max_bytes: u64) -> Self {
+        Self { max_bytes, ..self }
+    }
 
     /// [`Self::STRICT`].
     #[must_use]
@@ -314,6 +363,23 @@ pub enum StlErrorKind {
         /// The line of the facet's `endloop` (ASCII).
         line: Option<usize>,
     },
+    /// An input of unknown size, or the decompressed contents of a gzip
+    /// stream, goes on past [`ReadOptions::max_bytes`]; raise it with
+    /// [`ReadOptions::with_max_bytes`] to read such an input.
+    #[error(
+        "{} past the limit of {limit} bytes; raise it with ReadOptions::with_max_bytes",
+        if *decompressed { "the gzip stream decompresses" } else { "the input (of unknown size) goes on" }
+    )]
+    TooLong {
+        /// The limit, [`ReadOptions::max_bytes`].
+        limit: u64,
+        /// Whether the limit was met decompressing a gzip stream.
+        decompressed: bool,
+    },
+    /// The input starts as gzip but does not decompress; the error of the
+    /// decompressor is the [`source`](Error::source).
+    #[error("cannot decompress the gzip stream")]
+    Gzip(#[source] io::Error),
     /// More facets than 32-bit indices can address.
     #[error("{facets} facets: more than this library's limit of 2^32 - 1")]
     TooLarge {
@@ -324,50 +390,136 @@ pub enum StlErrorKind {
 
 /// Reads an STL file, detecting its format (see the module docs).
 ///
-/// Binary files are streamed in fixed-size blocks; ASCII files are read whole.
+/// Binary files are streamed in fixed-size blocks; ASCII files are read
+/// whole; inputs that are not regular files are bounded by
+/// [`ReadOptions::max_bytes`]; gzip is decompressed.
 ///
 /// # Errors
 /// [`StlError`] naming the file and the problem.
 pub fn read_stl(path: impl AsRef<Path>, options: ReadOptions) -> Result<StlFile, StlError> {
-    let path = path.as_ref();
-    read_path(path, options).map_err(|e| e.with_path(path))
+    read_stl_with_compression(path, None, options).map(|(stl, _)| stl)
 }
 
-fn read_path(path: &Path, options: ReadOptions) -> Result<StlFile, StlError> {
+/// Reads an STL file as [`read_stl`] does (`format: None`) or as
+/// [`read_stl_as`] does (`Some(format)`), also telling whether it was
+/// gzip-compressed.
+///
+/// # Errors
+/// [`StlError`] naming the file and the problem.
+pub fn read_stl_with_compression(
+    path: impl AsRef<Path>,
+    format: Option<StlFormat>,
+    options: ReadOptions,
+) -> Result<(StlFile, Compression), StlError> {
+    let path = path.as_ref();
+    read_path(path, format, options).map_err(|e| e.with_path(path))
+}
+
+fn read_path(
+    path: &Path,
+    format: Option<StlFormat>,
+    options: ReadOptions,
+) -> Result<(StlFile, Compression), StlError> {
     let mut file = File::open(path).map_err(StlErrorKind::Io)?;
-    let len = file.metadata().map_err(StlErrorKind::Io)?.len();
-    if len >= 84 {
+    let (size, limit) = input::bounds(&file, options).map_err(StlErrorKind::Io)?;
+    let mut start = Vec::new();
+    if let Some(len) = size.filter(|&len| len >= 84 && format != Some(StlFormat::Ascii)) {
         let mut head = [0u8; 84];
         file.read_exact(&mut head).map_err(StlErrorKind::Io)?;
         let count = binary::declared_count(&head);
         if binary::exact_binary_len(count) == Some(len) {
-            return binary::read_stream(&head, count, &mut file, options);
+            let stl = binary::read_stream(&head, count, &mut file, options)?;
+            return Ok((stl, Compression::None));
         }
-        let mut bytes = Vec::with_capacity(usize::try_from(len).unwrap_or(0));
-        bytes.extend_from_slice(&head);
-        file.read_to_end(&mut bytes).map_err(StlErrorKind::Io)?;
-        return read_stl_bytes(&bytes, options);
+        start.extend_from_slice(&head);
     }
-    let mut bytes = Vec::new();
-    file.read_to_end(&mut bytes).map_err(StlErrorKind::Io)?;
-    read_stl_bytes(&bytes, options)
+    let bytes = input::read_rest(&mut file, start, size.unwrap_or(0), limit)?;
+    read_bytes(&bytes, format, options)
 }
 
-/// Reads STL from any reader (read to its end first, since detection needs the length).
+/// Reads STL from any reader: at most [`ReadOptions::max_bytes`] bytes, read
+/// to the end first, since detection needs the length; gzip is decompressed.
 ///
 /// # Errors
-/// [`StlError`] naming the problem.
-pub fn read_stl_from(mut reader: impl Read, options: ReadOptions) -> Result<StlFile, StlError> {
-    let mut bytes = Vec::new();
-    reader.read_to_end(&mut bytes).map_err(StlErrorKind::Io)?;
-    read_stl_bytes(&bytes, options)
+/// [`StlError`] naming the problem; [`StlErrorKind::TooLong`] for a reader
+/// that goes on past the limit.
+pub fn read_stl_from(reader: impl Read, options: ReadOptions) -> Result<StlFile, StlError> {
+    let bytes = input::read_rest(reader, Vec::new(), 0, options.max_bytes)?;
+    read_bytes(&bytes, None, options).map(|(stl, _)| stl)
 }
 
-/// Reads STL from bytes in memory.
+/// Reads STL from bytes in memory (decompressing gzip, at most
+/// [`ReadOptions::max_bytes`] of it).
 ///
 /// # Errors
 /// [`StlError`] naming the problem.
 pub fn read_stl_bytes(bytes: &[u8], options: ReadOptions) -> Result<StlFile, StlError> {
+    read_bytes(bytes, None, options).map(|(stl, _)| stl)
+}
+
+/// Reads an STL file as the given format, skipping detection (for a file
+/// whose extension or origin says what it is, or to see why detection
+/// disagrees); bounded and decompressed as [`read_stl`] is.
+///
+/// # Errors
+/// [`StlError`] naming the file and the problem.
+pub fn read_stl_as(
+    path: impl AsRef<Path>,
+    format: StlFormat,
+    options: ReadOptions,
+) -> Result<StlFile, StlError> {
+    read_stl_with_compression(path, Some(format), options).map(|(stl, _)| stl)
+}
+
+/// Reads STL bytes as the given format, skipping detection (decompressing
+/// gzip first).
+///
+/// # Errors
+/// [`StlError`] naming the problem.
+pub fn read_stl_bytes_as(bytes: &[u8], format: StlFormat, options: ReadOptions) -> Result<StlFile, StlError> {
+    read_bytes(bytes, Some(format), options).map(|(stl, _)| stl)
+}
+
+/// Decompresses gzip, then reads as `format` or as detected.
+fn read_bytes(
+    bytes: &[u8],
+    format: Option<StlFormat>,
+    options: ReadOptions,
+) -> Result<(StlFile, Compression), StlError> {
+    if !input::is_gzip(bytes) {
+        return read_plain(bytes, format, options).map(|stl| (stl, Compression::None));
+    }
+    let plain = input::gunzip(bytes, options.max_bytes)?;
+    if input::is_gzip(&plain) {
+        let nested = io::Error::new(
+            io::ErrorKind::InvalidData,
+            "it holds another gzip stream: decompress the file first",
+        );
+        return Err(StlErrorKind::Gzip(nested).into());
+    }
+    read_plain(&plain, format, options).map(|stl| (stl, Compression::Gzip))
+}
+
+fn read_plain(bytes: &[u8], format: Option<StlFormat>, options: ReadOptions) -> Result<StlFile, StlError> {
+    match format {
+        None => read_detected(bytes, options),
+        Some(StlFormat::Ascii) => ascii::read(bytes, options),
+        Some(StlFormat::Binary) if bytes.len() < 84 => Err(StlErrorKind::UnknownFormat {
+            bytes: bytes.len() as u64,
+        }
+        .into()),
+        Some(StlFormat::Binary) => {
+            let count = binary::declared_count(bytes);
+            if binary::exact_binary_len(count) == Some(bytes.len() as u64) {
+                binary::read_exact(bytes, count, options)
+            } else {
+                binary::read_mismatched(bytes, count, options)
+            }
+        }
+    }
+}
+
+fn read_detected(bytes: &[u8], options: ReadOptions) -> Result<StlFile, StlError> {
     match detect(bytes) {
         Detected::Binary { count } => binary::read_exact(bytes, count, options),
         Detected::Ascii => ascii::read(bytes, options),
@@ -377,44 +529,6 @@ pub fn read_stl_bytes(bytes: &[u8], options: ReadOptions) -> Result<StlFile, Stl
             bytes: bytes.len() as u64,
         }
         .into()),
-    }
-}
-
-/// Reads an STL file as the given format, skipping detection (for a file
-/// whose extension or origin says what it is, or to see why detection
-/// disagrees).
-///
-/// # Errors
-/// [`StlError`] naming the file and the problem.
-pub fn read_stl_as(
-    path: impl AsRef<Path>,
-    format: StlFormat,
-    options: ReadOptions,
-) -> Result<StlFile, StlError> {
-    let path = path.as_ref();
-    let bytes = std::fs::read(path).map_err(|e| StlError::from(StlErrorKind::Io(e)).with_path(path))?;
-    read_stl_bytes_as(&bytes, format, options).map_err(|e| e.with_path(path))
-}
-
-/// Reads STL bytes as the given format, skipping detection.
-///
-/// # Errors
-/// [`StlError`] naming the problem.
-pub fn read_stl_bytes_as(bytes: &[u8], format: StlFormat, options: ReadOptions) -> Result<StlFile, StlError> {
-    match format {
-        StlFormat::Ascii => ascii::read(bytes, options),
-        StlFormat::Binary if bytes.len() < 84 => Err(StlErrorKind::UnknownFormat {
-            bytes: bytes.len() as u64,
-        }
-        .into()),
-        StlFormat::Binary => {
-            let count = binary::declared_count(bytes);
-            if binary::exact_binary_len(count) == Some(bytes.len() as u64) {
-                binary::read_exact(bytes, count, options)
-            } else {
-                binary::read_mismatched(bytes, count, options)
-            }
-        }
     }
 }
 
