@@ -63,8 +63,8 @@ pub mod prelude {
         BuildError, ClosestPoint, QueryError, SignMethod, SignOptions, SignedClosestPoint, WindingAccuracy,
     };
     pub use crate::core::{
-        Facet, PoolError, ReadOptions, ReadWarning, SanitizeError, SanitizeOptions, Solid, StlError,
-        StlFormat, VertexMap, WeldOptions, WriteError,
+        Compression, Facet, PoolError, ReadOptions, ReadWarning, SanitizeError, SanitizeOptions, Solid,
+        StlError, StlFormat, VertexMap, WeldOptions, WriteError,
     };
     pub use crate::glam::{DMat3, DQuat, DVec3};
     pub use crate::smooth::{Boundary, Explicit, Implicit, Method, SmoothError, SmoothOptions, Taubin};

@@ -6,15 +6,17 @@ use std::path::Path;
 
 use glam::Vec3;
 use surface_core::{
-    Mesh, PoolError, ReadOptions, ReadWarning, Solid, StlFile, StlFormat, WeldOptions, read_stl, read_stl_as,
+    Compression, Mesh, PoolError, ReadOptions, ReadWarning, Solid, StlFile, StlFormat, WeldOptions,
+    read_stl_with_compression,
 };
 
 use crate::{Surface, SurfaceError};
 
 /// How [`Surface::load`] reads and welds a file: a preset
 /// ([`STRICT`](Self::STRICT), [`LENIENT`](Self::LENIENT)), changed with
-/// [`with_format`](Self::with_format), [`with_weld`](Self::with_weld) or
-/// [`without_weld`](Self::without_weld).
+/// [`with_format`](Self::with_format), [`with_weld`](Self::with_weld),
+/// [`without_weld`](Self::without_weld) or
+/// [`with_max_bytes`](Self::with_max_bytes).
 ///
 /// ```
 /// use surface::prelude::*;
@@ -28,7 +30,9 @@ use crate::{Surface, SurfaceError};
 #[non_exhaustive]
 pub struct LoadOptions {
     /// Strict (the first problem is an error) or lenient (what can be read
-    /// is read, and each thing skipped is a [`ReadWarning`]).
+    /// is read, and each thing skipped is a [`ReadWarning`]), and the most
+    /// bytes read from an input of unknown size or out of a gzip stream
+    /// ([`ReadOptions::max_bytes`]).
     pub read: ReadOptions,
     /// `None`: the format is detected (see [`surface_core::stl`]);
     /// `Some(format)`: the file is read as `format`.
@@ -72,6 +76,18 @@ impl LoadOptions {
         }
     }
 
+    /// These options, reading at most `max_bytes` from an input of unknown
+    /// size (a pipe, a device) or out of a gzip stream (see
+    /// [`ReadOptions::max_bytes`]); past it the load fails with
+    /// [`StlErrorKind::TooLong`](surface_core::StlErrorKind::TooLong).
+    #[must_use]
+    pub const fn with_max_bytes(self, max_bytes: u64) -> Self {
+        Self {
+            read: self.read.with_max_bytes(max_bytes),
+            ..self
+        }
+    }
+
     /// These options without welding: every facet corner is a vertex of
     /// its own (see [`weld`](Self::weld)).
     #[must_use]
@@ -106,6 +122,8 @@ pub struct Loaded {
     pub solids: Vec<Solid>,
     /// What the reading went past (empty for a clean file).
     pub warnings: Vec<ReadWarning>,
+    /// Whether the file was gzip-compressed (and decompressed to be read).
+    pub compression: Compression,
     /// How many facets the reading gave: the surface's facet count.
     pub facets_read: usize,
 }
@@ -120,20 +138,20 @@ impl Surface {
     /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/bunny.stl");
     /// let loaded = Surface::load(path, &LoadOptions::STRICT)?;
     /// assert_eq!(loaded.format, StlFormat::Binary);
+    /// assert_eq!(loaded.compression, Compression::None);
     /// assert_eq!(loaded.facets_read, loaded.surface.facet_count());
     /// assert!(loaded.warnings.is_empty());
     /// # Ok::<(), surface::SurfaceError>(())
     /// ```
     ///
     /// # Errors
-    /// [`SurfaceError::Read`] naming the file and the problem;
+    /// [`SurfaceError::Read`] naming the file and the problem (among them
+    /// an input of unknown size or a gzip stream longer than
+    /// [`ReadOptions::max_bytes`]);
     /// [`SurfaceError::Mesh`] for a bad weld tolerance or too many facets.
     pub fn load(path: impl AsRef<Path>, options: &LoadOptions) -> Result<Loaded, SurfaceError> {
         let path = path.as_ref();
-        let stl = match options.format {
-            None => read_stl(path, options.read)?,
-            Some(format) => read_stl_as(path, format, options.read)?,
-        };
+        let (stl, compression) = read_stl_with_compression(path, options.format, options.read)?;
         let mesh = match &options.weld {
             Some(weld) => Mesh::from_stl(&stl, weld)?,
             None => unwelded(&stl.facets)?,
@@ -152,6 +170,7 @@ impl Surface {
             format,
             solids,
             warnings,
+            compression,
             facets_read,
         })
     }

@@ -223,3 +223,45 @@ fn the_fixture_loads_as_binary_without_warnings() {
         loaded.surface.mesh()
     );
 }
+
+#[test]
+fn a_gzip_file_loads_as_the_plain_file_and_says_it_was_gzip() {
+    use std::io::Write;
+    let plain_path = surface_testkit::fixture("bunny.stl");
+    let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+    e.write_all(&std::fs::read(&plain_path).unwrap()).unwrap();
+    let dir = std::env::temp_dir().join(format!("surface-load-gzip-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bunny.stl.gz");
+    std::fs::write(&path, e.finish().unwrap()).unwrap();
+    let plain = Surface::load(&plain_path, &LoadOptions::STRICT).unwrap();
+    let packed = Surface::load(&path, &LoadOptions::STRICT).unwrap();
+    assert_eq!(
+        (plain.compression, packed.compression),
+        (Compression::None, Compression::Gzip)
+    );
+    assert_eq!(packed.surface.positions(), plain.surface.positions());
+    assert_eq!(packed.surface.facets(), plain.surface.facets());
+    assert_eq!(
+        (packed.format, packed.facets_read),
+        (plain.format, plain.facets_read)
+    );
+    // The limit of the options reaches the reader: the decompressed bytes
+    // are more than 1000.
+    let err = Surface::load(&path, &LoadOptions::STRICT.with_max_bytes(1000)).unwrap_err();
+    let SurfaceError::Read(read) = &err else {
+        panic!("{err}")
+    };
+    assert!(
+        matches!(
+            read.kind(),
+            surface::core::StlErrorKind::TooLong {
+                limit: 1000,
+                decompressed: true
+            }
+        ),
+        "{err}"
+    );
+    assert!(err.to_string().starts_with(&path.display().to_string()), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
