@@ -28,6 +28,8 @@ pub(crate) struct Args {
     /// Read what can be read from a broken file.
     #[arg(long)]
     lenient: bool,
+    #[command(flatten)]
+    limits: crate::file::Limits,
 }
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
@@ -38,7 +40,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     };
     // Unwelded: every corner is written back as read, f32 -> f64 -> f32
     // being exact, down to the sign of a zero (which welding merges).
-    let mut loaded = crate::file::load(&args.input, &options.without_weld())?;
+    let mut loaded = crate::file::load(&args.input, &options.without_weld(), args.limits)?;
     for w in &loaded.warnings {
         eprintln!("surface: warning: {}: {w}", args.input.display());
     }

@@ -16,6 +16,8 @@ pub(crate) struct Args {
     /// `-` writes CSV to standard output.
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
+    #[command(flatten)]
+    limits: crate::file::Limits,
 }
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
@@ -32,7 +34,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         }
     };
     let phase = crate::progress::Phase::start("curvature");
-    let surface = crate::file::load_surface(&args.mesh)?;
+    let surface = crate::file::load_surface(&args.mesh, args.limits)?;
     let (h, k) = (surface.mean_curvature(), surface.gaussian_curvature());
     let written = crate::file::write_output(&args.output, |w| {
         if ply {

@@ -38,12 +38,14 @@ pub(crate) struct Args {
     /// Print {"build_seconds", "query_seconds", ...} as one JSON object to stderr.
     #[arg(long)]
     timings: bool,
+    #[command(flatten)]
+    limits: crate::file::Limits,
 }
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
     let phase = crate::progress::Phase::start("reading");
-    let surface = crate::file::load_surface(&args.mesh)?;
-    let points = read_points(&args.points)?;
+    let surface = crate::file::load_surface(&args.mesh, args.limits)?;
+    let points = read_points(&args.points, args.limits.max_bytes)?;
     drop(phase);
     let failed = |e| crate::file::line(&args.mesh, &e);
     let rows: Vec<Option<(f64, ClosestPoint)>>;

@@ -3,25 +3,73 @@
 //! [`write_atomically`]), the one line a failure of the facade becomes, and
 //! the removal of a save's temporary file on `SIGINT`/`SIGTERM`.
 //!
-//! An output named `-` is standard output.
+//! An output named `-` is standard output. An input of unknown size (a
+//! pipe, a device, standard input of the points) is read at most
+//! `--max-bytes` ([`Limits`]).
 
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use surface::core::output::{OutputError, write_atomically};
-use surface::core::{StlFormat, WriteError};
+use surface::core::{StlErrorKind, StlFormat, WriteError};
 use surface::{LoadOptions, Loaded, Surface, SurfaceError};
 
 use crate::chain::one_line;
 
-/// Loads `path` as `options` say, with what the reading found.
-pub(crate) fn load(path: &Path, options: &LoadOptions) -> Result<Loaded, String> {
-    Surface::load(path, options).map_err(|e| line(path, &e))
+/// The option of every subcommand that reads: how much of an input of
+/// unknown size it reads.
+#[derive(Clone, Copy, Debug, clap::Args)]
+pub(crate) struct Limits {
+    /// Read at most BYTES (suffixes K, M, G, T: powers of 1024) from a pipe,
+    /// a device or standard input, or out of a gzip file.
+    #[arg(long, value_name = "BYTES", default_value = "8G", value_parser = parse_bytes)]
+    pub(crate) max_bytes: u64,
+}
+
+/// `1000000`, `64K`, `512M`, `8G`, `1T` (powers of 1024, any case) as bytes.
+fn parse_bytes(text: &str) -> Result<u64, String> {
+    let bad = || format!("`{text}` is not a number of bytes such as 1000000, 512M or 8G");
+    let (digits, shift) = match text.char_indices().last() {
+        Some((at, c)) if c.is_ascii_alphabetic() => {
+            let shift = match c.to_ascii_uppercase() {
+                'K' => 10,
+                'M' => 20,
+                'G' => 30,
+                'T' => 40,
+                _ => return Err(bad()),
+            };
+            (&text[..at], shift)
+        }
+        _ => (text, 0),
+    };
+    if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return Err(bad());
+    }
+    let n: u64 = digits.parse().map_err(|_| bad())?;
+    n.checked_mul(1 << shift)
+        .ok_or_else(|| format!("`{text}` is more than {} bytes", u64::MAX))
+}
+
+/// Loads `path` as `options` say, read as `limits` allow, with what the
+/// reading found.
+pub(crate) fn load(path: &Path, options: &LoadOptions, limits: Limits) -> Result<Loaded, String> {
+    Surface::load(path, &options.with_max_bytes(limits.max_bytes)).map_err(|e| line(path, &e))
 }
 
 /// Loads `path` strictly, welded exactly: the surface alone.
-pub(crate) fn load_surface(path: &Path) -> Result<Surface, String> {
-    load(path, &LoadOptions::STRICT).map(|loaded| loaded.surface)
+pub(crate) fn load_surface(path: &Path, limits: Limits) -> Result<Surface, String> {
+    load(path, &LoadOptions::STRICT, limits).map(|loaded| loaded.surface)
+}
+
+/// What an input past `--max-bytes` says, `decompressed` when the limit was
+/// met decompressing gzip.
+pub(crate) fn too_long(limit: u64, decompressed: bool) -> String {
+    let what = if decompressed {
+        "the gzip stream decompresses"
+    } else {
+        "the input (of unknown size) goes on"
+    };
+    format!("{what} past the limit of {limit} bytes; raise it with --max-bytes BYTES")
 }
 
 /// Whether `path` names standard output (`-`).
@@ -87,6 +135,12 @@ pub(crate) fn remove_temporary_files_on_signals() {
 /// ([`one_line`]), after `path` (the file it is about) unless the error
 /// names its file itself.
 pub(crate) fn line(path: &Path, e: &SurfaceError) -> String {
+    if let SurfaceError::Read(read) = e {
+        if let StlErrorKind::TooLong { limit, decompressed } = *read.kind() {
+            let file = read.path().unwrap_or(path);
+            return format!("{}: {}", file.display(), too_long(limit, decompressed));
+        }
+    }
     let names_its_file = match e {
         SurfaceError::Read(read) => read.path().is_some(),
         SurfaceError::Write(WriteError::Io { .. }) => true,
@@ -102,9 +156,29 @@ pub(crate) fn line(path: &Path, e: &SurfaceError) -> String {
 #[cfg(test)]
 mod tests {
     use surface::core::PoolError;
+    use surface::core::ReadOptions;
     use surface::core::WeldOptions;
 
     use super::*;
+
+    const DEFAULT: Limits = Limits {
+        max_bytes: ReadOptions::DEFAULT_MAX_BYTES,
+    };
+
+    #[test]
+    fn byte_counts_take_binary_suffixes() {
+        assert_eq!(parse_bytes("1000000"), Ok(1_000_000));
+        assert_eq!(parse_bytes("0"), Ok(0));
+        assert_eq!(parse_bytes("64k"), Ok(64 << 10));
+        assert_eq!(parse_bytes("512M"), Ok(512 << 20));
+        assert_eq!(parse_bytes("8G"), Ok(ReadOptions::DEFAULT_MAX_BYTES));
+        assert_eq!(parse_bytes("2T"), Ok(2 << 40));
+        for bad in ["", "G", "1.5G", "-1", "8GB", "8X", " 8", "1e6"] {
+            let err = parse_bytes(bad).unwrap_err();
+            assert!(err.contains("not a number of bytes"), "{bad}: {err}");
+        }
+        assert!(parse_bytes("99999999999T").unwrap_err().contains("more than"));
+    }
 
     #[test]
     fn an_error_naming_no_file_is_put_after_the_file() {
@@ -122,7 +196,7 @@ mod tests {
     fn a_failed_load_names_the_file_once() {
         let bunny = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/bunny.stl");
         let options = LoadOptions::STRICT.with_weld(WeldOptions::tolerance(f64::NAN));
-        let line = load(&bunny, &options).unwrap_err();
+        let line = load(&bunny, &options, DEFAULT).unwrap_err();
         assert_eq!(
             line,
             format!(
@@ -131,7 +205,7 @@ mod tests {
             )
         );
         let missing = Path::new("/nonexistent-surface-dir/part.stl");
-        let line = load_surface(missing).unwrap_err();
+        let line = load_surface(missing, DEFAULT).unwrap_err();
         assert_eq!(line.matches(missing.to_str().unwrap()).count(), 1, "{line}");
         assert!(
             line.starts_with("/nonexistent-surface-dir/part.stl: cannot read: "),

@@ -9,7 +9,8 @@ use surface::{LoadOptions, Loaded};
 /// Arguments of `surface info`.
 #[derive(clap::Args)]
 pub(crate) struct Args {
-    /// The STL file (ASCII or binary; the format is detected).
+    /// The STL file (ASCII or binary, the format detected; gzip-compressed
+    /// files are read too).
     file: PathBuf,
     /// Print one JSON object instead of a summary.
     #[arg(long)]
@@ -20,6 +21,8 @@ pub(crate) struct Args {
     /// Read what can be read from a broken file and report what was skipped.
     #[arg(long)]
     lenient: bool,
+    #[command(flatten)]
+    limits: crate::file::Limits,
 }
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
@@ -34,7 +37,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         LoadOptions::STRICT
     };
     let phase = crate::progress::Phase::start("reading");
-    let loaded = crate::file::load(&args.file, &options.with_weld(weld))?;
+    let loaded = crate::file::load(&args.file, &options.with_weld(weld), args.limits)?;
     let report = summary(&loaded);
     drop(phase);
     if args.json {
@@ -59,6 +62,7 @@ fn summary(loaded: &Loaded) -> Value {
     };
     json!({
         "format": loaded.format.as_str(),
+        "compression": loaded.compression.as_str(),
         "solids": loaded.solids.iter().map(|s| s.name.as_str()).collect::<Vec<_>>(),
         "faces": surface.facet_count(),
         "vertices": surface.vertex_count(),
@@ -86,8 +90,13 @@ fn summary(loaded: &Loaded) -> Value {
 fn print_text(file: &std::path::Path, r: &Value) {
     let yes = |k: &str| if r[k].as_bool() == Some(true) { "yes" } else { "no" };
     println!("{}", file.display());
+    let gzip = if r["compression"] == "gzip" {
+        ", gzip-compressed"
+    } else {
+        ""
+    };
     println!(
-        "  format      {} ({} solid(s): {})",
+        "  format      {}{gzip} ({} solid(s): {})",
         r["format"].as_str().unwrap_or(""),
         r["solids"].as_array().map_or(0, Vec::len),
         r["solids"]

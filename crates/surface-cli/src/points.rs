@@ -1,29 +1,52 @@
 //! The points files of `surface distance` and `surface winding`: one point
 //! per line as `x y z` or `x,y,z` (spaces, tabs or commas, with optional
 //! spaces around commas), blank lines and `#` comments skipped; `-` reads
-//! standard input.
+//! standard input. A regular file is read to its size; standard input or
+//! any other input of unknown size at most `--max-bytes`.
 
+use std::fs::File;
 use std::io::Read;
 use std::path::Path;
 
 use surface::glam::DVec3;
 
-/// Reads the points of `path` (`-` for standard input).
+/// Reads the points of `path` (`-` for standard input), at most `max_bytes`
+/// of an input of unknown size.
 ///
 /// # Errors
-/// A message naming the file and the 1-based line of the first bad line, or
-/// the I/O error.
-pub(crate) fn read_points(path: &Path) -> Result<Vec<DVec3>, String> {
-    let name = path.display();
-    let mut text = String::new();
-    if path.as_os_str() == "-" {
-        std::io::stdin()
-            .read_to_string(&mut text)
-            .map_err(|e| format!("standard input: {e}"))?;
+/// A message naming the file and the 1-based line of the first bad line,
+/// the limit, or the I/O error.
+pub(crate) fn read_points(path: &Path, max_bytes: u64) -> Result<Vec<DVec3>, String> {
+    let stdin = path.as_os_str() == "-";
+    let name = if stdin {
+        "standard input".to_string()
     } else {
-        text = std::fs::read_to_string(path).map_err(|e| format!("{name}: {e}"))?;
+        path.display().to_string()
+    };
+    let bytes = if stdin {
+        read_at_most(std::io::stdin().lock(), max_bytes)
+    } else {
+        File::open(path).and_then(|file| {
+            if file.metadata()?.is_file() {
+                let mut bytes = Vec::new();
+                (&file).read_to_end(&mut bytes).map(|_| Some(bytes))
+            } else {
+                read_at_most(file, max_bytes)
+            }
+        })
     }
+    .map_err(|e| format!("{name}: {e}"))?
+    .ok_or_else(|| format!("{name}: {}", crate::file::too_long(max_bytes, false)))?;
+    let text = String::from_utf8(bytes).map_err(|_| format!("{name}: stream did not contain valid UTF-8"))?;
     parse_points(&text).map_err(|(line, why)| format!("{name}: line {line}: {why}"))
+}
+
+/// All of `reader` if it holds at most `limit` bytes, else `None` (having
+/// read `limit + 1`).
+fn read_at_most(reader: impl Read, limit: u64) -> std::io::Result<Option<Vec<u8>>> {
+    let mut bytes = Vec::new();
+    reader.take(limit.saturating_add(1)).read_to_end(&mut bytes)?;
+    Ok((bytes.len() as u64 <= limit).then_some(bytes))
 }
 
 /// Parses points; the error gives the 1-based line and what is wrong.
@@ -80,6 +103,13 @@ mod tests {
                 DVec3::new(7.0, 8.0, 0.9)
             ]
         );
+    }
+
+    #[test]
+    fn an_input_past_the_limit_is_refused() {
+        assert_eq!(read_at_most(&b"1 2 3\n"[..], 6).unwrap().unwrap(), b"1 2 3\n");
+        assert!(read_at_most(&b"1 2 3\n"[..], 5).unwrap().is_none());
+        assert!(read_at_most(std::io::repeat(b' '), 1000).unwrap().is_none());
     }
 
     #[test]

@@ -68,6 +68,8 @@ pub(crate) struct Args {
     /// Print one JSON object instead of a summary.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    limits: crate::file::Limits,
 }
 
 fn method(args: &Args) -> Method {
@@ -145,7 +147,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     });
     options.feature_angle = args.feature_angle;
     let phase = crate::progress::Phase::start("reading");
-    let mut surface = crate::file::load_surface(&args.input)?;
+    let mut surface = crate::file::load_surface(&args.input, args.limits)?;
     drop(phase);
     let before = surface.measures().clone();
     let c = surface.mesh().connectivity();

@@ -27,6 +27,8 @@ pub(crate) struct Args {
     /// Print {"build_seconds", "query_seconds", ...} as one JSON object to stderr.
     #[arg(long)]
     timings: bool,
+    #[command(flatten)]
+    limits: crate::file::Limits,
 }
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
@@ -35,8 +37,8 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     } else {
         WindingAccuracy::fast(args.beta).map_err(|e| format!("--beta: {e}"))?
     };
-    let surface = crate::file::load_surface(&args.mesh)?;
-    let points = read_points(&args.points)?;
+    let surface = crate::file::load_surface(&args.mesh, args.limits)?;
+    let points = read_points(&args.points, args.limits.max_bytes)?;
     let build = Instant::now();
     surface.prepare(&Prepare::WINDING);
     let build_seconds = seconds(build);
