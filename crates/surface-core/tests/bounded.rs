@@ -181,8 +181,9 @@ fn a_huge_declared_count_allocates_only_for_the_records_present() {
 fn a_regular_file_read_whole_is_allocated_at_its_size() {
     let _serial = serial();
     let dir = scratch("regular");
-    // A mismatched count: the whole file is read into memory (lenient).
-    let records = 20_000;
+    // A mismatched count: the whole file is read into memory (lenient). Just
+    // over 1 MiB, where a buffer grown by doubling would reach 2 MiB.
+    let records = 21_100;
     let bytes = binary(records as u32 + 7, records);
     let path = dir.join("mismatched.stl");
     std::fs::write(&path, &bytes).unwrap();
