@@ -3,7 +3,9 @@
 //!
 //! - [`read_stl`] (or [`read_stl_bytes`], [`read_stl_from`]) returns an
 //!   [`StlFile`]: `f32` facets as stored, the [`StlFormat`], named [`Solid`]s
-//!   and any [`ReadWarning`]s. [`write_stl`] saves atomically,
+//!   and any [`ReadWarning`]s; gzip input is decompressed, and an input of
+//!   unknown size is read at most [`ReadOptions::max_bytes`] (see [`stl`]).
+//!   [`write_stl`] saves atomically,
 //!   through [`output::write_atomically`], which any other format can use too.
 //! - [`Mesh`] welds facets into a [`VertexPool`] (f64 positions, facet-corner →
 //!   vertex map) and derives its [`Connectivity`] (edges, boundary and
