@@ -342,6 +342,20 @@ fn a_fifo_and_a_device_are_bounded_by_the_limit() {
     );
     assert!(err.to_string().starts_with(&fifo.display().to_string()), "{err}");
     writer.join().unwrap();
+    // A header declaring 4e9 facets (200 GB) with three records behind it.
+    let bytes = binary(4_000_000_000, 3);
+    let writer = {
+        let (fifo, bytes) = (fifo.clone(), bytes.clone());
+        std::thread::spawn(move || {
+            let mut f = std::fs::OpenOptions::new().write(true).open(fifo).unwrap();
+            f.write_all(&bytes).unwrap();
+        })
+    };
+    let (stl, peak) = peak_of(|| read_stl(&fifo, ReadOptions::LENIENT).unwrap());
+    writer.join().unwrap();
+    assert_eq!(stl.facets.len(), 3);
+    assert!(stl.facets.capacity() <= 3, "{}", stl.facets.capacity());
+    assert!(peak < MIB, "{peak}");
     let err = read_stl("/dev/zero", options).unwrap_err();
     assert!(matches!(err.kind(), StlErrorKind::TooLong { .. }), "{err}");
     let err = surface_core::read_stl_as("/dev/zero", StlFormat::Binary, options).unwrap_err();
