@@ -3,7 +3,9 @@
 //!
 //! - [`read_stl`] (or [`read_stl_bytes`], [`read_stl_from`]) returns an
 //!   [`StlFile`]: `f32` facets as stored, the [`StlFormat`], named [`Solid`]s
-//!   and any [`ReadWarning`]s. [`write_stl`] saves atomically,
+//!   and any [`ReadWarning`]s; gzip input is decompressed, and an input of
+//!   unknown size is read at most [`ReadOptions::max_bytes`] (see [`stl`]).
+//!   [`write_stl`] saves atomically,
 //!   through [`output::write_atomically`], which any other format can use too.
 //! - [`Mesh`] welds facets into a [`VertexPool`] (f64 positions, facet-corner →
 //!   vertex map) and derives its [`Connectivity`] (edges, boundary and
@@ -60,8 +62,9 @@ pub use measure::{Aabb, Measures};
 pub use mesh::{Mesh, TopologyId};
 pub use sanitize::{SanitizeError, SanitizeOptions, SanitizeReport, Sanitized, sanitize};
 pub use stl::{
-    ReadOptions, ReadWarning, Recovery, Solid, StlError, StlErrorKind, StlFile, StlFormat, WriteError,
-    read_stl, read_stl_as, read_stl_bytes, read_stl_bytes_as, read_stl_from, write_stl,
+    Compression, ReadOptions, ReadWarning, Recovery, Solid, StlError, StlErrorKind, StlFile, StlFormat,
+    WriteError, read_stl, read_stl_as, read_stl_bytes, read_stl_bytes_as, read_stl_from,
+    read_stl_with_compression, write_stl,
 };
 pub use vertex_map::VertexMap;
 pub use weld::{PoolError, VertexPool, WeldOptions};
