@@ -50,6 +50,7 @@ pub mod measure;
 mod mesh;
 pub mod output;
 mod par;
+pub mod points;
 mod sanitize;
 pub mod stl;
 mod vertex_map;
