@@ -5,6 +5,9 @@
 //!   [`StlFile`]: `f32` facets as stored, the [`StlFormat`], named [`Solid`]s
 //!   and any [`ReadWarning`]s. [`write_stl`] saves atomically,
 //!   through [`output::write_atomically`], which any other format can use too.
+//!   [`read_stl_records`] returns what a file stores ([`StlRecords`]: stored
+//!   normals, attribute bytes, the binary header), which
+//!   [`write_stl_records`] writes back unchanged, for lossless conversion.
 //! - [`Mesh`] welds facets into a [`VertexPool`] (f64 positions, facet-corner →
 //!   vertex map) and derives its [`Connectivity`] (edges, boundary and
 //!   non-manifold edges, vertex → facets and vertex → neighbours as [`Csr`]
@@ -60,8 +63,9 @@ pub use measure::{Aabb, Measures};
 pub use mesh::{Mesh, TopologyId};
 pub use sanitize::{SanitizeError, SanitizeOptions, SanitizeReport, Sanitized, sanitize};
 pub use stl::{
-    ReadOptions, ReadWarning, Recovery, Solid, StlError, StlErrorKind, StlFile, StlFormat, WriteError,
-    read_stl, read_stl_as, read_stl_bytes, read_stl_bytes_as, read_stl_from, write_stl,
+    Normals, ReadOptions, ReadWarning, RecordsWriteOptions, Recovery, Solid, StlError, StlErrorKind, StlFile,
+    StlFormat, StlRecord, StlRecords, WriteError, read_stl, read_stl_as, read_stl_bytes, read_stl_bytes_as,
+    read_stl_from, read_stl_records, write_stl, write_stl_records,
 };
 pub use vertex_map::VertexMap;
 pub use weld::{PoolError, VertexPool, WeldOptions};

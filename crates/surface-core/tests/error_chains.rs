@@ -117,7 +117,7 @@ fn errors_without_a_cause_name_the_file_and_where() {
     for (path, says) in [
         (&truncated, "declares 12 facets but 5 whole 50-byte records"),
         (&bad_line, "line 4: "),
-        (&nan, "facet 0 (line 7): a coordinate is not finite"),
+        (&nan, "facet 0 (line 5): a coordinate is not finite"),
         (&empty, "the file is empty"),
     ] {
         let err = read_stl(path, ReadOptions::STRICT).unwrap_err();

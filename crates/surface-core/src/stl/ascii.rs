@@ -4,13 +4,25 @@
 //! (tabs, CR of CRLF files); blank lines are skipped; `end solid` is taken for
 //! `endsolid`. A file may hold several solids: all their facets are read, in
 //! order, and each solid keeps its name (the rest of its `solid` line, trimmed).
-//! A facet is complete at its `endloop`; the numbers after `facet normal` are
-//! ignored. Coordinates are parsed as `f64` and rounded to `f32`, as a binary
-//! file would store them.
+//! A facet is complete at its `endloop`. The numbers after `facet normal` are
+//! read only for a [`Sink`] that keeps them (the records of
+//! [`read_stl_records`](super::read_stl_records)): three numbers, else the
+//! normal is stored as zero with a [`ReadWarning::UnreadableNormal`]; the
+//! facets of [`StlFile`](super::StlFile) skip them unparsed.
+//!
+//! Numbers (coordinates and normals) are parsed straight to `f32`, correctly
+//! rounded (`str::parse::<f32>`): the shortest round-trip digits that
+//! writers print (Rust's `{}` and `{:e}`) give back the very `f32` they came
+//! from, and any other decimal text gives the `f32` nearest to it. Parsing
+//! to `f64` first, then rounding, would round twice, and a decimal just past
+//! the midpoint of two `f32`s (within 2⁻⁵³ of it) would land on the wrong
+//! one. `nan`, `inf`, `infinity` (any case, signed) are numbers: a
+//! non-finite normal is kept, a non-finite corner is
+//! [`StlErrorKind::NonFinite`] at the line of its `vertex`.
 
 use glam::Vec3;
 
-use super::{ReadOptions, ReadWarning, Solid, StlError, StlErrorKind, StlFile, StlFormat};
+use super::{Decoded, ReadOptions, ReadWarning, Sink, Solid, StlError, StlErrorKind, StlFormat};
 
 /// Where the parser is inside the grammar.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,11 +41,15 @@ enum State {
     Skipping,
 }
 
-struct Parser {
+struct Parser<S> {
     lenient: bool,
     state: State,
-    facets: Vec<[Vec3; 3]>,
+    facets: S,
     corners: [Vec3; 3],
+    /// The stored normal of the facet being read (records only).
+    normal: [f32; 3],
+    /// The line of the first `vertex` of the loop with a non-finite coordinate.
+    non_finite_line: Option<usize>,
     /// Index of the facet being read, counting every facet met (skipped too).
     facet_index: usize,
     solids: Vec<Solid>,
@@ -67,19 +83,20 @@ fn is_keyword(token: &[u8]) -> bool {
     WORDS.iter().any(|w| is_kw(token, w))
 }
 
+/// The `f32` nearest to the decimal `token` (see the module docs: one rounding).
 fn parse_number(token: &[u8]) -> Option<f32> {
-    let text = std::str::from_utf8(token).ok()?;
-    // Parse to f64 then round, as a binary file would have stored the value.
-    text.parse::<f64>().ok().map(|x| x as f32)
+    std::str::from_utf8(token).ok()?.parse::<f32>().ok()
 }
 
-impl Parser {
+impl<S: Sink> Parser<S> {
     fn new(options: ReadOptions) -> Self {
         Self {
             lenient: options.is_lenient(),
             state: State::Outside,
-            facets: Vec::new(),
+            facets: S::with_capacity(0),
             corners: [Vec3::ZERO; 3],
+            normal: [0.0; 3],
+            non_finite_line: None,
             facet_index: 0,
             solids: Vec::new(),
             open_solid_line: None,
@@ -229,13 +246,15 @@ impl Parser {
             return self.problem(line, format!("expected 'solid', found '{}'", shown(first)));
         }
         if is_kw(first, "facet") || is_kw(first, "normal") {
-            // `facet normal nx ny nz`: the stored normal is ignored.
+            // `facet normal nx ny nz`: the stored normal is read for records only.
             if is_kw(first, "normal") {
-                return if self.state == State::InFacet {
-                    Ok(())
-                } else {
-                    self.problem(line, "'normal' outside 'facet'".into())
-                };
+                if self.state != State::InFacet {
+                    return self.problem(line, "'normal' outside 'facet'".into());
+                }
+                if S::KEEPS_RECORDS {
+                    self.read_normal(line, args, count);
+                }
+                return Ok(());
             }
             if self.in_facet() && self.state != State::Skipping {
                 // Lenient: the previous facet is dropped (or kept, if complete)
@@ -243,6 +262,7 @@ impl Parser {
                 self.problem(line, "'facet' before the previous facet's 'endfacet'".into())?;
             }
             self.state = State::InFacet;
+            self.normal = [0.0; 3];
             return Ok(());
         }
         if is_kw(first, "outer") || is_kw(first, "loop") {
@@ -252,6 +272,7 @@ impl Parser {
             return match self.state {
                 State::InFacet | State::InSolid => {
                     self.state = State::InLoop(0);
+                    self.non_finite_line = None;
                     Ok(())
                 }
                 // The rest of a skipped facet stays skipped.
@@ -279,6 +300,9 @@ impl Parser {
                 return self.problem(line, "a loop with more than 3 vertices".into());
             }
             self.corners[n] = Vec3::from_array(xyz);
+            if !self.corners[n].is_finite() && self.non_finite_line.is_none() {
+                self.non_finite_line = Some(line);
+            }
             self.state = State::InLoop(n + 1);
             return Ok(());
         }
@@ -290,7 +314,7 @@ impl Parser {
         }
         if is_kw(first, "endloop") {
             return match self.state {
-                State::InLoop(3) => self.finish_facet(line),
+                State::InLoop(3) => self.finish_facet(),
                 State::InLoop(n) => self.problem(line, format!("a loop with {n} vertices, expected 3")),
                 State::Skipping => Ok(()),
                 _ => self.problem(line, "'endloop' outside a loop".into()),
@@ -312,24 +336,37 @@ impl Parser {
         self.problem(line, format!("unexpected '{}'", shown(first)))
     }
 
-    fn finish_facet(&mut self, line: usize) -> Result<(), StlErrorKind> {
+    /// The three numbers after `normal`; anything else stores a zero normal
+    /// and warns, the corners being what a facet is read for.
+    fn read_normal(&mut self, line: usize, args: &[&[u8]], count: usize) {
+        let parsed: Option<Vec<f32>> = args.iter().map(|t| parse_number(t)).collect();
+        match parsed {
+            Some(n) if count == 3 => self.normal = [n[0], n[1], n[2]],
+            _ => self.warnings.push(ReadWarning::UnreadableNormal {
+                facet: self.facet_index,
+                line,
+            }),
+        }
+    }
+
+    fn finish_facet(&mut self) -> Result<(), StlErrorKind> {
         let facet = self.facet_index;
         self.facet_index += 1;
         self.state = State::LoopDone;
-        if self.corners.iter().all(|v| v.is_finite()) {
-            self.facets.push(self.corners);
-        } else if self.lenient {
-            self.warnings.push(ReadWarning::NonFiniteFacet { facet });
-        } else {
-            return Err(StlErrorKind::NonFinite {
-                facet,
-                line: Some(line),
-            });
+        match self.non_finite_line {
+            None => self.facets.push(self.corners, self.normal, 0),
+            Some(_) if self.lenient => self.warnings.push(ReadWarning::NonFiniteFacet { facet }),
+            Some(line) => {
+                return Err(StlErrorKind::NonFinite {
+                    facet,
+                    line: Some(line),
+                });
+            }
         }
         Ok(())
     }
 
-    fn finish(mut self, last_line: usize) -> Result<StlFile, StlErrorKind> {
+    fn finish(mut self, last_line: usize) -> Result<Decoded<S>, StlErrorKind> {
         if self.in_facet() && self.state != State::Skipping {
             let message = "the file ends inside a facet (truncated?)".to_string();
             if !self.lenient {
@@ -350,9 +387,10 @@ impl Parser {
                 facets: self.facets.len() as u64,
             });
         }
-        Ok(StlFile {
+        Ok(Decoded {
             facets: self.facets,
             format: StlFormat::Ascii,
+            header: None,
             solids: self.solids,
             warnings: self.warnings,
         })
@@ -361,8 +399,8 @@ impl Parser {
 
 /// Reads ASCII STL from bytes that start (after a UTF-8 byte-order mark and
 /// whitespace, both optional) with `solid`.
-pub(super) fn read(bytes: &[u8], options: ReadOptions) -> Result<StlFile, StlError> {
-    let mut parser = Parser::new(options);
+pub(super) fn read<S: Sink>(bytes: &[u8], options: ReadOptions) -> Result<Decoded<S>, StlError> {
+    let mut parser = Parser::<S>::new(options);
     let mut line = 0;
     for raw in super::without_bom(bytes).split(|&b| b == b'\n') {
         line += 1;
@@ -374,9 +412,14 @@ pub(super) fn read(bytes: &[u8], options: ReadOptions) -> Result<StlFile, StlErr
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::stl::StlFile;
+
+    fn read_file(bytes: &[u8], options: ReadOptions) -> Result<StlFile, StlError> {
+        read::<Vec<[Vec3; 3]>>(bytes, options).map(StlFile::from)
+    }
 
     fn read_strict(text: &str) -> Result<StlFile, StlErrorKind> {
-        read(text.as_bytes(), ReadOptions::STRICT).map_err(|e| match e.kind() {
+        read_file(text.as_bytes(), ReadOptions::STRICT).map_err(|e| match e.kind() {
             StlErrorKind::Syntax { line, message } => syntax(*line, message.clone()),
             StlErrorKind::NonFinite { facet, line } => StlErrorKind::NonFinite {
                 facet: *facet,
@@ -435,9 +478,65 @@ mod tests {
         match read_strict(&t) {
             Err(StlErrorKind::NonFinite {
                 facet: 0,
-                line: Some(7),
+                line: Some(5),
             }) => {}
             other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_non_finite_coordinate_is_reported_at_its_vertex_line() {
+        // The second facet (index 1), its third vertex: line 13 of the file.
+        let t = format!("{}{}", ONE.replace("endsolid t\n", ""), &ONE[8..]);
+        let at = t.rfind("vertex 0 1 0").unwrap();
+        let t = format!("{}vertex 0 -inf 0{}", &t[..at], &t[at + "vertex 0 1 0".len()..]);
+        assert_eq!(t.lines().nth(12), Some("vertex 0 -inf 0"));
+        match read_strict(&t) {
+            Err(StlErrorKind::NonFinite {
+                facet: 1,
+                line: Some(13),
+            }) => {}
+            other => panic!("{other:?}"),
+        }
+        // Several bad vertices: the first one is named, on a one-line facet too.
+        let t = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex NaN 0 0\nvertex 0 inf 0\nendloop\nendfacet\nendsolid t\n";
+        assert!(matches!(
+            read_strict(t),
+            Err(StlErrorKind::NonFinite {
+                facet: 0,
+                line: Some(5)
+            })
+        ));
+        let t = "solid t\nfacet normal 0 0 1 outer loop vertex 0 0 0 vertex nan 0 0 vertex 0 1 0 endloop endfacet\nendsolid t\n";
+        assert!(matches!(
+            read_strict(t),
+            Err(StlErrorKind::NonFinite {
+                facet: 0,
+                line: Some(2)
+            })
+        ));
+    }
+
+    #[test]
+    fn numbers_are_rounded_once_straight_to_f32() {
+        // Just above the midpoint of 1 and the next f32: the nearest f32 is
+        // the next one; via f64 the text lands on the midpoint itself, which
+        // then rounds to even (1.0).
+        let text = "1.00000005960464477539062500001";
+        assert_eq!(text.parse::<f64>().unwrap() as f32, 1.0);
+        assert_eq!(parse_number(text.as_bytes()), Some(f32::from_bits(0x3f80_0001)));
+        // Shortest round-trip output gives every f32 back (a spread of bit patterns).
+        let mut x = 0x9e37_79b9u32;
+        for _ in 0..200_000 {
+            x = x.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            let v = f32::from_bits(x);
+            for s in [format!("{v:e}"), format!("{v}")] {
+                let back = parse_number(s.as_bytes()).unwrap();
+                assert!(
+                    back.to_bits() == v.to_bits() || (v.is_nan() && back.is_nan()),
+                    "{s}"
+                );
+            }
         }
     }
 
@@ -445,7 +544,7 @@ mod tests {
     fn lenient_numbering_counts_skipped_facets_and_skipped_stays_skipped() {
         let broken = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n";
         let nan = "facet normal 0 0 1\nouter loop\nvertex 0 0 nan\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
-        let f = read(format!("{broken}{nan}").as_bytes(), ReadOptions::LENIENT).unwrap();
+        let f = read_file(format!("{broken}{nan}").as_bytes(), ReadOptions::LENIENT).unwrap();
         assert!(
             f.warnings.contains(&ReadWarning::NonFiniteFacet { facet: 1 }),
             "{:?}",
@@ -453,11 +552,11 @@ mod tests {
         );
         // An error inside a facet skips the whole facet, even if a loop follows.
         let t = "solid t\nfacet normal 0 0 1\nendloop\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
-        let f = read(t.as_bytes(), ReadOptions::LENIENT).unwrap();
+        let f = read_file(t.as_bytes(), ReadOptions::LENIENT).unwrap();
         assert_eq!(f.facets.len(), 0);
         // A missing endfacet keeps the complete facet and reads the next one.
         let two = ONE.replace("endfacet\nendsolid t\n", "") + &ONE[8..];
-        let f = read(two.as_bytes(), ReadOptions::LENIENT).unwrap();
+        let f = read_file(two.as_bytes(), ReadOptions::LENIENT).unwrap();
         assert_eq!(f.facets.len(), 2, "{:?}", f.warnings);
     }
 
@@ -465,7 +564,7 @@ mod tests {
     fn lenient_skips_the_broken_facet_only() {
         let broken = ONE.replace("vertex 1 0 0", "vertex 1 0 9,");
         let t = format!("{}{}", broken.replace("endsolid t\n", ""), &ONE[8..]);
-        let f = read(t.as_bytes(), ReadOptions::LENIENT).unwrap();
+        let f = read_file(t.as_bytes(), ReadOptions::LENIENT).unwrap();
         assert_eq!(f.facets.len(), 1);
         assert!(matches!(
             f.warnings[0],

@@ -2,13 +2,15 @@
 //! 50-byte records (normal, three corners, a 2-byte attribute).
 //!
 //! One pass over the bytes, no allocation per facet. The stored normal and the
-//! attribute bytes are ignored.
+//! attribute bytes are decoded only for a [`Sink`] that keeps them (the
+//! records of [`read_stl_records`](super::read_stl_records)); the facets of
+//! [`StlFile`](super::StlFile) skip them.
 
 use std::io::Read;
 
 use glam::Vec3;
 
-use super::{ReadOptions, ReadWarning, Solid, StlErrorKind, StlFile, StlFormat};
+use super::{Decoded, ReadOptions, ReadWarning, Sink, Solid, StlErrorKind, StlFormat};
 use crate::stl::StlError;
 
 const HEADER: usize = 80;
@@ -35,6 +37,13 @@ fn f32_at(r: &[u8], at: usize) -> f32 {
     f32::from_le_bytes([r[at], r[at + 1], r[at + 2], r[at + 3]])
 }
 
+/// The first 80 bytes, as stored.
+fn header(bytes: &[u8]) -> [u8; HEADER] {
+    let mut h = [0u8; HEADER];
+    h.copy_from_slice(&bytes[..HEADER]);
+    h
+}
+
 fn decode(record: &[u8]) -> [Vec3; 3] {
     let v = |k: usize| {
         let at = 12 + 12 * k;
@@ -48,17 +57,17 @@ fn is_finite(t: &[Vec3; 3]) -> bool {
 }
 
 /// Decodes records, dropping (lenient) or rejecting (strict) non-finite facets.
-struct Decoder {
-    facets: Vec<[Vec3; 3]>,
+struct Decoder<S> {
+    facets: S,
     warnings: Vec<ReadWarning>,
     next_index: usize,
     lenient: bool,
 }
 
-impl Decoder {
+impl<S: Sink> Decoder<S> {
     fn new(capacity: usize, options: ReadOptions) -> Self {
         Self {
-            facets: Vec::with_capacity(capacity),
+            facets: S::with_capacity(capacity),
             warnings: Vec::new(),
             next_index: 0,
             lenient: options.is_lenient(),
@@ -71,7 +80,13 @@ impl Decoder {
             let index = self.next_index;
             self.next_index += 1;
             if is_finite(&t) {
-                self.facets.push(t);
+                let (normal, attribute) = if S::KEEPS_RECORDS {
+                    let n = [f32_at(record, 0), f32_at(record, 4), f32_at(record, 8)];
+                    (n, u16::from_le_bytes([record[48], record[49]]))
+                } else {
+                    ([0.0; 3], 0)
+                };
+                self.facets.push(t, normal, attribute);
             } else if self.lenient {
                 self.warnings.push(ReadWarning::NonFiniteFacet { facet: index });
             } else {
@@ -84,35 +99,43 @@ impl Decoder {
         Ok(())
     }
 
-    fn finish(self, name: String) -> StlFile {
+    fn finish(self, bytes: &[u8]) -> Decoded<S> {
         let n = self.facets.len();
-        StlFile {
+        Decoded {
             facets: self.facets,
             format: StlFormat::Binary,
-            solids: vec![Solid { name, facets: 0..n }],
+            header: Some(header(bytes)),
+            solids: vec![Solid {
+                name: header_name(bytes),
+                facets: 0..n,
+            }],
             warnings: self.warnings,
         }
     }
 }
 
 /// A binary file whose length matches its count.
-pub(super) fn read_exact(bytes: &[u8], count: u32, options: ReadOptions) -> Result<StlFile, StlError> {
+pub(super) fn read_exact<S: Sink>(
+    bytes: &[u8],
+    count: u32,
+    options: ReadOptions,
+) -> Result<Decoded<S>, StlError> {
     let n = count as usize;
-    let mut d = Decoder::new(n, options);
+    let mut d = Decoder::<S>::new(n, options);
     d.push_records(&bytes[84..84 + RECORD * n])?;
-    Ok(d.finish(header_name(bytes)))
+    Ok(d.finish(bytes))
 }
 
 /// A binary file streamed from a reader positioned after the 84-byte `head`,
 /// whose length is known to match `count`.
-pub(super) fn read_stream(
+pub(super) fn read_stream<S: Sink>(
     head: &[u8; 84],
     count: u32,
     reader: &mut impl Read,
     options: ReadOptions,
-) -> Result<StlFile, StlError> {
+) -> Result<Decoded<S>, StlError> {
     let n = count as usize;
-    let mut d = Decoder::new(n, options);
+    let mut d = Decoder::<S>::new(n, options);
     let mut block = vec![0u8; RECORD * BLOCK_RECORDS.min(n.max(1))];
     let mut left = n;
     while left > 0 {
@@ -122,15 +145,15 @@ pub(super) fn read_stream(
         d.push_records(buf)?;
         left -= take;
     }
-    Ok(d.finish(header_name(head)))
+    Ok(d.finish(head))
 }
 
 /// A binary file whose count disagrees with its length.
-pub(super) fn read_mismatched(
+pub(super) fn read_mismatched<S: Sink>(
     bytes: &[u8],
     declared: u32,
     options: ReadOptions,
-) -> Result<StlFile, StlError> {
+) -> Result<Decoded<S>, StlError> {
     let len = bytes.len() as u64;
     let present = (len - 84) / RECORD as u64;
     let read = present.min(u64::from(declared));
@@ -147,7 +170,7 @@ pub(super) fn read_mismatched(
         .into());
     }
     let n = read as usize;
-    let mut d = Decoder::new(n, options);
+    let mut d = Decoder::<S>::new(n, options);
     d.push_records(&bytes[84..84 + RECORD * n])?;
     if clean_trailing {
         d.warnings
@@ -162,5 +185,5 @@ pub(super) fn read_mismatched(
             },
         );
     }
-    Ok(d.finish(header_name(bytes)))
+    Ok(d.finish(bytes))
 }

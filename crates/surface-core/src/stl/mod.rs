@@ -5,6 +5,14 @@
 //! names, and the [`ReadWarning`]s of a reading that went on past a problem.
 //! [`write_stl`] replaces a file atomically.
 //!
+//! [`read_stl_records`] (and [`read_stl_records_bytes`]) returns instead what
+//! the file stores, for a conversion that keeps it: an [`StlRecords`], with
+//! each facet's stored normal and attribute bytes and the binary header;
+//! [`write_stl_records`] writes it back, with the stored normals or
+//! recomputed ones ([`Normals`]). Both readings share one decoder per
+//! encoding and so the rules below; the facets of [`StlFile`] do not pay
+//! for what they do not keep.
+//!
 //! # Format detection
 //! The first word of a file is not trusted: binary files whose 80-byte header
 //! starts with `solid` are common (SolidWorks writes them). The rules, in order:
@@ -22,12 +30,15 @@
 //!    bytes (some writers append a newline); this gives [`ReadWarning::TrailingBytes`].
 //! 4. Anything shorter is [`StlErrorKind::Empty`] or [`StlErrorKind::UnknownFormat`].
 //!
-//! Stored normals are ignored: normals are always recomputed from the corners.
-//! Non-finite coordinates are rejected with the facet index
+//! [`StlFile`] has no normals: the stored ones are skipped, and [`write_stl`]
+//! computes them from the corners. [`StlRecords`] keeps them as stored,
+//! non-finite ones included. Non-finite corner coordinates are rejected with
+//! the facet index, and for ASCII the line of the `vertex`
 //! ([`StlErrorKind::NonFinite`]); the lenient reading drops those facets instead.
 
 mod ascii;
 mod binary;
+mod records;
 mod write;
 
 use std::error::Error;
@@ -39,6 +50,10 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 
+pub use records::{
+    Normals, RecordsWriteOptions, StlRecord, StlRecords, read_stl_records, read_stl_records_as,
+    read_stl_records_bytes, read_stl_records_bytes_as, write_stl_records, write_stl_records_to,
+};
 pub use write::{WriteError, write_stl, write_stl_to};
 
 /// The two encodings of STL.
@@ -118,7 +133,8 @@ pub struct Solid {
     /// The name after `solid` (ASCII) or the header text (binary), trimmed;
     /// bytes that are not UTF-8 are replaced.
     pub name: String,
-    /// The facets of this solid, as a range into [`StlFile::facets`].
+    /// The facets of this solid, as a range into [`StlFile::facets`] (or
+    /// [`StlRecords::records`]).
     pub facets: Range<usize>,
 }
 
@@ -166,6 +182,14 @@ pub enum ReadWarning {
         /// Its index among the facets of the file, counting skipped ones.
         facet: usize,
     },
+    /// An ASCII `normal` not followed by three numbers: stored as zero
+    /// ([`read_stl_records`] only; the facet is kept).
+    UnreadableNormal {
+        /// Its index among the facets of the file, counting skipped ones.
+        facet: usize,
+        /// The line of `normal` (1-based).
+        line: usize,
+    },
 }
 
 impl fmt::Display for ReadWarning {
@@ -194,6 +218,12 @@ impl fmt::Display for ReadWarning {
             Self::NonFiniteFacet { facet } => {
                 write!(f, "facet {facet} has a non-finite coordinate and was skipped")
             }
+            Self::UnreadableNormal { facet, line } => {
+                write!(
+                    f,
+                    "line {line}: facet {facet}: the normal is not 3 numbers; stored as 0 0 0"
+                )
+            }
         }
     }
 }
@@ -209,6 +239,51 @@ pub struct StlFile {
     pub solids: Vec<Solid>,
     /// What the reading went past (always empty for a clean file).
     pub warnings: Vec<ReadWarning>,
+}
+
+/// Where a decoder puts each facet it keeps: the corners alone (for
+/// [`StlFile`]) or whole records (for [`StlRecords`]).
+pub(crate) trait Sink {
+    /// Whether the stored normal and attribute are wanted; when not, the
+    /// decoders do not even decode them and pass zeros.
+    const KEEPS_RECORDS: bool;
+    fn with_capacity(n: usize) -> Self;
+    fn push(&mut self, corners: [Vec3; 3], normal: [f32; 3], attribute: u16);
+    fn len(&self) -> usize;
+}
+
+impl Sink for Vec<[Vec3; 3]> {
+    const KEEPS_RECORDS: bool = false;
+    fn with_capacity(n: usize) -> Self {
+        Vec::with_capacity(n)
+    }
+    fn push(&mut self, corners: [Vec3; 3], _: [f32; 3], _: u16) {
+        Vec::push(self, corners);
+    }
+    fn len(&self) -> usize {
+        Vec::len(self)
+    }
+}
+
+/// What a decoder read, its facets in a [`Sink`].
+pub(crate) struct Decoded<S> {
+    pub(crate) facets: S,
+    pub(crate) format: StlFormat,
+    /// The 80 header bytes of a binary file.
+    pub(crate) header: Option<[u8; 80]>,
+    pub(crate) solids: Vec<Solid>,
+    pub(crate) warnings: Vec<ReadWarning>,
+}
+
+impl From<Decoded<Vec<[Vec3; 3]>>> for StlFile {
+    fn from(d: Decoded<Vec<[Vec3; 3]>>) -> Self {
+        Self {
+            facets: d.facets,
+            format: d.format,
+            solids: d.solids,
+            warnings: d.warnings,
+        }
+    }
 }
 
 /// An STL reading that failed: what went wrong and, when known, in which file.
@@ -311,7 +386,7 @@ pub enum StlErrorKind {
     NonFinite {
         /// 0-based facet index in file order.
         facet: usize,
-        /// The line of the facet's `endloop` (ASCII).
+        /// The line of the first `vertex` with a non-finite coordinate (ASCII).
         line: Option<usize>,
     },
     /// More facets than 32-bit indices can address.
@@ -330,10 +405,15 @@ pub enum StlErrorKind {
 /// [`StlError`] naming the file and the problem.
 pub fn read_stl(path: impl AsRef<Path>, options: ReadOptions) -> Result<StlFile, StlError> {
     let path = path.as_ref();
-    read_path(path, options).map_err(|e| e.with_path(path))
+    read_path(path, options).map(StlFile::from)
 }
 
-fn read_path(path: &Path, options: ReadOptions) -> Result<StlFile, StlError> {
+/// Reads `path` into `S`, detecting the format; errors name the file.
+fn read_path<S: Sink>(path: &Path, options: ReadOptions) -> Result<Decoded<S>, StlError> {
+    read_path_unnamed(path, options).map_err(|e| e.with_path(path))
+}
+
+fn read_path_unnamed<S: Sink>(path: &Path, options: ReadOptions) -> Result<Decoded<S>, StlError> {
     let mut file = File::open(path).map_err(StlErrorKind::Io)?;
     let len = file.metadata().map_err(StlErrorKind::Io)?.len();
     if len >= 84 {
@@ -346,11 +426,11 @@ fn read_path(path: &Path, options: ReadOptions) -> Result<StlFile, StlError> {
         let mut bytes = Vec::with_capacity(usize::try_from(len).unwrap_or(0));
         bytes.extend_from_slice(&head);
         file.read_to_end(&mut bytes).map_err(StlErrorKind::Io)?;
-        return read_stl_bytes(&bytes, options);
+        return read_bytes(&bytes, options);
     }
     let mut bytes = Vec::new();
     file.read_to_end(&mut bytes).map_err(StlErrorKind::Io)?;
-    read_stl_bytes(&bytes, options)
+    read_bytes(&bytes, options)
 }
 
 /// Reads STL from any reader (read to its end first, since detection needs the length).
@@ -368,6 +448,10 @@ pub fn read_stl_from(mut reader: impl Read, options: ReadOptions) -> Result<StlF
 /// # Errors
 /// [`StlError`] naming the problem.
 pub fn read_stl_bytes(bytes: &[u8], options: ReadOptions) -> Result<StlFile, StlError> {
+    read_bytes(bytes, options).map(StlFile::from)
+}
+
+fn read_bytes<S: Sink>(bytes: &[u8], options: ReadOptions) -> Result<Decoded<S>, StlError> {
     match detect(bytes) {
         Detected::Binary { count } => binary::read_exact(bytes, count, options),
         Detected::Ascii => ascii::read(bytes, options),
@@ -391,9 +475,16 @@ pub fn read_stl_as(
     format: StlFormat,
     options: ReadOptions,
 ) -> Result<StlFile, StlError> {
-    let path = path.as_ref();
+    read_path_as(path.as_ref(), format, options).map(StlFile::from)
+}
+
+fn read_path_as<S: Sink>(
+    path: &Path,
+    format: StlFormat,
+    options: ReadOptions,
+) -> Result<Decoded<S>, StlError> {
     let bytes = std::fs::read(path).map_err(|e| StlError::from(StlErrorKind::Io(e)).with_path(path))?;
-    read_stl_bytes_as(&bytes, format, options).map_err(|e| e.with_path(path))
+    read_bytes_as(&bytes, format, options).map_err(|e| e.with_path(path))
 }
 
 /// Reads STL bytes as the given format, skipping detection.
@@ -401,6 +492,14 @@ pub fn read_stl_as(
 /// # Errors
 /// [`StlError`] naming the problem.
 pub fn read_stl_bytes_as(bytes: &[u8], format: StlFormat, options: ReadOptions) -> Result<StlFile, StlError> {
+    read_bytes_as(bytes, format, options).map(StlFile::from)
+}
+
+fn read_bytes_as<S: Sink>(
+    bytes: &[u8],
+    format: StlFormat,
+    options: ReadOptions,
+) -> Result<Decoded<S>, StlError> {
     match format {
         StlFormat::Ascii => ascii::read(bytes, options),
         StlFormat::Binary if bytes.len() < 84 => Err(StlErrorKind::UnknownFormat {

@@ -38,6 +38,12 @@ pub enum WriteError {
         /// 0-based index of the facet.
         facet: usize,
     },
+    /// The solids of [`StlRecords`](super::StlRecords) do not tile its records.
+    #[error("solid {solid}: its facet range does not follow the previous solid's within the records")]
+    SolidsDoNotTile {
+        /// 0-based index of the first solid out of place.
+        solid: usize,
+    },
     /// Binary STL counts facets in a `u32`.
     #[error("{facets} facets do not fit in a binary STL (at most 2^32 - 1)")]
     TooManyFacets {
@@ -85,7 +91,7 @@ impl From<OutputError> for WriteError {
     }
 }
 
-fn with_path(e: WriteError, path: &Path) -> WriteError {
+pub(super) fn with_path(e: WriteError, path: &Path) -> WriteError {
     match e {
         WriteError::Io { source, .. } => WriteError::Io {
             path: path.to_path_buf(),
@@ -109,22 +115,13 @@ where
         path: PathBuf::new(),
         source,
     };
-    let name: String = name
-        .chars()
-        .map(|c| if c == '\n' || c == '\r' { ' ' } else { c })
-        .collect();
+    let name = one_line(name);
     let facets = facets.into_iter();
     match format {
         StlFormat::Binary => {
             let count = u32::try_from(facets.len())
                 .map_err(|_| WriteError::TooManyFacets { facets: facets.len() })?;
-            let mut header = [0u8; 80];
-            let mut end = name.len().min(80);
-            while !name.is_char_boundary(end) {
-                end -= 1;
-            }
-            header[..end].copy_from_slice(&name.as_bytes()[..end]);
-            out.write_all(&header).map_err(io)?;
+            out.write_all(&header_from_name(&name)).map_err(io)?;
             out.write_all(&count.to_le_bytes()).map_err(io)?;
             let mut record = [0u8; 50];
             for (i, facet) in facets.enumerate() {
@@ -156,6 +153,25 @@ where
         }
     }
     Ok(())
+}
+
+/// `name` with its line breaks made spaces (a solid name is one line).
+pub(super) fn one_line(name: &str) -> String {
+    name.chars()
+        .map(|c| if c == '\n' || c == '\r' { ' ' } else { c })
+        .collect()
+}
+
+/// The binary header of a file named `name`: its bytes, truncated to 80 at a
+/// character boundary, padded with NULs.
+pub(super) fn header_from_name(name: &str) -> [u8; 80] {
+    let mut header = [0u8; 80];
+    let mut end = name.len().min(80);
+    while !name.is_char_boundary(end) {
+        end -= 1;
+    }
+    header[..end].copy_from_slice(&name.as_bytes()[..end]);
+    header
 }
 
 /// The corners as `f32`, or `None` when one is not finite after rounding.
