@@ -10,7 +10,9 @@
 //! batches such as [`Surface::signed_distances`]), change it
 //! ([`Surface::smooth`], transforms, [`Surface::sanitize`], [`Surface::weld`])
 //! and save it ([`Surface::save_into_file`], atomically, or
-//! [`Surface::save_to_writer`]). Every mutation drops what it
+//! [`Surface::save_to_writer`]). [`convert_file`] changes a file's encoding
+//! without a `Surface`, keeping what the file stores (stored normals,
+//! attribute bytes, header) as far as the target encoding can hold it. Every mutation drops what it
 //! invalidates, so no query can see stale data, and vertex numbering is part
 //! of the API: a mutation that only moves vertices keeps every index, while
 //! one that changes the topology returns a [`VertexMap`](core::VertexMap).
@@ -39,6 +41,7 @@
 #[doc = include_str!("../README.md")]
 struct ReadmeDoctest;
 
+mod convert;
 mod derived;
 mod error;
 mod load;
@@ -47,10 +50,12 @@ mod query;
 mod save;
 mod surface;
 
+pub use convert::{ConvertOptions, Converted, convert_file, convert_file_to};
 pub use derived::Prepare;
 pub use error::SurfaceError;
 pub use load::{LoadOptions, Loaded};
 pub use surface::Surface;
+pub use surface_core::Normals;
 
 pub use surface_bvh as bvh;
 pub use surface_core as core;
@@ -68,5 +73,7 @@ pub mod prelude {
     };
     pub use crate::glam::{DMat3, DQuat, DVec3};
     pub use crate::smooth::{Boundary, Explicit, Implicit, Method, SmoothError, SmoothOptions, Taubin};
-    pub use crate::{LoadOptions, Loaded, Prepare, Surface, SurfaceError};
+    pub use crate::{
+        ConvertOptions, Converted, LoadOptions, Loaded, Normals, Prepare, Surface, SurfaceError,
+    };
 }
