@@ -1,9 +1,14 @@
-//! `surface convert IN -o OUT`: ASCII ↔ binary STL, facets kept bit for bit.
+//! `surface convert IN -o OUT`: ASCII ↔ binary STL through
+//! [`surface::convert_file`], keeping what the file stores as far as the
+//! target encoding can hold it (see the command's help).
 
+use std::io::{self, BufWriter, Write};
 use std::path::PathBuf;
 
-use surface::LoadOptions;
-use surface::core::StlFormat;
+use surface::core::{StlFormat, WriteError};
+use surface::{ConvertOptions, Normals, SurfaceError};
+
+use crate::chain::one_line;
 
 /// The output encodings.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -28,43 +33,62 @@ pub(crate) struct Args {
     /// Read what can be read from a broken file.
     #[arg(long)]
     lenient: bool,
+    /// Write normals computed from the corners instead of the stored ones.
+    #[arg(long)]
+    recompute_normals: bool,
 }
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
-    let options = if args.lenient {
-        LoadOptions::LENIENT
+    let mut options = if args.lenient {
+        ConvertOptions::LENIENT
     } else {
-        LoadOptions::STRICT
+        ConvertOptions::STRICT
     };
-    // Unwelded: every corner is written back as read, f32 -> f64 -> f32
-    // being exact, down to the sign of a zero (which welding merges).
-    let mut loaded = crate::file::load(&args.input, &options.without_weld())?;
-    for w in &loaded.warnings {
+    if let Some(to) = args.to {
+        options = options.with_output_format(match to {
+            FormatArg::Ascii => StlFormat::Ascii,
+            FormatArg::Binary => StlFormat::Binary,
+        });
+    }
+    if args.recompute_normals {
+        options = options.with_normals(Normals::Recomputed);
+    }
+    let stdout = crate::file::is_stdout(&args.output);
+    let converted = if stdout {
+        let mut out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
+        surface::convert_file_to(&args.input, &mut out, &options)
+            .and_then(|converted| {
+                out.flush().map_err(|source| {
+                    SurfaceError::Write(WriteError::Io {
+                        path: PathBuf::new(),
+                        source,
+                    })
+                })?;
+                Ok(converted)
+            })
+            .map_err(|e| match e {
+                SurfaceError::Read(_) => crate::file::line(&args.input, &e),
+                _ => format!("standard output: {}", one_line(&e)),
+            })?
+    } else {
+        surface::convert_file(&args.input, &args.output, &options).map_err(|e| match e {
+            SurfaceError::Read(_) => crate::file::line(&args.input, &e),
+            _ => crate::file::line(&args.output, &e),
+        })?
+    };
+    for w in &converted.warnings {
         eprintln!("surface: warning: {}: {w}", args.input.display());
     }
-    let format = match args.to {
-        Some(FormatArg::Ascii) => StlFormat::Ascii,
-        Some(FormatArg::Binary) => StlFormat::Binary,
-        None if loaded.format == StlFormat::Ascii => StlFormat::Binary,
-        None => StlFormat::Ascii,
-    };
-    let name = loaded
-        .solids
-        .iter()
-        .map(|s| s.name.as_str())
-        .collect::<Vec<_>>()
-        .join(" ");
-    loaded.surface.set_name(name);
-    crate::file::save(&loaded.surface, &args.output, format)?;
     let summary = format!(
-        "{} ({}) -> {} ({format}), {} facets",
+        "{} ({}) -> {} ({}), {} facets",
         args.input.display(),
-        loaded.format,
+        converted.input_format,
         args.output.display(),
-        loaded.facets_read
+        converted.output_format,
+        converted.facets
     );
     // Standard output holds the surface when it is the destination.
-    if crate::file::is_stdout(&args.output) {
+    if stdout {
         eprintln!("{summary}");
     } else {
         println!("{summary}");

@@ -55,9 +55,9 @@ enum Command {
         after_help = "Examples:\n  surface curvature scan.stl -o curvature.csv\n  surface curvature part.stl -o curvature.ply"
     )]
     Curvature(curvature::Args),
-    /// Convert between ASCII and binary STL (facets kept bit for bit).
+    /// Convert between ASCII and binary STL, keeping what each can store.
     #[command(
-        after_help = "Examples:\n  surface convert part.stl -o part-ascii.stl\n  surface convert export.stl -o clean.stl --to binary --lenient"
+        after_help = "What is kept:\n  binary -> binary: every 50-byte record as stored (normal, corners, attribute\n    bytes) and the 80-byte header; a clean file is copied byte for byte, a lenient\n    reading that dropped facets writes the kept records and the corrected count.\n  through ASCII: normals and corners bit for bit (shortest round-trip digits;\n    a non-finite normal as NaN, inf or -inf, a NaN losing its sign and payload),\n    and every solid with its name (ASCII -> ASCII).\n  ASCII cannot carry the 2 attribute bytes of a binary record (0 once back in\n    binary) nor the header bytes past its text up to the first NUL (the solid\n    name); a binary file written from ASCII has a header of the solid names.\n  --recompute-normals writes normals computed from the corners instead.\n\nExamples:\n  surface convert part.stl -o part-ascii.stl\n  surface convert export.stl -o clean.stl --to binary --lenient\n  surface convert scan.stl -o fixed.stl --to binary --recompute-normals"
     )]
     Convert(convert::Args),
 }
