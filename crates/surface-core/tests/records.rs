@@ -338,3 +338,36 @@ fn an_unreadable_ascii_normal_is_zero_with_a_warning() {
         [ReadWarning::UnreadableNormal { facet: 0, line: 2 }]
     );
 }
+
+#[test]
+fn a_failed_records_save_leaves_the_old_file_and_names_the_facet() {
+    let dir = std::env::temp_dir().join(format!("surface-records-save-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("keep.stl");
+    std::fs::write(&path, b"old contents").unwrap();
+    let mut records = read_stl_records_bytes(&synthetic_binary(5, 9), ReadOptions::STRICT).unwrap();
+    records.records[3].corners[1].y = f32::INFINITY;
+    for options in [RecordsWriteOptions::BINARY, RecordsWriteOptions::ASCII] {
+        let err = surface_core::write_stl_records(&path, &records, &options).unwrap_err();
+        assert!(
+            matches!(err, surface_core::WriteError::NotRepresentable { facet: 3 }),
+            "{err}"
+        );
+        assert_eq!(std::fs::read(&path).unwrap(), b"old contents");
+    }
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        1,
+        "no temporary file left"
+    );
+    // Solids that do not tile the records are refused.
+    records.records[3].corners[1].y = 0.0;
+    records.solids[0].facets = 0..4;
+    let err = surface_core::write_stl_records(&path, &records, &RecordsWriteOptions::ASCII).unwrap_err();
+    assert!(
+        matches!(err, surface_core::WriteError::SolidsDoNotTile { solid: 0 }),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(&path).unwrap(), b"old contents");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
