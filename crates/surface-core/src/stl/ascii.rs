@@ -71,6 +71,9 @@ fn shown(token: &[u8]) -> String {
     }
 }
 
+// Inlined by hand: the parser has one copy per `Sink`, and the compiler then
+// stopped inlining this hot comparison on its own (13% of an ASCII reading).
+#[inline(always)]
 fn is_kw(token: &[u8], keyword: &str) -> bool {
     token.eq_ignore_ascii_case(keyword.as_bytes())
 }
