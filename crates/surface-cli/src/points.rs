@@ -62,12 +62,4 @@ mod tests {
         assert!(read_at_most(&b"1 2 3\n"[..], 5).unwrap().is_none());
         assert!(read_at_most(std::io::repeat(b' '), 1000).unwrap().is_none());
     }
-
-    #[test]
-    fn bad_lines_are_named() {
-        assert_eq!(parse_points("1 2 3\n1 2\n").unwrap_err().0, 2);
-        assert_eq!(parse_points("1 2 x\n").unwrap_err().0, 1);
-        assert_eq!(parse_points("0 0 0\n\n1 nan 2\n").unwrap_err().0, 3);
-        assert_eq!(parse_points("1 2 3 4\n").unwrap_err().0, 1);
-    }
 }

@@ -104,6 +104,11 @@ fn the_input_can_be_its_own_output() {
     fs::copy(BUNNY, &part).unwrap();
     let run = surface(&["convert", s(&part), "-o", s(&part), "--to", "ascii"]);
     assert!(run.status.success(), "{}", text(&run.stderr));
+    assert!(
+        text(&run.stderr).contains("was both input and output"),
+        "{}",
+        text(&run.stderr)
+    );
     let stl = read_stl(&part, ReadOptions::STRICT).unwrap();
     assert_eq!(stl.format, StlFormat::Ascii);
     assert_eq!(stl.facets, read_stl(BUNNY, ReadOptions::STRICT).unwrap().facets);

@@ -5,6 +5,14 @@
 //! names, and the [`ReadWarning`]s of a reading that went on past a problem.
 //! [`write_stl`] replaces a file atomically.
 //!
+//! [`read_stl_records`] (and [`read_stl_records_bytes`]) returns instead what
+//! the file stores, for a conversion that keeps it: an [`StlRecords`], with
+//! each facet's stored normal and attribute bytes and the binary header;
+//! [`write_stl_records`] writes it back, with the stored normals or
+//! recomputed ones ([`Normals`]). Both readings share one decoder per
+//! encoding and so the rules below; the facets of [`StlFile`] do not pay
+//! for what they do not keep.
+//!
 //! # Format detection
 //! The first word of a file is not trusted: binary files whose 80-byte header
 //! starts with `solid` are common (SolidWorks writes them). The rules, in order:
@@ -42,13 +50,16 @@
 //! [`StlErrorKind::Gzip`]. A file whose length matches its binary count is
 //! binary even if its header starts with those two bytes.
 //!
-//! Stored normals are ignored: normals are always recomputed from the corners.
-//! Non-finite coordinates are rejected with the facet index
+//! [`StlFile`] has no normals: the stored ones are skipped, and [`write_stl`]
+//! computes them from the corners. [`StlRecords`] keeps them as stored,
+//! non-finite ones included. Non-finite corner coordinates are rejected with
+//! the facet index, and for ASCII the line of the `vertex`
 //! ([`StlErrorKind::NonFinite`]); the lenient reading drops those facets instead.
 
 mod ascii;
 mod binary;
 mod input;
+mod records;
 mod write;
 
 use std::error::Error;
@@ -61,6 +72,10 @@ use std::path::{Path, PathBuf};
 use glam::Vec3;
 
 pub use input::Compression;
+pub use records::{
+    Normals, RecordsWriteOptions, StlRecord, StlRecords, read_stl_records, read_stl_records_as,
+    read_stl_records_bytes, read_stl_records_bytes_as, write_stl_records, write_stl_records_to,
+};
 pub use write::{WriteError, write_stl, write_stl_to};
 
 /// The two encodings of STL.
@@ -167,7 +182,8 @@ pub struct Solid {
     /// The name after `solid` (ASCII) or the header text (binary), trimmed;
     /// bytes that are not UTF-8 are replaced.
     pub name: String,
-    /// The facets of this solid, as a range into [`StlFile::facets`].
+    /// The facets of this solid, as a range into [`StlFile::facets`] (or
+    /// [`StlRecords::records`]).
     pub facets: Range<usize>,
 }
 
@@ -215,6 +231,14 @@ pub enum ReadWarning {
         /// Its index among the facets of the file, counting skipped ones.
         facet: usize,
     },
+    /// An ASCII `normal` not followed by three numbers: stored as zero
+    /// ([`read_stl_records`] only; the facet is kept).
+    UnreadableNormal {
+        /// Its index among the facets of the file, counting skipped ones.
+        facet: usize,
+        /// The line of `normal` (1-based).
+        line: usize,
+    },
 }
 
 impl fmt::Display for ReadWarning {
@@ -243,6 +267,12 @@ impl fmt::Display for ReadWarning {
             Self::NonFiniteFacet { facet } => {
                 write!(f, "facet {facet} has a non-finite coordinate and was skipped")
             }
+            Self::UnreadableNormal { facet, line } => {
+                write!(
+                    f,
+                    "line {line}: facet {facet}: the normal is not 3 numbers; stored as 0 0 0"
+                )
+            }
         }
     }
 }
@@ -258,6 +288,51 @@ pub struct StlFile {
     pub solids: Vec<Solid>,
     /// What the reading went past (always empty for a clean file).
     pub warnings: Vec<ReadWarning>,
+}
+
+/// Where a decoder puts each facet it keeps: the corners alone (for
+/// [`StlFile`]) or whole records (for [`StlRecords`]).
+pub(crate) trait Sink {
+    /// Whether the stored normal and attribute are wanted; when not, the
+    /// decoders do not even decode them and pass zeros.
+    const KEEPS_RECORDS: bool;
+    fn with_capacity(n: usize) -> Self;
+    fn push(&mut self, corners: [Vec3; 3], normal: [f32; 3], attribute: u16);
+    fn len(&self) -> usize;
+}
+
+impl Sink for Vec<[Vec3; 3]> {
+    const KEEPS_RECORDS: bool = false;
+    fn with_capacity(n: usize) -> Self {
+        Vec::with_capacity(n)
+    }
+    fn push(&mut self, corners: [Vec3; 3], _: [f32; 3], _: u16) {
+        Vec::push(self, corners);
+    }
+    fn len(&self) -> usize {
+        Vec::len(self)
+    }
+}
+
+/// What a decoder read, its facets in a [`Sink`].
+pub(crate) struct Decoded<S> {
+    pub(crate) facets: S,
+    pub(crate) format: StlFormat,
+    /// The 80 header bytes of a binary file.
+    pub(crate) header: Option<[u8; 80]>,
+    pub(crate) solids: Vec<Solid>,
+    pub(crate) warnings: Vec<ReadWarning>,
+}
+
+impl From<Decoded<Vec<[Vec3; 3]>>> for StlFile {
+    fn from(d: Decoded<Vec<[Vec3; 3]>>) -> Self {
+        Self {
+            facets: d.facets,
+            format: d.format,
+            solids: d.solids,
+            warnings: d.warnings,
+        }
+    }
 }
 
 /// An STL reading that failed: what went wrong and, when known, in which file.
@@ -360,7 +435,7 @@ pub enum StlErrorKind {
     NonFinite {
         /// 0-based facet index in file order.
         facet: usize,
-        /// The line of the facet's `endloop` (ASCII).
+        /// The line of the first `vertex` with a non-finite coordinate (ASCII).
         line: Option<usize>,
     },
     /// An input of unknown size, or the decompressed contents of a gzip
@@ -411,15 +486,23 @@ pub fn read_stl_with_compression(
     format: Option<StlFormat>,
     options: ReadOptions,
 ) -> Result<(StlFile, Compression), StlError> {
-    let path = path.as_ref();
-    read_path(path, format, options).map_err(|e| e.with_path(path))
+    read_path(path.as_ref(), format, options).map(|(d, c)| (StlFile::from(d), c))
 }
 
-fn read_path(
+/// Reads `path` into `S`, as `format` or detected; errors name the file.
+fn read_path<S: Sink>(
     path: &Path,
     format: Option<StlFormat>,
     options: ReadOptions,
-) -> Result<(StlFile, Compression), StlError> {
+) -> Result<(Decoded<S>, Compression), StlError> {
+    read_path_unnamed(path, format, options).map_err(|e| e.with_path(path))
+}
+
+fn read_path_unnamed<S: Sink>(
+    path: &Path,
+    format: Option<StlFormat>,
+    options: ReadOptions,
+) -> Result<(Decoded<S>, Compression), StlError> {
     let mut file = File::open(path).map_err(StlErrorKind::Io)?;
     let (size, limit) = input::bounds(&file, options).map_err(StlErrorKind::Io)?;
     let mut start = Vec::new();
@@ -428,8 +511,8 @@ fn read_path(
         file.read_exact(&mut head).map_err(StlErrorKind::Io)?;
         let count = binary::declared_count(&head);
         if binary::exact_binary_len(count) == Some(len) {
-            let stl = binary::read_stream(&head, count, &mut file, options)?;
-            return Ok((stl, Compression::None));
+            let decoded = binary::read_stream(&head, count, &mut file, options)?;
+            return Ok((decoded, Compression::None));
         }
         start.extend_from_slice(&head);
     }
@@ -445,7 +528,7 @@ fn read_path(
 /// that goes on past the limit.
 pub fn read_stl_from(reader: impl Read, options: ReadOptions) -> Result<StlFile, StlError> {
     let bytes = input::read_rest(reader, Vec::new(), 0, options.max_bytes)?;
-    read_bytes(&bytes, None, options).map(|(stl, _)| stl)
+    read_bytes(&bytes, None, options).map(|(d, _)| StlFile::from(d))
 }
 
 /// Reads STL from bytes in memory (decompressing gzip, at most
@@ -454,7 +537,7 @@ pub fn read_stl_from(reader: impl Read, options: ReadOptions) -> Result<StlFile,
 /// # Errors
 /// [`StlError`] naming the problem.
 pub fn read_stl_bytes(bytes: &[u8], options: ReadOptions) -> Result<StlFile, StlError> {
-    read_bytes(bytes, None, options).map(|(stl, _)| stl)
+    read_bytes(bytes, None, options).map(|(d, _)| StlFile::from(d))
 }
 
 /// Reads an STL file as the given format, skipping detection (for a file
@@ -477,17 +560,17 @@ pub fn read_stl_as(
 /// # Errors
 /// [`StlError`] naming the problem.
 pub fn read_stl_bytes_as(bytes: &[u8], format: StlFormat, options: ReadOptions) -> Result<StlFile, StlError> {
-    read_bytes(bytes, Some(format), options).map(|(stl, _)| stl)
+    read_bytes(bytes, Some(format), options).map(|(d, _)| StlFile::from(d))
 }
 
-/// Decompresses gzip, then reads as `format` or as detected.
-fn read_bytes(
+/// Decompresses gzip, then reads into `S` as `format` or as detected.
+fn read_bytes<S: Sink>(
     bytes: &[u8],
     format: Option<StlFormat>,
     options: ReadOptions,
-) -> Result<(StlFile, Compression), StlError> {
+) -> Result<(Decoded<S>, Compression), StlError> {
     if !input::is_gzip(bytes) {
-        return read_plain(bytes, format, options).map(|stl| (stl, Compression::None));
+        return read_plain(bytes, format, options).map(|d| (d, Compression::None));
     }
     let plain = input::gunzip(bytes, options.max_bytes)?;
     if input::is_gzip(&plain) {
@@ -497,10 +580,14 @@ fn read_bytes(
         );
         return Err(StlErrorKind::Gzip(nested).into());
     }
-    read_plain(&plain, format, options).map(|stl| (stl, Compression::Gzip))
+    read_plain(&plain, format, options).map(|d| (d, Compression::Gzip))
 }
 
-fn read_plain(bytes: &[u8], format: Option<StlFormat>, options: ReadOptions) -> Result<StlFile, StlError> {
+fn read_plain<S: Sink>(
+    bytes: &[u8],
+    format: Option<StlFormat>,
+    options: ReadOptions,
+) -> Result<Decoded<S>, StlError> {
     match format {
         None => read_detected(bytes, options),
         Some(StlFormat::Ascii) => ascii::read(bytes, options),
@@ -519,7 +606,7 @@ fn read_plain(bytes: &[u8], format: Option<StlFormat>, options: ReadOptions) -> 
     }
 }
 
-fn read_detected(bytes: &[u8], options: ReadOptions) -> Result<StlFile, StlError> {
+fn read_detected<S: Sink>(bytes: &[u8], options: ReadOptions) -> Result<Decoded<S>, StlError> {
     match detect(bytes) {
         Detected::Binary { count } => binary::read_exact(bytes, count, options),
         Detected::Ascii => ascii::read(bytes, options),
