@@ -6,6 +6,9 @@
 //! which must validate, and measured and sanitized (the sanitized mesh must
 //! validate too). Finally the welded facets are written as ASCII and binary
 //! STL, and the binary bytes must read back strictly with the same facets.
+//! The records reading (what `convert` keeps) must give the same corners and
+//! solids as the facets reading, and its records must come back bit for bit
+//! through binary and, normals and corners, through ASCII.
 //!
 //! Run from `fuzz/` (needs `cargo install cargo-fuzz` and a nightly toolchain):
 //!
@@ -18,19 +21,80 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
+use surface_core::stl::{read_stl_records_bytes, write_stl_records_to, write_stl_to};
 use surface_core::{
-    Mesh, ReadOptions, SanitizeOptions, StlFile, StlFormat, WeldOptions, read_stl_bytes, sanitize,
-    stl::write_stl_to,
+    Mesh, ReadOptions, ReadWarning, RecordsWriteOptions, SanitizeOptions, StlFile, StlFormat, StlRecords, WeldOptions,
+    read_stl_bytes, sanitize,
 };
 
 fuzz_target!(|data: &[u8]| {
     for options in [ReadOptions::STRICT, ReadOptions::LENIENT] {
-        if let Ok(stl) = read_stl_bytes(data, options) {
-            check_reading(&stl);
-            check_mesh(&stl);
+        let stl = read_stl_bytes(data, options);
+        let records = read_stl_records_bytes(data, options);
+        match (&stl, &records) {
+            (Ok(stl), Ok(records)) => {
+                check_reading(stl);
+                check_records(stl, records);
+                check_mesh(stl);
+            }
+            (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string(), "the two readings fail differently"),
+            _ => panic!(
+                "one reading failed and the other did not: {:?} / {:?}",
+                stl.as_ref().err(),
+                records.as_ref().err()
+            ),
         }
     }
 });
+
+/// The records reading agrees with the facets reading, and survives writing.
+fn check_records(stl: &StlFile, records: &StlRecords) {
+    assert_eq!(records.format, stl.format);
+    assert_eq!(records.solids, stl.solids, "the two readings see other solids");
+    // The records reading also warns of normals it could not read, which the
+    // facets reading skips unread; every other warning is the same.
+    let other: Vec<_> = records
+        .warnings
+        .iter()
+        .filter(|w| !matches!(w, ReadWarning::UnreadableNormal { .. }))
+        .cloned()
+        .collect();
+    assert_eq!(other, stl.warnings, "the two readings warn differently");
+    let corners: Vec<_> = records.records.iter().map(|r| r.corners).collect();
+    assert_eq!(corners, stl.facets, "the two readings see other corners");
+    let bits = |r: &StlRecords| -> Vec<([u32; 3], [[u32; 3]; 3])> {
+        r.records
+            .iter()
+            .map(|r| (r.normal.map(f32::to_bits), r.corners.map(|c| c.to_array().map(f32::to_bits))))
+            .collect()
+    };
+    // Binary: every record bit for bit, attribute included.
+    let mut binary = Vec::new();
+    write_stl_records_to(&mut binary, records, &RecordsWriteOptions::BINARY).expect("records write as binary");
+    let back = read_stl_records_bytes(&binary, ReadOptions::STRICT).expect("written records read back");
+    assert_eq!(back.records.len(), records.records.len());
+    let same_binary = back.records.iter().zip(&records.records).all(|(a, b)| {
+        a.attribute == b.attribute
+            && a.corners.map(|c| c.to_array().map(f32::to_bits)) == b.corners.map(|c| c.to_array().map(f32::to_bits))
+            && a.normal.map(f32::to_bits) == b.normal.map(f32::to_bits)
+    });
+    assert!(same_binary, "a record changed through binary");
+    // ASCII: corners bit for bit, finite normals bit for bit, NaN stays NaN.
+    let mut ascii = Vec::new();
+    write_stl_records_to(&mut ascii, records, &RecordsWriteOptions::ASCII).expect("records write as ASCII");
+    let back = read_stl_records_bytes(&ascii, ReadOptions::STRICT).expect("written ASCII reads back");
+    assert_eq!(back.records.len(), records.records.len());
+    for ((a, b), i) in bits(&back).iter().zip(bits(records)).zip(0..) {
+        assert_eq!(a.1, b.1, "record {i}: corners changed through ASCII");
+        for k in 0..3 {
+            let (x, y) = (f32::from_bits(a.0[k]), f32::from_bits(b.0[k]));
+            assert!(
+                a.0[k] == b.0[k] || (x.is_nan() && y.is_nan()),
+                "record {i}: normal {x} came back as {y}"
+            );
+        }
+    }
+}
 
 /// The invariants of a successful reading.
 fn check_reading(stl: &StlFile) {
@@ -78,7 +142,9 @@ fn check_mesh(stl: &StlFile) {
     );
 
     std::hint::black_box(mesh.measures());
-    let (clean, _report) = sanitize(&mesh, &SanitizeOptions::ALL).expect("the ALL preset is valid options");
+    let clean = sanitize(&mesh, &SanitizeOptions::ALL)
+        .expect("the ALL preset is valid options")
+        .mesh;
     if let Err(e) = clean.validate() {
         panic!("the sanitized mesh is invalid: {e}");
     }
