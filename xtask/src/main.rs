@@ -6,9 +6,12 @@
 //! - `make-doc-images [--check]`: writes `fixtures/bunny-noisy.stl` and the
 //!   figures of `docs/images/` (noisy bunny, Taubin, explicit); with `--check`,
 //!   fails when the committed files differ from what would be written.
+//! - `tidy`: the conventions the compiler does not check (`SAFETY:` comments,
+//!   `# Safety` sections, file lengths, no timings in rustdoc); see [`tidy`].
 
 mod noise;
 mod render;
+mod tidy;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -45,7 +48,8 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("check-deps") => check_deps(),
         Some("make-doc-images") => make_doc_images(args.iter().any(|a| a == "--check")),
-        _ => Err("usage: cargo xtask check-deps | make-doc-images [--check]".to_string()),
+        Some("tidy") => tidy::tidy(&root()),
+        _ => Err("usage: cargo xtask check-deps | make-doc-images [--check] | tidy".to_string()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
