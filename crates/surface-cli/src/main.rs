@@ -37,12 +37,12 @@ enum Command {
     Info(info::Args),
     /// Print the distance from each point to the surface, then the closest point and facet.
     #[command(
-        after_help = "Output: one line per point, `distance x y z facet`.\n\nExamples:\n  surface distance part.stl --points points.txt\n  surface distance part.stl --points - --signed < cells.xyz\n  surface distance scan.stl --points q.txt --signed --sign-method winding --timings"
+        after_help = "Output: one line per point, in input order: `distance x y z facet`, the distance (signed with --signed: negative inside), the closest point of the surface, and the 0-based index of the facet it lies on, in file order (for a lenient reading, among the facets kept).\n\nExamples:\n  surface distance part.stl --points points.txt\n  surface distance part.stl --points - --signed < cells.xyz\n  surface distance scan.stl --points q.txt --signed --sign-method winding --timings"
     )]
     Distance(distance::Args),
     /// Print the generalized winding number of each point (1 inside, 0 outside).
     #[command(
-        after_help = "Examples:\n  surface winding part.stl --points points.txt\n  surface winding soup.stl --points q.txt --exact\n  surface winding scan.stl --points - --beta 4 --timings < q.xyz"
+        after_help = "Output: one line per point, in input order: its winding number (about 1 inside a closed outward surface, 0 outside, fractional near holes; -1 inside an inward one).\n\nExamples:\n  surface winding part.stl --points points.txt\n  surface winding soup.stl --points q.txt --exact\n  surface winding scan.stl --points - --beta 4 --timings < q.xyz"
     )]
     Winding(winding::Args),
     /// Smooth a noisy surface (Taubin by default) and write the result.
@@ -74,7 +74,10 @@ fn main() -> ExitCode {
             .unwrap_or_default();
         eprintln!("surface: internal error: {msg}");
     }));
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage_error(&e),
+    };
     file::remove_temporary_files_on_signals();
     let result = std::panic::catch_unwind(|| match cli.command {
         Command::Info(args) => info::run(&args),
@@ -91,5 +94,73 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
         Err(_) => ExitCode::from(2),
+    }
+}
+
+/// Help and version are printed as clap prints them; a usage error becomes
+/// one line (clap's message and its tip, if any) and status 2, as every
+/// other failure.
+fn usage_error(e: &clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        let _ = e.print();
+        return if e.use_stderr() {
+            ExitCode::from(2)
+        } else {
+            ExitCode::SUCCESS
+        };
+    }
+    eprintln!("surface: {}", one_usage_line(&e.render().to_string()));
+    ExitCode::from(2)
+}
+
+/// Clap's usage message as one line: its `error:` paragraph (the message
+/// and any lines listing what is missing), then its tip.
+fn one_usage_line(rendered: &str) -> String {
+    let all: Vec<&str> = rendered.lines().map(str::trim).collect();
+    let lines: Vec<&str> = all.iter().copied().filter(|l| !l.is_empty()).collect();
+    let mut line = match all.iter().position(|l| l.starts_with("error: ")) {
+        Some(at) => all[at..]
+            .iter()
+            .take_while(|l| !l.is_empty())
+            .map(|l| l.strip_prefix("error: ").unwrap_or(l))
+            .collect::<Vec<_>>()
+            .join(" "),
+        None => "bad arguments".to_string(),
+    };
+    if let Some(tip) = lines.iter().find_map(|l| l.strip_prefix("tip: ")) {
+        line.push_str("; ");
+        line.push_str(tip);
+    }
+    line.push_str(" (see --help)");
+    line
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_usage_message_becomes_one_line_with_its_tip() {
+        let rendered = "error: unexpected argument '--lamda' found\n\n  tip: a similar argument exists: '--lambda'\n\nUsage: surface smooth [OPTIONS] --output <OUT> <INPUT>\n\nFor more information, try '--help'.\n";
+        assert_eq!(
+            one_usage_line(rendered),
+            "unexpected argument '--lamda' found; a similar argument exists: '--lambda' (see --help)"
+        );
+        let missing = "error: the following required arguments were not provided:\n  --output <OUT>\n  <INPUT>\n\nUsage: surface smooth --output <OUT> <INPUT>\n";
+        assert_eq!(
+            one_usage_line(missing),
+            "the following required arguments were not provided: --output <OUT> <INPUT> (see --help)"
+        );
+        let plain = "error: invalid value 'x' for '--tau <TAU>': invalid float literal\n\nFor more information, try '--help'.\n";
+        assert_eq!(
+            one_usage_line(plain),
+            "invalid value 'x' for '--tau <TAU>': invalid float literal (see --help)"
+        );
     }
 }

@@ -51,7 +51,9 @@ pub(crate) struct Args {
     /// Keep the vertices on boundary edges exactly in place.
     #[arg(long)]
     fix_boundary: bool,
-    /// Pin vertices on edges sharper than DEG degrees.
+    /// Pin vertices on edges sharper than DEG degrees (the smoothing leaves them in place; a volume
+    /// rescale, on by default for closed surfaces, still moves every vertex: add
+    /// --no-preserve-volume to keep them exactly).
     #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     feature_angle: Option<f64>,
     /// Rescale afterwards to the volume before; an error if the surface
@@ -229,6 +231,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
                 "area_before": before.area,
                 "area_after": after.area,
                 "area_drop_percent": drop,
+                "area_change_percent": -drop,
                 "status": report.status.as_str(),
                 "degenerate_triangles": report.status.degenerate_triangles(),
                 "laplacian_applications": report.laplacian_applications,
@@ -258,11 +261,11 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             before.volume, after.volume
         ));
         say(format!(
-            "  area    {} -> {}  (-{drop:.4}%)",
-            before.area, after.area
+            "  area    {} -> {}  ({:+.4}%)",
+            before.area, after.area, -drop
         ));
         say(format!(
-            "  status  {} ({} degenerate triangles), {} Laplacian applications, {} solves, {} pinned vertices",
+            "  status  {} ({} degenerate facets), {} Laplacian applications, {} solves, {} pinned vertices",
             report.status.as_str(),
             report.status.degenerate_triangles(),
             report.laplacian_applications,

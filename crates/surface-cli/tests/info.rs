@@ -100,4 +100,30 @@ fn bad_arguments_exit_2_naming_the_problem() {
     let out = surface(&["info", "x.stl", "--weld-tolerance", "-1"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--weld-tolerance"));
+    // Usage errors are one line too, with clap's tip.
+    for args in [
+        &["smooth", "x.stl", "-o", "y.stl", "--lamda", "3"][..],
+        &["smooth"],
+        &[
+            "distance",
+            "x.stl",
+            "--points",
+            "p",
+            "--sign-method",
+            "nope",
+            "--signed",
+        ],
+        &["no-such-command"],
+    ] {
+        let out = surface(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(
+            err.starts_with("surface: ") && err.trim_end().ends_with("(see --help)"),
+            "{err}"
+        );
+    }
+    let out = surface(&["smooth", "x.stl", "-o", "y.stl", "--lamda", "3"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("'--lambda'"));
 }
