@@ -6,9 +6,12 @@
 //! - `make-doc-images [--check]`: writes `fixtures/bunny-noisy.stl` and the
 //!   figures of `docs/images/` (noisy bunny, Taubin, explicit); with `--check`,
 //!   fails when the committed files differ from what would be written.
+//! - `docs-check`: every command the docs show runs, and the docs name every
+//!   option of the command; see [`docs`].
 //! - `tidy`: the conventions the compiler does not check (`SAFETY:` comments,
 //!   `# Safety` sections, file lengths, no timings in rustdoc); see [`tidy`].
 
+mod docs;
 mod noise;
 mod render;
 mod tidy;
@@ -49,7 +52,8 @@ fn main() -> ExitCode {
         Some("check-deps") => check_deps(),
         Some("make-doc-images") => make_doc_images(args.iter().any(|a| a == "--check")),
         Some("tidy") => tidy::tidy(&root()),
-        _ => Err("usage: cargo xtask check-deps | make-doc-images [--check] | tidy".to_string()),
+        Some("docs-check") => docs::docs_check(&root()),
+        _ => Err("usage: cargo xtask check-deps | make-doc-images [--check] | tidy | docs-check".to_string()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
