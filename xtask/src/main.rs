@@ -4,7 +4,8 @@
 //!   (core ← bvh, core ← smooth, {core, bvh, smooth} ← surface ← cli), read
 //!   from `cargo tree`, normal dependencies only.
 //! - `make-doc-images [--check]`: writes `fixtures/bunny-noisy.stl` and the
-//!   figures of `docs/images/` (noisy bunny, Taubin, explicit); with `--check`,
+//!   figures of `docs/images/` (noisy bunny, Taubin, explicit, implicit, the
+//!   transfer functions); with `--check`,
 //!   fails when the committed files differ from what would be written.
 //! - `docs-check`: every command the docs show runs, and the docs name every
 //!   option of the command; see [`docs`].
@@ -13,6 +14,7 @@
 
 mod docs;
 mod noise;
+mod plot;
 mod render;
 mod tidy;
 
@@ -20,7 +22,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use surface::core::{Mesh, ReadOptions, StlFormat, WeldOptions, read_stl, read_stl_bytes};
-use surface::smooth::{Explicit, Method, SmoothOptions, Taubin, smooth};
+use surface::smooth::{Explicit, Implicit, Method, SmoothOptions, Taubin, smooth};
 
 /// For each crate, the packages that must not appear among its normal dependencies.
 const FORBIDDEN: &[(&str, &[&str])] = &[
@@ -167,7 +169,8 @@ fn make_doc_images(check: bool) -> Result<(), String> {
         noisy.measures().volume,
         noisy.measures().area
     );
-    for (name, method) in [("taubin", taubin), ("explicit", explicit)] {
+    let implicit = Method::Implicit(Implicit::DEFAULT);
+    for (name, method) in [("taubin", taubin), ("explicit", explicit), ("implicit", implicit)] {
         let (p, report) = smooth(&noisy, &method, &SmoothOptions::NONE).map_err(|e| e.to_string())?;
         let m = Mesh::from_indexed(p, noisy.facets().to_vec()).map_err(|e| e.to_string())?;
         let (v0, a0) = (noisy.measures().volume, noisy.measures().area);
@@ -184,6 +187,7 @@ fn make_doc_images(check: bool) -> Result<(), String> {
             render::png(view.width, view.height, &view.render(&m, colour)),
         ));
     }
+    figures.push(("docs/images/transfer.svg".into(), plot::transfer_svg()));
     let mut stale = Vec::new();
     for (path, bytes) in &figures {
         let full = root.join(path);
