@@ -50,6 +50,8 @@ mod error;
 mod implicit;
 mod method;
 mod options;
+#[cfg(test)]
+mod reference;
 mod smooth;
 mod sparse;
 mod uniform;

@@ -1,5 +1,7 @@
 //! [`Smoother`]: validation, pins, and the run of a [`Method`].
 
+#[cfg(test)]
+mod against_reference;
 mod cache;
 mod outcome;
 mod pins;
