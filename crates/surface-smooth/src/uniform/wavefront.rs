@@ -38,6 +38,8 @@ use glam::DVec3;
 
 use super::{Factor, Kernel, P4, Portable, Ring, Run, Scatter, Sink, Uniform, Values, Whole, Window, vertex};
 
+mod bound;
+
 /// Vertices per tile.
 pub(super) const TILE: usize = 128;
 
@@ -279,6 +281,14 @@ impl Uniform {
             return plain(spare);
         }
         let ring = tiles.ring_len(block);
+        // The ring bound, stated on `Tiles::ring_fits`: each tile's
+        // neighbours within `lag` tiles and its neighbour span inside the
+        // ring, so that no read of a sweep overtakes a write or wraps onto
+        // another vertex. Checked here once per plan, O(tiles), in release
+        // builds too; if it fails, plain applications rather than a sweep.
+        if !tiles.ring_fits(block, ring) {
+            return plain(spare);
+        }
         let fits = spare.len() == parts.len() && spare.iter().flatten().all(|r| r.len() == ring);
         let rings = if fits {
             spare
