@@ -581,6 +581,7 @@ mod tests {
     #[test]
     fn the_avx2_plain_step_gives_the_scalar_bits() {
         if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("skipped: no AVX2 (the AVX2 plain step is not compared with the scalar one)");
             return;
         }
         for pinned_every in [0, 5] {

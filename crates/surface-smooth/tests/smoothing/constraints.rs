@@ -44,13 +44,24 @@ fn bits(p: &[DVec3]) -> Vec<[u64; 3]> {
 }
 
 #[test]
-fn a_cube_smooths_to_finite_positions() {
+fn a_cube_moves_every_corner_unless_the_feature_lock_holds_them() {
     let mesh = cube(1);
     assert!(mesh.connectivity().is_closed());
+    // Every corner lies on 90° edges: a 30° lock pins all eight.
+    let locked = SmoothOptions::NONE.with_feature_angle(30.0);
     for method in [Method::default(), Method::Implicit(Implicit::DEFAULT)] {
         let (p, report) = surface_smooth::smooth(&mesh, &method, &SmoothOptions::NONE).unwrap();
         assert_eq!(report.status, Status::Ok);
-        assert!(p.iter().all(|q| q.is_finite()));
+        assert_eq!(report.pinned_vertices, 0);
+        for (v, (q, r)) in p.iter().zip(mesh.positions()).enumerate() {
+            assert!(
+                q.is_finite() && (*q - *r).length() > 1e-3 && q.length() < r.length(),
+                "{method:?}: corner {v} moves inward, to {q}"
+            );
+        }
+        let (p, report) = surface_smooth::smooth(&mesh, &method, &locked).unwrap();
+        assert_eq!(report.pinned_vertices, 8, "{method:?}");
+        assert_eq!(bits(&p), bits(mesh.positions()), "{method:?}: every corner stays");
     }
 }
 

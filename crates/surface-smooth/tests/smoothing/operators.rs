@@ -235,5 +235,16 @@ fn the_laplacian_uses_distinct_neighbours() {
         (p[0] - per_triangle(&fan)[0]).length() > 1e-3,
         "which the per-triangle rule does not give"
     );
-    let _ = moved(&fan, p);
+    // Every vertex, the rim's included, goes to the mean of its distinct
+    // neighbours (λ = 1): the rim vertices 1 and 3 have two, vertex 2 three.
+    let after = moved(&fan, p);
+    let neighbours: [&[usize]; 4] = [&[1, 2, 3], &[0, 2], &[0, 1, 3], &[0, 2]];
+    for (v, row) in neighbours.iter().enumerate() {
+        let mean = row.iter().map(|&j| q[j]).sum::<DVec3>() / row.len() as f64;
+        assert!(
+            (after.positions()[v] - mean).length() < 1e-15,
+            "vertex {v}: {} vs {mean}",
+            after.positions()[v]
+        );
+    }
 }
