@@ -41,7 +41,11 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     }
     let phase = crate::progress::Phase::start("curvature");
     let surface = crate::file::load_surface(&args.mesh, args.limits)?;
-    let (h, k) = (surface.mean_curvature(), surface.gaussian_curvature());
+    let options = surface::smooth::CurvatureOptions::DEFAULT;
+    let (h, k) = (
+        surface.mean_curvature(&options),
+        surface.gaussian_curvature(&options),
+    );
     let written = crate::file::write_output(&args.output, |w| {
         if ply {
             write_ply(w, &surface, &h)
@@ -53,7 +57,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     written?;
     let known: Vec<f64> = h.iter().flatten().copied().collect();
     let summary = format!(
-        "{} vertices; mean curvature median {:?}; {} vertices without area",
+        "{} vertices; mean curvature median {:?}; {} vertices without a value (boundary, non-manifold or no area)",
         h.len(),
         median(&known).unwrap_or(f64::NAN),
         h.len() - known.len()

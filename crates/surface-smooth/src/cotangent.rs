@@ -4,16 +4,20 @@
 //! `L_ij = ½ (cot α_ij + cot β_ij)` for every edge `ij`, with `α`, `β` the
 //! angles opposite the edge, and `L_ii = −Σ_j L_ij`: symmetric, rows summing to
 //! zero, negative semidefinite (it is minus the stiffness matrix of linear
-//! finite elements). `M_ii` is one third of the area of the facets around `i`
-//! (barycentric lumping), so `Σ M_ii` is the surface area. Degenerate facets
-//! (area below the tolerance) contribute to neither: their cotangents are
-//! unbounded.
+//! finite elements). `M_ii` is the area of vertex `i` by the chosen [`Mass`]
+//! rule: one third of the area of the facets around it (barycentric lumping,
+//! what [`Operators::new`] and [`Operators::at`] assemble, and what the
+//! implicit smoother uses) or its mixed Voronoi area (Meyer et al.'s, the
+//! default of curvature); with either, `Σ M_ii` is the surface area.
+//! Degenerate facets (area below the tolerance) contribute to neither: their
+//! cotangents are unbounded.
 
 use faer::sparse::{SparseColMat, Triplet};
 use glam::DVec3;
 use surface_core::{Aabb, Mesh};
 
 use crate::SparseMatrix;
+use crate::mass::{Mass, corner_areas};
 
 /// The cotangent Laplacian and the lumped mass of a mesh.
 #[derive(Clone, Debug)]
@@ -21,7 +25,9 @@ pub struct Operators {
     /// `L`, symmetric, `n × n`, both triangles stored (with the cargo
     /// feature `faer`, it converts to faer's `SparseColMat`).
     pub laplacian: SparseMatrix,
-    /// The diagonal of `M` (vertex areas), `n` entries, each `≥ 0`.
+    /// The diagonal of `M` (vertex areas by the [`Mass`] rule asked for;
+    /// barycentric from [`Operators::new`] and [`Operators::at`]), `n`
+    /// entries, each `≥ 0`.
     pub mass: Vec<f64>,
     /// Facets left out as degenerate.
     pub degenerate_facets: usize,
@@ -52,10 +58,20 @@ pub(crate) fn min_area(mesh: &Mesh, relative: f64) -> f64 {
 }
 
 impl Operators {
-    /// Assembles `L` and `M` at `positions` (one per vertex of `mesh`);
-    /// facets with area below `relative_min_area · diagonal²` are left out.
+    /// Assembles `L` and the barycentric `M` at `positions` (one per vertex
+    /// of `mesh`); facets with area below `relative_min_area · diagonal²`
+    /// are left out.
     #[must_use]
     pub fn at(mesh: &Mesh, positions: &[DVec3], relative_min_area: f64) -> Self {
+        Self::with_mass(mesh, positions, relative_min_area, Mass::Barycentric)
+    }
+
+    /// Assembles `L` and `M` with vertex areas by the `mass` rule at
+    /// `positions` (one per vertex of `mesh`); facets with area below
+    /// `relative_min_area · diagonal²` are left out. `L` does not depend on
+    /// `mass`.
+    #[must_use]
+    pub fn with_mass(mesh: &Mesh, positions: &[DVec3], relative_min_area: f64, mass_rule: Mass) -> Self {
         let n = positions.len();
         let tol = min_area(mesh, relative_min_area);
         let mut triplets = Vec::with_capacity(mesh.facets().len() * 12);
@@ -77,8 +93,8 @@ impl Operators {
                 triplets.push(Triplet::new(i, i, -wk));
                 triplets.push(Triplet::new(j, j, -wk));
             }
-            for &v in f {
-                mass[v as usize] += area / 3.0;
+            for (&v, share) in f.iter().zip(corner_areas(mass_rule, p, w, area)) {
+                mass[v as usize] += share;
             }
         }
         let laplacian = SparseColMat::try_new_from_triplets(n, n, &triplets).expect("indices are in range");
@@ -89,7 +105,7 @@ impl Operators {
         }
     }
 
-    /// Assembles at the mesh's own positions.
+    /// Assembles `L` and the barycentric `M` at the mesh's own positions.
     #[must_use]
     pub fn new(mesh: &Mesh, relative_min_area: f64) -> Self {
         Self::at(mesh, mesh.positions(), relative_min_area)

@@ -1,31 +1,111 @@
-//! Per-vertex curvature from the cotangent operators (Meyer, Desbrun,
-//! Schröder & Barr, "Discrete differential-geometry operators for triangulated
-//! 2-manifolds", 2003).
+//! Per-vertex mean and Gaussian curvature from the cotangent operators
+//! (Meyer, Desbrun, Schröder & Barr, "Discrete differential-geometry
+//! operators for triangulated 2-manifolds", 2003, §3–4), with the principal
+//! curvatures derived from them ([`principal`]) and the principal directions
+//! of Cohen-Steiner & Morvan's edge tensor ([`tensor`]).
 //!
-//! - Mean curvature `H_i = ½ ‖(M⁻¹ L V)_i‖`, positive where the surface bends
-//!   away from its normal (a sphere with outward normals has `H = 1/r`).
-//! - Gaussian curvature `K_i = (2π − Σ θ) / M_ii` at interior vertices, the
-//!   angle defect over the vertex area; `(π − Σ θ) / M_ii` at boundary
-//!   vertices. On a closed surface `Σ K_i M_ii = 2πχ` exactly (Descartes).
+//! - Mean curvature `H_i = ½ ‖(M⁻¹ L V)_i‖`, signed: positive where the
+//!   surface bends away from its normal (a sphere with outward normals has
+//!   `H = 1/r`; so has a torus on its outer equator, with
+//!   `H = (R + 2r cos v) / (2r (R + r cos v))`, `v = 0` outside).
+//! - Gaussian curvature `K_i = (2π − Σ θ) / M_ii`, the angle defect over the
+//!   vertex area; its sign does not depend on the orientation (a torus has
+//!   `K = cos v / (r (R + r cos v))`). On a closed surface
+//!   `Σ K_i M_ii = 2πχ` exactly (Descartes), with either mass.
 //!
-//! Vertices with no area (isolated, or only degenerate facets) get `None`.
+//! `M_ii` is the vertex area by [`CurvatureOptions::mass`]: the mixed Voronoi
+//! area by default, which Meyer et al. derive as the region on which the
+//! cotangent formula is the integral of the Laplace–Beltrami operator and
+//! the angle defect the integral of `K`. The barycentric third of the facet
+//! areas is the other choice (the values of this crate before the mass was
+//! an option, bit for bit); it is off by several per cent on triangles that
+//! are not equilateral.
+//!
+//! A vertex gets `None` where neither formula estimates a curvature:
+//!
+//! - it has no area (isolated, or only degenerate facets around it);
+//! - it is on the boundary, or on a non-manifold edge (an edge with other
+//!   than two facets). At a boundary vertex `π − Σ θ` is the turning angle
+//!   of the boundary curve (its geodesic curvature, a measure along the
+//!   curve, not over an area), and `L V` adds the boundary's conormal to the
+//!   mean-curvature normal: divided by an area, a flat plane would get
+//!   `H` of 2 to 4 and `K` of 19 to 38 on its rim. Neither is a value of the
+//!   surface's curvature, so none is given.
+
+mod principal;
+mod tensor;
 
 use std::f64::consts::PI;
 
 use glam::DVec3;
 use surface_core::Mesh;
 
-use crate::cotangent::{Operators, min_area};
+pub use self::principal::{Curvature, curvature, principal_values};
+use crate::cotangent::{Operators, facet_cotangents, min_area};
+use crate::mass::{Mass, corner_areas};
 
-/// Per-vertex mean curvature (`None` where the vertex has no area).
-#[must_use]
-pub fn mean_curvature(mesh: &Mesh, relative_min_area: f64) -> Vec<Option<f64>> {
-    let ops = Operators::new(mesh, relative_min_area);
+/// What the curvature functions compute with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct CurvatureOptions {
+    /// The vertex area that curvature is divided by (and the mass of the
+    /// operators it is built on).
+    pub mass: Mass,
+    /// Facets with area below `degenerate_area · diagonal²` (of the mesh's
+    /// bounding box) are left out: their cotangents are unbounded. The same
+    /// rule, and default, as [`crate::SmoothOptions::degenerate_area`].
+    pub degenerate_area: f64,
+}
+
+impl CurvatureOptions {
+    /// Mixed Voronoi areas, facets below `1e-14 · diagonal²` left out.
+    pub const DEFAULT: Self = Self {
+        mass: Mass::MixedVoronoi,
+        degenerate_area: 1e-14,
+    };
+
+    /// Barycentric areas: the values of this crate before the mass was an
+    /// option, bit for bit, at the vertices that have one.
+    pub const BARYCENTRIC: Self = Self::DEFAULT.with_mass(Mass::Barycentric);
+
+    /// The same options with another mass.
+    #[must_use]
+    pub const fn with_mass(mut self, mass: Mass) -> Self {
+        self.mass = mass;
+        self
+    }
+
+    /// The same options with another degenerate-area factor.
+    #[must_use]
+    pub const fn with_degenerate_area(mut self, factor: f64) -> Self {
+        self.degenerate_area = factor;
+        self
+    }
+}
+
+impl Default for CurvatureOptions {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// The vertices at which curvature is defined by the formulas: not on an
+/// edge with other than two facets.
+fn interior(mesh: &Mesh) -> Vec<bool> {
+    let c = mesh.connectivity();
+    let mut inside = vec![true; mesh.positions().len()];
+    for (e, &[a, b]) in c.edges().iter().enumerate() {
+        if c.edge_use_count(e) != 2 {
+            inside[a as usize] = false;
+            inside[b as usize] = false;
+        }
+    }
+    inside
+}
+
+/// Area-weighted vertex normals (not normalised), from every facet.
+fn area_normals(mesh: &Mesh) -> Vec<DVec3> {
     let p = mesh.positions();
-    let columns: Vec<Vec<f64>> = (0..3)
-        .map(|k| ops.apply(&p.iter().map(|v| v[k]).collect::<Vec<_>>()))
-        .collect();
-    // Area-weighted vertex normals give the sign.
     let mut normal = vec![DVec3::ZERO; p.len()];
     for f in mesh.facets() {
         let [a, b, c] = f.map(|v| p[v as usize]);
@@ -34,10 +114,20 @@ pub fn mean_curvature(mesh: &Mesh, relative_min_area: f64) -> Vec<Option<f64>> {
             normal[v as usize] += n;
         }
     }
+    normal
+}
+
+/// `H` at every vertex from assembled operators, `None` where `usable` is
+/// false or the vertex has no mass.
+fn mean_from(mesh: &Mesh, ops: &Operators, normal: &[DVec3], usable: &[bool]) -> Vec<Option<f64>> {
+    let p = mesh.positions();
+    let columns: Vec<Vec<f64>> = (0..3)
+        .map(|k| ops.apply(&p.iter().map(|v| v[k]).collect::<Vec<_>>()))
+        .collect();
     (0..p.len())
         .map(|i| {
             let m = ops.mass[i];
-            (m > 0.0).then(|| {
+            (usable[i] && m > 0.0).then(|| {
                 let lv = DVec3::new(columns[0][i], columns[1][i], columns[2][i]) / m;
                 // L V points against the normal where the surface is convex.
                 let sign = if lv.dot(normal[i]) > 0.0 { -1.0 } else { 1.0 };
@@ -47,38 +137,47 @@ pub fn mean_curvature(mesh: &Mesh, relative_min_area: f64) -> Vec<Option<f64>> {
         .collect()
 }
 
-/// Per-vertex Gaussian curvature (`None` where the vertex has no area).
-#[must_use]
-pub fn gaussian_curvature(mesh: &Mesh, relative_min_area: f64) -> Vec<Option<f64>> {
+/// The angle sum and the area by `mass` at every vertex.
+fn angles_and_areas(mesh: &Mesh, mass: Mass, tol: f64) -> (Vec<f64>, Vec<f64>) {
     let p = mesh.positions();
-    let tol = min_area(mesh, relative_min_area);
     let mut angle = vec![0.0f64; p.len()];
     let mut area = vec![0.0f64; p.len()];
     for f in mesh.facets() {
         let q = f.map(|v| p[v as usize]);
-        let twice = (q[1] - q[0]).cross(q[2] - q[0]).length();
-        if twice.is_nan() || twice <= 2.0 * tol {
+        let Some((w, facet_area)) = facet_cotangents(q, tol) else {
             continue;
-        }
+        };
+        let shares = corner_areas(mass, q, w, facet_area);
         for k in 0..3 {
             let (o, u, v) = (q[k], q[(k + 1) % 3], q[(k + 2) % 3]);
             let (e1, e2) = (u - o, v - o);
             angle[f[k] as usize] += e1.cross(e2).length().atan2(e1.dot(e2));
-            area[f[k] as usize] += twice / 6.0;
+            area[f[k] as usize] += shares[k];
         }
     }
-    let c = mesh.connectivity();
-    let mut boundary = vec![false; p.len()];
-    for (e, &[a, b]) in c.edges().iter().enumerate() {
-        if c.edge_use_count(e) == 1 {
-            boundary[a as usize] = true;
-            boundary[b as usize] = true;
-        }
-    }
-    (0..p.len())
-        .map(|i| {
-            let full = if boundary[i] { PI } else { 2.0 * PI };
-            (area[i] > 0.0).then(|| (full - angle[i]) / area[i])
-        })
+    (angle, area)
+}
+
+/// `K` at every vertex from angle sums and areas.
+fn gaussian_from(angle: &[f64], area: &[f64], usable: &[bool]) -> Vec<Option<f64>> {
+    (0..angle.len())
+        .map(|i| (usable[i] && area[i] > 0.0).then(|| (2.0 * PI - angle[i]) / area[i]))
         .collect()
+}
+
+/// Per-vertex mean curvature `H` (signed; see the module docs), `None` on the
+/// boundary, on non-manifold edges and where the vertex has no area.
+#[must_use]
+pub fn mean_curvature(mesh: &Mesh, options: &CurvatureOptions) -> Vec<Option<f64>> {
+    let ops = Operators::with_mass(mesh, mesh.positions(), options.degenerate_area, options.mass);
+    mean_from(mesh, &ops, &area_normals(mesh), &interior(mesh))
+}
+
+/// Per-vertex Gaussian curvature `K`, `None` on the boundary, on non-manifold
+/// edges and where the vertex has no area.
+#[must_use]
+pub fn gaussian_curvature(mesh: &Mesh, options: &CurvatureOptions) -> Vec<Option<f64>> {
+    let tol = min_area(mesh, options.degenerate_area);
+    let (angle, area) = angles_and_areas(mesh, options.mass, tol);
+    gaussian_from(&angle, &area, &interior(mesh))
 }

@@ -8,6 +8,14 @@
 //! one solve with three right-hand sides. Pinned vertices, and vertices
 //! without area, are eliminated (their terms move to the right-hand side), so
 //! that the system left is symmetric positive definite for any `τ > 0`.
+//!
+//! `M` is the barycentric mass ([`crate::Mass::Barycentric`], one third of
+//! the area of the facets around a vertex), the lumping of Desbrun et al.'s
+//! paper and of this method since it was written, so its results are the
+//! same bits as before the mass was an option. The mixed Voronoi area,
+//! the more accurate one for curvature ([`crate::CurvatureOptions`]), is not
+//! needed here: `M` only weighs how far each vertex moves per step, and both
+//! lumpings are positive on every non-degenerate facet and sum to the area.
 
 use std::ops::ControlFlow;
 

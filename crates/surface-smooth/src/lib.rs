@@ -16,8 +16,11 @@
 //!   the set-up ([`Smoother::with_cache`], [`Smoother::into_cache`]).
 //! - [`Operators`] exposes the cotangent Laplacian `L` (a [`SparseMatrix`]
 //!   of this crate; the cargo feature `faer` converts it to faer's) and the
-//!   lumped mass `M`; [`mean_curvature`] and [`gaussian_curvature`] are built
-//!   on them.
+//!   lumped mass `M` ([`Mass`]: barycentric or mixed Voronoi);
+//!   [`mean_curvature`], [`gaussian_curvature`] and [`curvature`] (with the
+//!   principal curvatures and directions) are built on them, with
+//!   [`CurvatureOptions`] (mixed Voronoi areas in
+//!   [`CurvatureOptions::DEFAULT`]).
 //!
 //! Why uniform weights for the explicit steps: the area-normalised cotangent
 //! operator `M⁻¹L` has a huge largest eigenvalue on dense meshes (vertex areas
@@ -48,6 +51,7 @@ mod cotangent;
 mod curvature;
 mod error;
 mod implicit;
+mod mass;
 mod method;
 mod options;
 mod smooth;
@@ -55,8 +59,11 @@ mod sparse;
 mod uniform;
 
 pub use cotangent::Operators;
-pub use curvature::{gaussian_curvature, mean_curvature};
+pub use curvature::{
+    Curvature, CurvatureOptions, curvature, gaussian_curvature, mean_curvature, principal_values,
+};
 pub use error::{Parameter, SmoothError};
+pub use mass::Mass;
 pub use method::{Explicit, Implicit, Method, Taubin};
 pub use options::{Boundary, Progress, SmoothOptions, SmoothReport, Status, VolumeFailure};
 pub use smooth::{Smoother, SmootherCache, smooth};

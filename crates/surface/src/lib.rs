@@ -72,7 +72,10 @@ pub mod prelude {
         StlError, StlFormat, VertexMap, WeldOptions, WriteError,
     };
     pub use crate::glam::{DMat3, DQuat, DVec3};
-    pub use crate::smooth::{Boundary, Explicit, Implicit, Method, SmoothError, SmoothOptions, Taubin};
+    pub use crate::smooth::{
+        Boundary, Curvature, CurvatureOptions, Explicit, Implicit, Mass, Method, SmoothError, SmoothOptions,
+        Taubin,
+    };
     pub use crate::{
         ConvertOptions, Converted, LoadOptions, Loaded, Normals, Prepare, Surface, SurfaceError,
     };

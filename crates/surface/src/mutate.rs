@@ -18,7 +18,8 @@ use std::ops::ControlFlow;
 use glam::{DMat3, DVec3};
 use surface_core::{Facet, Mesh, SanitizeOptions, SanitizeReport, VertexMap, WeldOptions, sanitize};
 use surface_smooth::{
-    Method, Operators, Progress, SmoothOptions, SmoothReport, Smoother, SmootherCache, Status,
+    Curvature, CurvatureOptions, Method, Operators, Progress, SmoothOptions, SmoothReport, Smoother,
+    SmootherCache, Status,
 };
 
 use crate::derived::Derived;
@@ -258,16 +259,29 @@ impl Surface {
         Ok(map)
     }
 
-    /// Per-vertex mean curvature (`None` where a vertex has no area).
+    /// Per-vertex mean curvature (signed, positive where the surface bends
+    /// away from its outward normal), `None` on the boundary, on non-manifold
+    /// edges and where a vertex has no area; see
+    /// [`surface_smooth::mean_curvature`]. [`CurvatureOptions::DEFAULT`]
+    /// divides by mixed Voronoi areas.
     #[must_use]
-    pub fn mean_curvature(&self) -> Vec<Option<f64>> {
-        surface_smooth::mean_curvature(&self.mesh, SmoothOptions::NONE.degenerate_area)
+    pub fn mean_curvature(&self, options: &CurvatureOptions) -> Vec<Option<f64>> {
+        surface_smooth::mean_curvature(&self.mesh, options)
     }
 
-    /// Per-vertex Gaussian curvature (`None` where a vertex has no area).
+    /// Per-vertex Gaussian curvature, `None` where
+    /// [`Surface::mean_curvature`] is; see
+    /// [`surface_smooth::gaussian_curvature`].
     #[must_use]
-    pub fn gaussian_curvature(&self) -> Vec<Option<f64>> {
-        surface_smooth::gaussian_curvature(&self.mesh, SmoothOptions::NONE.degenerate_area)
+    pub fn gaussian_curvature(&self, options: &CurvatureOptions) -> Vec<Option<f64>> {
+        surface_smooth::gaussian_curvature(&self.mesh, options)
+    }
+
+    /// Per-vertex mean, Gaussian and principal curvatures `κ₁ ≥ κ₂` with the
+    /// principal directions, in one pass; see [`surface_smooth::curvature`].
+    #[must_use]
+    pub fn curvature(&self, options: &CurvatureOptions) -> Vec<Option<Curvature>> {
+        surface_smooth::curvature(&self.mesh, options)
     }
 
     /// The cotangent Laplacian `L` and the lumped mass `M`.

@@ -54,7 +54,12 @@ fn answers(s: &Surface) -> Answers {
             .map(|&q| s.winding_number_with(q, WindingAccuracy::EXACT))
             .collect(),
         inside: p.iter().map(|&q| s.is_inside(q)).collect(),
-        curvature_sum: s.gaussian_curvature().iter().flatten().map(|k| k.abs()).sum(),
+        curvature_sum: s
+            .gaussian_curvature(&surface::smooth::CurvatureOptions::DEFAULT)
+            .iter()
+            .flatten()
+            .map(|k| k.abs())
+            .sum(),
     }
 }
 

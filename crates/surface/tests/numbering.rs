@@ -45,12 +45,12 @@ fn answers(s: &Surface, points: &[DVec3]) -> Vec<u64> {
         a.push(u64::from(s.is_inside(p)));
     }
     a.extend(
-        s.mean_curvature()
+        s.mean_curvature(&surface::smooth::CurvatureOptions::DEFAULT)
             .iter()
             .map(|k| k.map_or(u64::MAX, f64::to_bits)),
     );
     a.extend(
-        s.gaussian_curvature()
+        s.gaussian_curvature(&surface::smooth::CurvatureOptions::DEFAULT)
             .iter()
             .map(|k| k.map_or(u64::MAX, f64::to_bits)),
     );

@@ -9,6 +9,7 @@
 
 mod cache;
 mod constraints;
+mod curvature;
 mod operators;
 mod outcomes;
 mod progress;

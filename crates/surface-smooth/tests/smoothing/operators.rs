@@ -4,7 +4,8 @@
 use glam::DVec3;
 use surface_core::Mesh;
 use surface_smooth::{
-    Explicit, Implicit, Method, Operators, SmoothOptions, gaussian_curvature, mean_curvature, smooth,
+    CurvatureOptions, Explicit, Implicit, Method, Operators, SmoothOptions, gaussian_curvature,
+    mean_curvature, smooth,
 };
 
 use crate::{corpus_mesh, icosphere, moved, noisy};
@@ -102,7 +103,7 @@ fn laplacian_is_symmetric_with_zero_row_sums_and_mass_sums_to_area() {
 fn sphere_mean_curvature_is_one_over_the_radius() {
     for r in [1.0, 3.5] {
         let mesh = icosphere(4, r);
-        let mut h: Vec<f64> = mean_curvature(&mesh, 1e-14)
+        let mut h: Vec<f64> = mean_curvature(&mesh, &CurvatureOptions::DEFAULT)
             .into_iter()
             .map(Option::unwrap)
             .collect();
@@ -127,7 +128,7 @@ fn gauss_bonnet_holds_on_closed_corpus_meshes() {
         let c = mesh.connectivity();
         assert!(c.is_closed(), "{name}");
         let area = Operators::new(&mesh, 0.0).mass;
-        let k = gaussian_curvature(&mesh, 0.0);
+        let k = gaussian_curvature(&mesh, &CurvatureOptions::BARYCENTRIC.with_degenerate_area(0.0));
         let total: f64 = k.iter().zip(&area).map(|(k, a)| k.unwrap_or(0.0) * a).sum();
         let expected = std::f64::consts::TAU * c.euler_characteristic() as f64;
         assert!(
