@@ -1,21 +1,47 @@
-//! `surface curvature MESH -o OUT`: per-vertex mean and Gaussian curvature,
-//! as CSV or as a PLY whose vertex colours map the mean curvature.
+//! `surface curvature MESH -o OUT`: per-vertex mean, Gaussian and principal
+//! curvatures (with the direction of the larger one), as CSV or as a PLY
+//! whose vertex colours map the mean curvature.
 
 use std::io::Write;
 use std::path::PathBuf;
 
 use surface::Surface;
+use surface::smooth::{Curvature, CurvatureOptions, Mass};
+
+/// The vertex areas that curvature is divided by, by name.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub(crate) enum MassName {
+    /// Meyer et al.'s mixed Voronoi areas: the accurate one (the default).
+    MixedVoronoi,
+    /// A third of the area of each facet around a vertex.
+    Barycentric,
+}
+
+impl MassName {
+    fn mass(self) -> Mass {
+        match self {
+            Self::MixedVoronoi => Mass::MixedVoronoi,
+            Self::Barycentric => Mass::Barycentric,
+        }
+    }
+}
 
 /// Arguments of `surface curvature`.
 #[derive(clap::Args)]
 pub(crate) struct Args {
     /// The STL file.
     mesh: PathBuf,
-    /// Where to write: `.csv` (vertex, x, y, z, mean, gaussian) or `.ply`
-    /// (ASCII PLY, vertices coloured by mean curvature, blue low to red high);
-    /// `-` writes CSV to standard output.
+    /// Where to write: `.csv` (vertex, x, y, z, mean_curvature,
+    /// gaussian_curvature, k1, k2 with k1 >= k2, and d1x, d1y, d1z the unit
+    /// direction of k1, up to sign; empty cells on the boundary, on
+    /// non-manifold edges and where a vertex has no area) or `.ply` (ASCII
+    /// PLY, vertices coloured by mean curvature, blue low to red high); `-`
+    /// writes CSV to standard output.
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
+    /// The vertex area that curvature is divided by.
+    #[arg(long, value_enum, default_value = "mixed-voronoi")]
+    mass: MassName,
     #[command(flatten)]
     limits: crate::file::Limits,
 }
@@ -41,16 +67,14 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     }
     let phase = crate::progress::Phase::start("curvature");
     let surface = crate::file::load_surface(&args.mesh, args.limits)?;
-    let options = surface::smooth::CurvatureOptions::DEFAULT;
-    let (h, k) = (
-        surface.mean_curvature(&options),
-        surface.gaussian_curvature(&options),
-    );
+    let options = CurvatureOptions::DEFAULT.with_mass(args.mass.mass());
+    let curvature = surface.curvature(&options);
+    let h: Vec<Option<f64>> = curvature.iter().map(|c| c.map(|c| c.mean)).collect();
     let written = crate::file::write_output(&args.output, |w| {
         if ply {
             write_ply(w, &surface, &h)
         } else {
-            write_csv(w, &surface, &h, &k)
+            write_csv(w, &surface, &curvature)
         }
     });
     drop(phase);
@@ -77,26 +101,32 @@ fn median(values: &[f64]) -> Option<f64> {
     v.get(v.len() / 2).copied()
 }
 
-fn cell(x: Option<f64>) -> String {
-    x.map(|v| format!("{v:?}")).unwrap_or_default()
+/// The curvature columns of one vertex, or as many empty cells.
+fn cells(c: Option<&Curvature>) -> String {
+    c.map_or_else(
+        || ",,,,,,".to_owned(),
+        |c| {
+            format!(
+                "{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
+                c.mean, c.gaussian, c.k1, c.k2, c.d1.x, c.d1.y, c.d1.z
+            )
+        },
+    )
 }
 
-fn write_csv(
-    w: &mut dyn Write,
-    surface: &Surface,
-    h: &[Option<f64>],
-    k: &[Option<f64>],
-) -> std::io::Result<()> {
-    writeln!(w, "vertex,x,y,z,mean_curvature,gaussian_curvature")?;
+fn write_csv(w: &mut dyn Write, surface: &Surface, curvature: &[Option<Curvature>]) -> std::io::Result<()> {
+    writeln!(
+        w,
+        "vertex,x,y,z,mean_curvature,gaussian_curvature,k1,k2,d1x,d1y,d1z"
+    )?;
     for (i, p) in surface.positions().iter().enumerate() {
         writeln!(
             w,
-            "{i},{:?},{:?},{:?},{},{}",
+            "{i},{:?},{:?},{:?},{}",
             p.x,
             p.y,
             p.z,
-            cell(h[i]),
-            cell(k[i])
+            cells(curvature[i].as_ref())
         )?;
     }
     Ok(())

@@ -50,9 +50,9 @@ enum Command {
         after_help = "Examples:\n  surface smooth scan.stl -o smooth.stl\n  surface smooth scan.stl -o out.stl --lambda 0.7 --mu -0.75 --iterations 10 --json\n  surface smooth part.stl -o out.stl --method implicit --tau 2 --feature-angle 40\n  surface smooth shell.stl -o out.stl --method explicit --lambda 0.25 --fix-boundary"
     )]
     Smooth(smooth::Args),
-    /// Write per-vertex mean and Gaussian curvature as CSV, or as a coloured PLY.
+    /// Write per-vertex mean, Gaussian and principal curvatures as CSV, or as a coloured PLY.
     #[command(
-        after_help = "Examples:\n  surface curvature scan.stl -o curvature.csv\n  surface curvature part.stl -o curvature.ply"
+        after_help = "Examples:\n  surface curvature scan.stl -o curvature.csv\n  surface curvature part.stl -o curvature.ply\n  surface curvature scan.stl -o - --mass barycentric"
     )]
     Curvature(curvature::Args),
     /// Convert between ASCII and binary STL, keeping what each can store.

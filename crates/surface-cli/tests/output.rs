@@ -88,7 +88,7 @@ fn a_dash_writes_to_standard_output() {
     assert!(run.status.success(), "{}", text(&run.stderr));
     let csv = text(&run.stdout);
     assert!(
-        csv.starts_with("vertex,x,y,z,mean_curvature,gaussian_curvature\n"),
+        csv.starts_with("vertex,x,y,z,mean_curvature,gaussian_curvature,k1,k2,d1x,d1y,d1z\n"),
         "{csv}"
     );
     assert!(text(&run.stderr).contains("vertices; mean curvature median"));

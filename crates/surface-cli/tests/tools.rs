@@ -63,3 +63,46 @@ fn convert_round_trips_every_facet_bit_for_bit() {
         assert_eq!(&ra[12..48], &rb[12..48]);
     }
 }
+
+#[test]
+fn curvature_mass_choice_and_principal_columns() {
+    let table = |mass: &str| {
+        let out = scratch(&format!("k-{mass}.csv"));
+        let run = surface(&["curvature", BUNNY, "-o", out.to_str().unwrap(), "--mass", mass]);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        let text = std::fs::read_to_string(&out).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next(),
+            Some("vertex,x,y,z,mean_curvature,gaussian_curvature,k1,k2,d1x,d1y,d1z")
+        );
+        lines
+            .map(|r| {
+                r.split(',')
+                    .map(|c| c.parse::<f64>().unwrap())
+                    .collect::<Vec<_>>()
+            })
+            .collect::<Vec<_>>()
+    };
+    let (mixed, bary) = (table("mixed-voronoi"), table("barycentric"));
+    assert_eq!((mixed.len(), bary.len()), (1839, 1839));
+    for rows in [&mixed, &bary] {
+        for r in rows.iter() {
+            let (h, k, k1, k2) = (r[4], r[5], r[6], r[7]);
+            assert!(k1 >= k2, "{r:?}");
+            assert!((k1 + k2 - 2.0 * h).abs() <= 1e-9 * h.abs().max(1.0), "{r:?}");
+            if h * h >= k {
+                assert!(
+                    (k1 * k2 - k).abs() <= 1e-6 * (h * h).max(k.abs()).max(1.0),
+                    "{r:?}"
+                );
+            }
+            let d = (r[8] * r[8] + r[9] * r[9] + r[10] * r[10]).sqrt();
+            assert!((d - 1.0).abs() <= 1e-12, "{r:?}");
+        }
+    }
+    // The default is the mixed Voronoi area: another column of means.
+    assert!(mixed.iter().zip(&bary).any(|(m, b)| m[4] != b[4]));
+    let bad = surface(&["curvature", BUNNY, "-o", "-", "--mass", "voronoi"]);
+    assert_eq!(bad.status.code(), Some(2));
+}
