@@ -409,3 +409,39 @@ fn barycentric_values_are_the_former_ones_bit_for_bit() {
         assert!(compared > 0);
     }
 }
+
+/// The torus with every vertex moved in `(u, v)` by up to `jitter` of a
+/// cell, uniformly: an irregular triangulation of the same surface.
+fn jittered_torus(nu: usize, nv: usize, jitter: f64, seed: u64) -> Mesh {
+    let mut rng = crate::Rng::new(seed);
+    let p = (0..nu * nv)
+        .map(|k| {
+            let (i, j) = ((k % nu) as f64, (k / nu) as f64);
+            let u = (i + (rng.unit() - 0.5) * 2.0 * jitter) / nu as f64 * TAU;
+            let v = (j + (rng.unit() - 0.5) * 2.0 * jitter) / nv as f64 * TAU;
+            let rho = R + TUBE * v.cos();
+            DVec3::new(rho * u.cos(), rho * u.sin(), TUBE * v.sin())
+        })
+        .collect();
+    Mesh::from_indexed(p, torus(nu, nv).facets().to_vec()).unwrap()
+}
+
+#[test]
+fn irregular_torus_directions_stay_near_the_meridian() {
+    // Pointwise curvature does not converge on irregular meshes (with
+    // either mass, H is off by up to ~50% here); the directions of the
+    // one-ring tensor scatter too, but stay near the meridian.
+    let mesh = jittered_torus(200, 50, 0.2, 7);
+    let c = all(curvature(&mesh, &CurvatureOptions::DEFAULT));
+    let mut angles: Vec<f64> = c
+        .iter()
+        .zip(mesh.positions())
+        .map(|(c, &q)| c.d1.dot(torus_truth(q).2).abs().min(1.0).acos().to_degrees())
+        .collect();
+    angles.sort_by(f64::total_cmp);
+    let (median, p99) = (angles[angles.len() / 2], angles[angles.len() * 99 / 100]);
+    eprintln!(
+        "jittered torus: d1 off the meridian by {median:.2} degrees (median), {p99:.2} (99th percentile)"
+    );
+    assert!(median <= 5.0 && p99 <= 15.0, "median {median}, p99 {p99}");
+}
