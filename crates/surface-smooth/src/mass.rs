@@ -11,6 +11,9 @@ use glam::DVec3;
 
 /// Which area a vertex gets from each facet around it: the lumped mass `M`
 /// of the cotangent operators and the area that curvature is divided by.
+/// `Mass::default()` is [`Mass::MixedVoronoi`], the default of
+/// [`crate::CurvatureOptions`]; [`crate::Operators::new`] and the implicit
+/// smoother use [`Mass::Barycentric`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 #[non_exhaustive]
 pub enum Mass {
