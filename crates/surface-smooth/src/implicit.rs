@@ -10,12 +10,14 @@
 //! that the system left is symmetric positive definite for any `τ > 0`.
 //!
 //! `M` is the barycentric mass ([`crate::Mass::Barycentric`], one third of
-//! the area of the facets around a vertex), the lumping of Desbrun et al.'s
-//! paper and of this method since it was written, so its results are the
-//! same bits as before the mass was an option. The mixed Voronoi area,
-//! the more accurate one for curvature ([`crate::CurvatureOptions`]), is not
-//! needed here: `M` only weighs how far each vertex moves per step, and both
-//! lumpings are positive on every non-degenerate facet and sum to the area.
+//! the area of the facets around a vertex: the row sums of the linear
+//! finite-element mass matrix), the mass of this method since it was
+//! written. The mixed Voronoi area, the more accurate one for curvature
+//! ([`crate::CurvatureOptions`]), is not used: here `M` weighs each vertex's
+//! pull towards its old position, both masses are positive on every
+//! non-degenerate facet and sum to the area, and no measurement has shown
+//! smoothing to gain from the other one, while changing it would change the
+//! bits of every implicit result.
 
 use std::ops::ControlFlow;
 

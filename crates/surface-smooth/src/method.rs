@@ -78,7 +78,10 @@ pub struct Taubin {
 
 /// `iterations` implicit steps `(M − τL) V' = M V` with the cotangent
 /// Laplacian `L` and the lumped mass `M`, both frozen at the start (Desbrun et
-/// al. 1999). Unconditionally stable.
+/// al. 1999). Unconditionally stable. `M` is the barycentric mass
+/// ([`crate::Mass::Barycentric`], as [`crate::Operators::new`] assembles it),
+/// not the mixed Voronoi area that curvature divides by: it only weighs each
+/// vertex's pull towards its old position, and keeping it keeps the results.
 ///
 /// [`Implicit::DEFAULT`] is τ = 1 and **one** solve, not the 5 iterations
 /// the explicit methods default to: each solve is a stable step whose
