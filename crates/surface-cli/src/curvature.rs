@@ -33,8 +33,8 @@ pub(crate) struct Args {
     mesh: PathBuf,
     /// Where to write: `.csv` (vertex, x, y, z, mean_curvature,
     /// gaussian_curvature, k1, k2 with k1 >= k2, and d1x, d1y, d1z the unit
-    /// direction of k1, up to sign; empty cells on the boundary, on
-    /// non-manifold edges and where a vertex has no area) or `.ply` (ASCII
+    /// direction of k1, up to sign; empty cells on the boundary, at
+    /// non-manifold edges and vertices, and where a vertex has no area) or `.ply` (ASCII
     /// PLY, vertices coloured by mean curvature, blue low to red high); `-`
     /// writes CSV to standard output.
     #[arg(short, long, value_name = "OUT")]

@@ -24,8 +24,10 @@
 //! A vertex gets `None` where neither formula estimates a curvature:
 //!
 //! - it has no area (isolated, or only degenerate facets around it);
-//! - it is on the boundary, or on a non-manifold edge (an edge with other
-//!   than two facets). At a boundary vertex `π − Σ θ` is the turning angle
+//! - it is on the boundary, on a non-manifold edge (an edge with other
+//!   than two facets), or where separate fans of facets touch (a
+//!   non-manifold vertex, whose angle sum counts each fan). At a boundary
+//!   vertex `π − Σ θ` is the turning angle
 //!   of the boundary curve (its geodesic curvature, a measure along the
 //!   curve, not over an area), and `L V` adds the boundary's conormal to the
 //!   mean-curvature normal: divided by an area, a flat plane would get
@@ -90,7 +92,9 @@ impl Default for CurvatureOptions {
 }
 
 /// The vertices at which curvature is defined by the formulas: not on an
-/// edge with other than two facets.
+/// edge with other than two facets, and with facets that make one fan (a
+/// vertex where two closed fans touch has an angle sum near 4π that is no
+/// curvature).
 fn interior(mesh: &Mesh) -> Vec<bool> {
     let c = mesh.connectivity();
     let mut inside = vec![true; mesh.positions().len()];
@@ -98,6 +102,48 @@ fn interior(mesh: &Mesh) -> Vec<bool> {
         if c.edge_use_count(e) != 2 {
             inside[a as usize] = false;
             inside[b as usize] = false;
+        }
+    }
+    let facets = mesh.facets();
+    let (mut link, mut ends, mut parent) = (Vec::new(), Vec::new(), Vec::new());
+    for (v, inside) in inside.iter_mut().enumerate() {
+        if !*inside {
+            continue;
+        }
+        // The link of `v`: the side opposite it in each of its facets. One
+        // fan when those sides make one connected cycle: a union–find over
+        // their ends.
+        link.clear();
+        for &f in c.vertex_facets().row(v) {
+            let f = facets[f as usize];
+            if let Some(k) = f.iter().position(|&w| w as usize == v) {
+                link.push((f[(k + 1) % 3], f[(k + 2) % 3]));
+            }
+        }
+        ends.clear();
+        ends.extend(link.iter().flat_map(|&(a, b)| [a, b]));
+        ends.sort_unstable();
+        ends.dedup();
+        parent.clear();
+        parent.extend(0..ends.len());
+        let find = |parent: &mut Vec<usize>, mut i: usize| {
+            while parent[i] != i {
+                parent[i] = parent[parent[i]];
+                i = parent[i];
+            }
+            i
+        };
+        let mut components = ends.len();
+        for &(a, b) in &link {
+            let index = |w: u32| ends.binary_search(&w).expect("an end of the link");
+            let (ra, rb) = (find(&mut parent, index(a)), find(&mut parent, index(b)));
+            if ra != rb {
+                parent[ra] = rb;
+                components -= 1;
+            }
+        }
+        if components > 1 {
+            *inside = false;
         }
     }
     inside
@@ -166,7 +212,8 @@ fn gaussian_from(angle: &[f64], area: &[f64], usable: &[bool]) -> Vec<Option<f64
 }
 
 /// Per-vertex mean curvature `H` (signed; see the module docs), `None` on the
-/// boundary, on non-manifold edges and where the vertex has no area.
+/// boundary, on non-manifold edges and vertices, and where the vertex has no
+/// area.
 #[must_use]
 pub fn mean_curvature(mesh: &Mesh, options: &CurvatureOptions) -> Vec<Option<f64>> {
     let ops = Operators::with_mass(mesh, mesh.positions(), options.degenerate_area, options.mass);
@@ -174,7 +221,7 @@ pub fn mean_curvature(mesh: &Mesh, options: &CurvatureOptions) -> Vec<Option<f64
 }
 
 /// Per-vertex Gaussian curvature `K`, `None` on the boundary, on non-manifold
-/// edges and where the vertex has no area.
+/// edges and vertices, and where the vertex has no area.
 #[must_use]
 pub fn gaussian_curvature(mesh: &Mesh, options: &CurvatureOptions) -> Vec<Option<f64>> {
     let tol = min_area(mesh, options.degenerate_area);

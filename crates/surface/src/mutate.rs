@@ -261,7 +261,7 @@ impl Surface {
 
     /// Per-vertex mean curvature (signed, positive where the surface bends
     /// away from its outward normal), `None` on the boundary, on non-manifold
-    /// edges and where a vertex has no area; see
+    /// edges and vertices, and where a vertex has no area; see
     /// [`surface_smooth::mean_curvature`]. [`CurvatureOptions::DEFAULT`]
     /// divides by mixed Voronoi areas.
     #[must_use]

@@ -48,7 +48,7 @@ pub fn principal_values(mean: f64, gaussian: f64) -> (f64, f64) {
 
 /// The mean, Gaussian and principal curvatures and the principal directions
 /// at every vertex, `None` where [`crate::mean_curvature`] is `None` (the
-/// boundary, non-manifold edges, no area) and where the vertex normal
+/// boundary, non-manifold edges and vertices, no area) and where the vertex normal
 /// vanishes.
 #[must_use]
 pub fn curvature(mesh: &Mesh, options: &CurvatureOptions) -> Vec<Option<Curvature>> {

@@ -445,3 +445,48 @@ fn irregular_torus_directions_stay_near_the_meridian() {
     );
     assert!(median <= 5.0 && p99 <= 15.0, "median {median}, p99 {p99}");
 }
+
+#[test]
+fn a_vertex_where_two_closed_fans_touch_has_no_value() {
+    // Two octahedra, one on top of the other, sharing one corner: every edge
+    // has two facets, but the shared corner has two fans (angle sum ≈ 4π).
+    let mut p = vec![DVec3::ZERO];
+    let mut f: Vec<[u32; 3]> = Vec::new();
+    for centre in [1.0, -1.0] {
+        let base = p.len() as u32;
+        let c = DVec3::Z * centre;
+        p.extend([
+            c + DVec3::X,
+            c + DVec3::Y,
+            c - DVec3::X,
+            c - DVec3::Y,
+            c + DVec3::Z * centre,
+        ]);
+        // Corner 0 is the shared one, at `c − centre · z`.
+        let ring = [base, base + 1, base + 2, base + 3];
+        let far = base + 4;
+        for k in 0..4 {
+            let (a, b) = (ring[k], ring[(k + 1) % 4]);
+            if centre > 0.0 {
+                f.extend([[a, b, far], [b, a, 0]]);
+            } else {
+                f.extend([[b, a, far], [a, b, 0]]);
+            }
+        }
+    }
+    let mesh = Mesh::from_indexed(p, f).unwrap();
+    let c = mesh.connectivity();
+    assert!(c.is_closed() && c.is_oriented());
+    let (h, k) = (
+        mean_curvature(&mesh, &CurvatureOptions::DEFAULT),
+        gaussian_curvature(&mesh, &CurvatureOptions::DEFAULT),
+    );
+    assert_eq!((h[0], k[0]), (None, None));
+    assert!(curvature(&mesh, &CurvatureOptions::DEFAULT)[0].is_none());
+    assert!(
+        h[1..]
+            .iter()
+            .zip(&k[1..])
+            .all(|(h, k)| h.unwrap() > 0.0 && k.unwrap() > 0.0)
+    );
+}
