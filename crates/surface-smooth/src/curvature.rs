@@ -14,25 +14,25 @@
 //!   `Σ K_i M_ii = 2πχ` exactly (Descartes), with either mass.
 //!
 //! `M_ii` is the vertex area by [`CurvatureOptions::mass`]: the mixed Voronoi
-//! area by default, which Meyer et al. derive as the region on which the
-//! cotangent formula is the integral of the Laplace–Beltrami operator and
-//! the angle defect the integral of `K`. The barycentric third of the facet
-//! areas is the other choice (the values of this crate before the mass was
-//! an option, bit for bit); it is off by several per cent on triangles that
-//! are not equilateral.
+//! area by default. The cotangent sum and the angle defect are integrals of
+//! `2Hn` and `K` over a region around the vertex; Meyer et al. show that the
+//! Voronoi cell (clipped to the facet where an angle is obtuse) is the
+//! region that gives the tightest error bounds of their averages. The
+//! barycentric third of the facet areas is the other choice (the values of
+//! this crate before the mass was an option, bit for bit); it is off by
+//! several per cent where the triangles are not all alike.
 //!
 //! A vertex gets `None` where neither formula estimates a curvature:
 //!
 //! - it has no area (isolated, or only degenerate facets around it);
-//! - it is on the boundary, on a non-manifold edge (an edge with other
-//!   than two facets), or where separate fans of facets touch (a
-//!   non-manifold vertex, whose angle sum counts each fan). At a boundary
-//!   vertex `π − Σ θ` is the turning angle
-//!   of the boundary curve (its geodesic curvature, a measure along the
-//!   curve, not over an area), and `L V` adds the boundary's conormal to the
-//!   mean-curvature normal: divided by an area, a flat plane would get
-//!   `H` of 2 to 4 and `K` of 19 to 38 on its rim. Neither is a value of the
-//!   surface's curvature, so none is given.
+//! - it is on the boundary, on a non-manifold edge (an edge with other than
+//!   two facets), or where separate fans of facets touch (a non-manifold
+//!   vertex, whose angle sum counts each fan). At a boundary vertex
+//!   `π − Σ θ` is the turning angle of the boundary curve (its geodesic
+//!   curvature, a measure along the curve, not over an area), and `L V` adds
+//!   the boundary's conormal to the mean-curvature normal: divided by an
+//!   area, a flat plane would get `H` of 2 to 4 and `K` of 19 to 38 on its
+//!   rim. Neither is a value of the surface's curvature, so none is given.
 
 mod principal;
 mod tensor;

@@ -19,18 +19,18 @@ use glam::DVec3;
 pub enum Mass {
     /// One third of the facet's area to each corner (barycentric lumping,
     /// the row sums of the linear finite-element mass matrix). Positive for
-    /// every facet, but not the region on which the cotangent Laplacian
-    /// integrates: curvature divided by it is off by several per cent where
-    /// the triangles are not equilateral (0.996–1.143 for `H` on a unit
-    /// icosphere of 1280 facets).
+    /// every facet, but curvature divided by it is off by several per cent
+    /// where the triangles are not all alike (`H` from 0.996 to 1.143 on a
+    /// unit icosphere of 1280 facets, against 1.000 with
+    /// [`Mass::MixedVoronoi`]).
     Barycentric,
     /// Meyer et al.'s mixed Voronoi area: for a facet without an obtuse
     /// angle, the part of the facet nearer to the corner than to the others,
     /// `⅛ (|ab|² cot γ + |ac|² cot β)` at corner `a`; for an obtuse facet, half
     /// its area to the obtuse corner and a quarter to each other one (the
-    /// Voronoi region would reach outside the facet). The region on which
-    /// the cotangent formula is the exact integral of the Laplacian, so the
-    /// most accurate for curvature; libigl's and PMP's default.
+    /// Voronoi region would reach outside the facet). The region for which
+    /// Meyer et al. bound the error of the averaged curvature most tightly,
+    /// and the more accurate one for curvature; libigl's and PMP's default.
     #[default]
     MixedVoronoi,
 }
