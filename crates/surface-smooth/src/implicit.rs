@@ -8,6 +8,16 @@
 //! one solve with three right-hand sides. Pinned vertices, and vertices
 //! without area, are eliminated (their terms move to the right-hand side), so
 //! that the system left is symmetric positive definite for any `τ > 0`.
+//!
+//! `M` is the barycentric mass ([`crate::Mass::Barycentric`], one third of
+//! the area of the facets around a vertex: the row sums of the linear
+//! finite-element mass matrix), the mass of this method since it was
+//! written. The mixed Voronoi area, the more accurate one for curvature
+//! ([`crate::CurvatureOptions`]), is not used: here `M` weighs each vertex's
+//! pull towards its old position, both masses are positive on every
+//! non-degenerate facet and sum to the area, and no measurement has shown
+//! smoothing to gain from the other one, while changing it would change the
+//! bits of every implicit result.
 
 use std::ops::ControlFlow;
 
