@@ -47,7 +47,7 @@ enum Command {
     Winding(winding::Args),
     /// Smooth a noisy surface (Taubin by default) and write the result.
     #[command(
-        after_help = "Examples:\n  surface smooth scan.stl -o smooth.stl\n  surface smooth scan.stl -o out.stl --lambda 0.7 --mu -0.75 --iterations 10 --json\n  surface smooth part.stl -o out.stl --method implicit --tau 2 --feature-angle 40\n  surface smooth shell.stl -o out.stl --method explicit --lambda 0.25 --fix-boundary"
+        after_help = "Examples:\n  surface smooth scan.stl -o smooth.stl\n  surface smooth scan.stl -o out.stl --lambda 0.6 --mu -0.65 --iterations 10 --json\n  surface smooth part.stl -o out.stl --method implicit --tau 2 --feature-angle 40\n  surface smooth shell.stl -o out.stl --method explicit --lambda 0.25 --fix-boundary"
     )]
     Smooth(smooth::Args),
     /// Write per-vertex mean, Gaussian and principal curvatures as CSV, or as a coloured PLY.

@@ -13,11 +13,11 @@ use surface::smooth::{
 /// The smoothers, by name.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
 pub(crate) enum MethodName {
-    /// λ|μ band-pass pairs: keeps the volume (the default).
+    /// λ|μ pairs: a low-pass filter with a pass band, little shrinkage (the default).
     Taubin,
     /// Uniform-Laplacian steps: shrinks; a building block.
     Explicit,
-    /// (M − τL)V' = MV with the cotangent Laplacian: stable for any τ.
+    /// (M − τh²L)V' = MV with the cotangent Laplacian: stable for any τ up to 1e6.
     Implicit,
 }
 

@@ -26,7 +26,8 @@ pub struct Explicit {
 
 /// `iterations` pairs of a `λ` step then a `μ` step (Taubin 1995).
 ///
-/// With `μ < −λ < 0` the pair is a band-pass filter: it scales the
+/// With `μ < −λ < 0` the pair is a low-pass filter with a pass band (Taubin's
+/// words; FOSSIL says band-pass): it scales the
 /// eigenvector of `K = I − W` with eigenvalue `k` by `(1 − λk)(1 − μk)`, which
 /// is close to 1 for the low frequencies (the shape, the volume) and small for
 /// the high ones (noise). [`Taubin::DEFAULT`] is λ = 0.5, μ = −0.53 and 5

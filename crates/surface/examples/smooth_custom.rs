@@ -1,4 +1,4 @@
-//! Stronger Taubin smoothing (λ = 0.7, μ = −0.75, 10 pairs), then a request
+//! Stronger Taubin smoothing (λ = 0.6, μ = −0.65, 10 pairs), then a request
 //! that breaks the band-pass condition, refused with the surface unchanged:
 //! `cargo run --release --example smooth_custom`.
 
@@ -8,11 +8,11 @@ fn main() -> Result<(), SurfaceError> {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/bunny-noisy.stl");
     let mut bunny = Surface::load_from_file(path)?;
     let v0 = bunny.volume();
-    let strong = Method::Taubin(Taubin::new(0.7, -0.75, 10));
+    let strong = Method::Taubin(Taubin::new(0.6, -0.65, 10));
     let report = bunny.smooth(&strong, &SmoothOptions::NONE)?;
     let v1 = bunny.volume();
     println!(
-        "λ = 0.7, μ = −0.75, 10 pairs: {} applications, volume drift {:+.3}%",
+        "λ = 0.6, μ = −0.65, 10 pairs: {} applications, volume drift {:+.3}%",
         report.laplacian_applications,
         100.0 * (v1 - v0) / v0
     );
