@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use surface::core::{Mesh, ReadOptions, StlFormat, WeldOptions, read_stl, read_stl_bytes};
-use surface::smooth::{Explicit, Implicit, Method, SmoothOptions, Taubin, smooth};
+use surface::smooth::{CurvatureOptions, Explicit, Implicit, Method, SmoothOptions, Taubin, smooth};
 
 /// For each crate, the packages that must not appear among its normal dependencies.
 const FORBIDDEN: &[(&str, &[&str])] = &[
@@ -148,6 +148,33 @@ fn noisy_bunny(clean: &Mesh) -> Result<Vec<u8>, String> {
     Ok(bytes)
 }
 
+/// The clean bunny coloured by mean curvature (mixed Voronoi areas), blue
+/// → white → red over the 5th..95th percentiles, as `surface curvature`'s
+/// PLY colours it; each facet takes the mean of its vertices' values, and
+/// a facet with a vertex without a value is grey.
+fn curvature_figure(clean: &Mesh) -> Vec<u8> {
+    let h = surface::smooth::mean_curvature(clean, &CurvatureOptions::DEFAULT);
+    let mut known: Vec<f64> = h.iter().flatten().copied().collect();
+    known.sort_by(f64::total_cmp);
+    let at = |q: f64| known[((known.len() as f64 - 1.0) * q) as usize];
+    let (lo, hi) = (at(0.05), at(0.95));
+    let colour = |i: usize| {
+        let f = clean.facets()[i];
+        let values: Option<Vec<f64>> = f.iter().map(|&v| h[v as usize]).collect();
+        let Some(values) = values else {
+            return [0.6, 0.6, 0.6];
+        };
+        let t = ((values.iter().sum::<f64>() / 3.0 - lo) / (hi - lo)).clamp(0.0, 1.0);
+        if t < 0.5 {
+            [2.0 * t, 2.0 * t, 1.0]
+        } else {
+            [1.0, 2.0 - 2.0 * t, 2.0 - 2.0 * t]
+        }
+    };
+    let view = render::View::framing(clean, 0.45, 420, 420);
+    render::png(view.width, view.height, &view.render_coloured(clean, &colour))
+}
+
 fn make_doc_images(check: bool) -> Result<(), String> {
     let root = root();
     let stl = read_stl(root.join("fixtures/bunny.stl"), ReadOptions::STRICT).map_err(|e| e.to_string())?;
@@ -188,6 +215,7 @@ fn make_doc_images(check: bool) -> Result<(), String> {
         ));
     }
     figures.push(("docs/images/transfer.svg".into(), plot::transfer_svg()));
+    figures.push(("docs/images/bunny-curvature.png".into(), curvature_figure(&clean)));
     let mut stale = Vec::new();
     for (path, bytes) in &figures {
         let full = root.join(path);

@@ -36,12 +36,18 @@ impl View {
         }
     }
 
-    /// RGB bytes of `mesh` seen from this view.
+    /// RGB bytes of `mesh` seen from this view, in one colour.
     pub(crate) fn render(&self, mesh: &Mesh, colour: [f64; 3]) -> Vec<u8> {
+        self.render_coloured(mesh, &|_| colour)
+    }
+
+    /// RGB bytes of `mesh` seen from this view, facet `i` in `colour(i)`.
+    pub(crate) fn render_coloured(&self, mesh: &Mesh, colour: &dyn Fn(usize) -> [f64; 3]) -> Vec<u8> {
         let (w, h) = (self.width * SUPER, self.height * SUPER);
         let s = self.scale / f64::from(SUPER);
         let mut depth = vec![f64::NEG_INFINITY; (w * h) as usize];
-        let mut shade = vec![-1.0f64; (w * h) as usize];
+        // The lit colour of each sample; `None` shows the background.
+        let mut shade: Vec<Option<[f64; 3]>> = vec![None; (w * h) as usize];
         let light = DVec3::new(-0.4, 0.6, 1.0).normalize();
         let to_screen = |p: DVec3| {
             let q = self.rotation * p - self.centre;
@@ -54,6 +60,7 @@ impl View {
             // Two-sided: back faces are lit as if they faced the viewer.
             let lambert = n.dot(light).abs();
             let value = 0.18 + 0.82 * lambert;
+            let lit = colour(i).map(|c| value * c);
             let [a, b, c] = f.vertices.map(to_screen);
             let area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
             if area == 0.0 {
@@ -83,7 +90,7 @@ impl View {
                     let at = (py * w + px) as usize;
                     if z > depth[at] {
                         depth[at] = z;
-                        shade[at] = value;
+                        shade[at] = Some(lit);
                     }
                 }
             }
@@ -96,8 +103,9 @@ impl View {
                 for sy in 0..SUPER {
                     for sx in 0..SUPER {
                         let v = shade[((oy * SUPER + sy) * w + ox * SUPER + sx) as usize];
+                        let c = v.unwrap_or(background);
                         for k in 0..3 {
-                            sum[k] += if v < 0.0 { background[k] } else { v * colour[k] };
+                            sum[k] += c[k];
                         }
                     }
                 }
