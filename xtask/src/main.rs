@@ -175,6 +175,35 @@ fn curvature_figure(clean: &Mesh) -> Vec<u8> {
     render::png(view.width, view.height, &view.render_coloured(clean, &colour))
 }
 
+/// The corpus's CAD cube (`fossil-cube-04.stl`, 3,072 facets) after 20
+/// Taubin pairs, the filter alone, without and with a 40° feature lock;
+/// `None` when the shared corpus is not there.
+fn cad_figures(root: &Path) -> Result<Option<Vec<(String, Vec<u8>)>>, String> {
+    let corpus =
+        std::env::var_os("SURFACE_CORPUS").map_or_else(|| root.join("../shared/corpus"), PathBuf::from);
+    let path = corpus.join("meshes/fossil-cube-04.stl");
+    if !path.exists() {
+        return Ok(None);
+    }
+    let stl = read_stl(&path, ReadOptions::STRICT).map_err(|e| e.to_string())?;
+    let cube = Mesh::from_stl(&stl, &WeldOptions::EXACT).map_err(|e| e.to_string())?;
+    let method = Method::Taubin(Taubin::new(0.5, -0.53, 20));
+    let view = render::View::framing_tilted(&cube, 0.6, 0.5, 320, 320);
+    let mut out = Vec::new();
+    for (name, options) in [
+        ("cad-taubin", SmoothOptions::NONE),
+        ("cad-feature-angle", SmoothOptions::NONE.with_feature_angle(40.0)),
+    ] {
+        let (p, _) = smooth(&cube, &method, &options).map_err(|e| e.to_string())?;
+        let m = Mesh::from_indexed(p, cube.facets().to_vec()).map_err(|e| e.to_string())?;
+        out.push((
+            format!("docs/images/{name}.png"),
+            render::png(view.width, view.height, &view.render(&m, [0.62, 0.70, 0.82])),
+        ));
+    }
+    Ok(Some(out))
+}
+
 fn make_doc_images(check: bool) -> Result<(), String> {
     let root = root();
     let stl = read_stl(root.join("fixtures/bunny.stl"), ReadOptions::STRICT).map_err(|e| e.to_string())?;
@@ -215,6 +244,10 @@ fn make_doc_images(check: bool) -> Result<(), String> {
         ));
     }
     figures.push(("docs/images/transfer.svg".into(), plot::transfer_svg()));
+    match cad_figures(&root)? {
+        Some(cad) => figures.extend(cad),
+        None => println!("no corpus at ../shared/corpus (or SURFACE_CORPUS): the CAD figures are skipped"),
+    }
     figures.push(("docs/images/bunny-curvature.png".into(), curvature_figure(&clean)));
     let mut stale = Vec::new();
     for (path, bytes) in &figures {

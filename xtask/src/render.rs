@@ -22,7 +22,17 @@ const SUPER: u32 = 3;
 impl View {
     /// A view that frames `mesh` with a margin, turned `yaw` radians about +y.
     pub(crate) fn framing(mesh: &Mesh, yaw: f64, width: u32, height: u32) -> Self {
-        let rotation = DMat3::from_rotation_y(yaw);
+        Self::framing_rotated(mesh, DMat3::from_rotation_y(yaw), width, height)
+    }
+
+    /// A view that frames `mesh` turned `yaw` about +y, then tilted `pitch`
+    /// about +x (so that the top shows).
+    pub(crate) fn framing_tilted(mesh: &Mesh, yaw: f64, pitch: f64, width: u32, height: u32) -> Self {
+        let rotation = DMat3::from_rotation_x(pitch) * DMat3::from_rotation_y(yaw);
+        Self::framing_rotated(mesh, rotation, width, height)
+    }
+
+    fn framing_rotated(mesh: &Mesh, rotation: DMat3, width: u32, height: u32) -> Self {
         let rotated: Vec<DVec3> = mesh.positions().iter().map(|&p| rotation * p).collect();
         let b = surface::core::Aabb::of_points(&rotated).expect("a mesh with vertices");
         let extent = b.max - b.min;
