@@ -175,10 +175,13 @@ fn curvature_figure(clean: &Mesh) -> Vec<u8> {
     render::png(view.width, view.height, &view.render_coloured(clean, &colour))
 }
 
+/// A file the xtask writes: its path in the workspace and its bytes.
+type Figure = (String, Vec<u8>);
+
 /// The corpus's CAD cube (`fossil-cube-04.stl`, 3,072 facets) after 20
 /// Taubin pairs, the filter alone, without and with a 40° feature lock;
 /// `None` when the shared corpus is not there.
-fn cad_figures(root: &Path) -> Result<Option<Vec<(String, Vec<u8>)>>, String> {
+fn cad_figures(root: &Path) -> Result<Option<Vec<Figure>>, String> {
     let corpus =
         std::env::var_os("SURFACE_CORPUS").map_or_else(|| root.join("../shared/corpus"), PathBuf::from);
     let path = corpus.join("meshes/fossil-cube-04.stl");
