@@ -8,6 +8,9 @@
 //!    folder from `fixtures/`; `producer | …` reads a fixture.
 //! 2. Every option of every subcommand's `--help` appears in `README.md` or
 //!    in `docs/*.md`.
+//! 3. Every test a doc names in its claim tables (a backticked `snake_case`
+//!    name with two underscores or more, on a table row) is a function of
+//!    the workspace's sources.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -74,9 +77,21 @@ pub(crate) fn docs_check(root: &Path) -> Result<(), String> {
             }
         }
     }
+    let functions = function_names(root)?;
+    let mut named = 0;
+    for (name, text) in &docs {
+        for test in claimed_tests(text, name.ends_with("guarantees.md")) {
+            named += 1;
+            if !functions.contains(&test) {
+                failures.push(format!(
+                    "{name}: names the test `{test}`, which no source file defines"
+                ));
+            }
+        }
+    }
     if failures.is_empty() {
         println!(
-            "docs-check: {} commands ran, every option documented",
+            "docs-check: {} commands ran, every option documented, {named} named tests exist",
             commands.len()
         );
         return Ok(());
@@ -85,6 +100,63 @@ pub(crate) fn docs_check(root: &Path) -> Result<(), String> {
         eprintln!("{f}");
     }
     Err(format!("docs-check: {} problem(s)", failures.len()))
+}
+
+/// The test names on the rows of a Markdown text's claim tables (under a
+/// heading that speaks of tests, or anywhere with `every_table`): backticked
+/// `snake_case` words with at least two underscores.
+fn claimed_tests(text: &str, every_table: bool) -> Vec<String> {
+    let mut names = Vec::new();
+    let mut in_claims = every_table;
+    for line in text.lines() {
+        if let Some(heading) = line.strip_prefix('#') {
+            in_claims = every_table || heading.to_lowercase().contains("test");
+            continue;
+        }
+        if !in_claims || !line.trim_start().starts_with('|') {
+            continue;
+        }
+        for (i, part) in line.split('`').enumerate() {
+            let is_name = i % 2 == 1
+                && part.matches('_').count() >= 2
+                && part
+                    .chars()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+            if is_name {
+                names.push(part.to_string());
+            }
+        }
+    }
+    names
+}
+
+/// The names of every `fn` in the `.rs` files under `crates/` and `xtask/`.
+fn function_names(root: &Path) -> Result<std::collections::BTreeSet<String>, String> {
+    fn walk(dir: &Path, out: &mut std::collections::BTreeSet<String>) -> std::io::Result<()> {
+        for entry in fs::read_dir(dir)? {
+            let path = entry?.path();
+            if path.is_dir() {
+                if path.file_name().is_some_and(|n| n != "target") {
+                    walk(&path, out)?;
+                }
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                let text = fs::read_to_string(&path)?;
+                for rest in text.split("fn ").skip(1) {
+                    let name: String = rest
+                        .chars()
+                        .take_while(|c| c.is_alphanumeric() || *c == '_')
+                        .collect();
+                    out.insert(name);
+                }
+            }
+        }
+        Ok(())
+    }
+    let mut names = std::collections::BTreeSet::new();
+    for dir in ["crates", "xtask"] {
+        walk(&root.join(dir), &mut names).map_err(|e| format!("{dir}: {e}"))?;
+    }
+    Ok(names)
 }
 
 /// Builds the command and returns its path.
@@ -278,6 +350,16 @@ mod tests {
                 ("--help".to_string(), Some("-h".to_string())),
                 ("--output".to_string(), Some("-o".to_string()))
             ]
+        );
+    }
+
+    #[test]
+    fn tests_named_on_table_rows_are_found() {
+        let md = "## Claims and their tests\n| claim | `crates/x.rs` `a_test_name_here`, `snake_case` `SomeType::new` |\nnot a row `other_test_name_here`\n## Timings\n| `filter_smooth_taubin` |\n";
+        assert_eq!(claimed_tests(md, false), ["a_test_name_here"]);
+        assert_eq!(
+            claimed_tests(md, true),
+            ["a_test_name_here", "filter_smooth_taubin"]
         );
     }
 
