@@ -16,6 +16,7 @@
 
 use glam::DVec3;
 use rayon::prelude::*;
+use surface_core::par::prefetch;
 
 use crate::QueryError;
 use crate::tree::CHUNK;
@@ -86,19 +87,6 @@ fn write_back<T: Copy + Send + Sync>(out: &mut [T], order: &[u32], result: impl 
         .zip(rank)
         .with_min_len(CHUNK)
         .for_each(|(o, r)| *o = result(r));
-}
-
-/// Asks the cache for the line holding `x` (no effect but on speed).
-#[inline(always)]
-fn prefetch<T>(x: &T) {
-    // SAFETY: SSE is part of the x86_64 baseline, and a prefetch neither
-    // reads nor writes memory as far as the program can tell.
-    #[cfg(target_arch = "x86_64")]
-    unsafe {
-        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(std::ptr::from_ref(x).cast());
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = x;
 }
 
 /// Whether a batch is sorted along the Morton curve (large enough to gain,

@@ -131,7 +131,7 @@ impl Connectivity {
         let counts = {
             let edges_w = DisjointWriter::new(&mut edges.spare_capacity_mut()[..ne]);
             let offsets_w = DisjointWriter::new(&mut edge_offsets.spare_capacity_mut()[..ne]);
-            let he = crate::par::DisjointSlice::new(&mut halfedge_edge);
+            let he = DisjointWriter::over(&mut halfedge_edge);
             (0..nv)
                 .into_par_iter()
                 .with_min_len(4096)
@@ -145,8 +145,9 @@ impl Connectivity {
                         while j < k.len() && high(k[j]) == high(k[i]) {
                             j += 1;
                         }
-                        // SAFETY: edge numbers e of row r are its own (edge_base),
-                        // and each half-edge is in exactly one run.
+                        // SAFETY: the writers' `# Safety` contract (disjoint
+                        // indices): edge numbers e of row r are its own
+                        // (edge_base), and each half-edge is in exactly one run.
                         unsafe {
                             edges_w.write(e, [r as u32, high(k[i])]);
                             offsets_w.write(e, (from + i) as u32);

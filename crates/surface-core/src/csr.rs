@@ -150,8 +150,9 @@ pub(crate) fn counting_sort<T: Send + Copy + Default>(
             for i in range(k) {
                 if let Some(r) = row_of(i) {
                     let slot = &mut cursor[r as usize];
-                    // SAFETY: block k owns slots cursor[r].. of its runs, and
-                    // the runs of all blocks and rows tile 0..total.
+                    // SAFETY: the writer's `# Safety` contract (disjoint
+                    // indices): block k owns slots cursor[r].. of its runs,
+                    // and the runs of all blocks and rows tile 0..total.
                     unsafe { writer.write(*slot as usize, value_of(i)) };
                     *slot += 1;
                 }

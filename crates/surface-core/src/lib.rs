@@ -52,7 +52,7 @@ mod facet;
 pub mod measure;
 mod mesh;
 pub mod output;
-mod par;
+pub mod par;
 pub mod points;
 mod sanitize;
 pub mod stl;

@@ -182,8 +182,9 @@ fn first_equal_corner<K: Key>(n: usize, key: impl Fn(usize) -> K + Sync) -> Vec<
             for c in chunk_range(k) {
                 let kc = key(c);
                 let slot = &mut cursor[bucket_of(kc.hash())];
-                // SAFETY: each chunk owns the slots cursor[b] .. of its own
-                // runs, which tile 0..n across chunks and buckets.
+                // SAFETY: the writer's `# Safety` contract (disjoint indices):
+                // each chunk owns the slots cursor[b] .. of its own runs,
+                // which tile 0..n across chunks and buckets.
                 unsafe { writer.write(*slot as usize, (kc, c as u32)) };
                 *slot += 1;
             }
@@ -215,7 +216,8 @@ fn first_equal_corner<K: Key>(n: usize, key: impl Fn(usize) -> K + Sync) -> Vec<
                     }
                     i = (i + 1) & mask;
                 };
-                // SAFETY: each corner is in exactly one bucket, once.
+                // SAFETY: the writer's `# Safety` contract (disjoint indices):
+                // each corner is in exactly one bucket, once.
                 unsafe { writer.write(c as usize, f) };
             }
         });

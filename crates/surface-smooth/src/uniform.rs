@@ -36,6 +36,7 @@ use std::ops::Range;
 use glam::DVec3;
 use rayon::prelude::*;
 use surface_core::Mesh;
+use surface_core::par::prefetch;
 
 mod build;
 mod kernel;
@@ -569,17 +570,4 @@ fn prefetch_row(graph: &surface_core::Csr, v: u32) {
     if let Some(first) = graph.row(v as usize).first() {
         prefetch(first);
     }
-}
-
-/// Asks the cache for the line holding `x`.
-#[inline(always)]
-fn prefetch<T>(x: &T) {
-    // SAFETY: SSE is part of the x86_64 baseline, and a prefetch has no
-    // effect but on the cache.
-    #[cfg(target_arch = "x86_64")]
-    unsafe {
-        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(std::ptr::from_ref(x).cast());
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = x;
 }

@@ -11,6 +11,7 @@ use std::marker::PhantomData;
 use std::ops::{Add, AddAssign, Mul, Range, Sub};
 
 use glam::DVec3;
+use surface_core::par::DisjointWriter;
 
 use super::kernel::slot;
 
@@ -288,28 +289,22 @@ impl Sink for Run<'_> {
 /// threads may each hold one, for distinct vertices.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Scatter<'a> {
-    positions: *mut DVec3,
+    positions: DisjointWriter<'a, DVec3>,
     /// A permutation of `0 .. positions.len()`.
     order: &'a [u32],
-    _positions: PhantomData<&'a mut [DVec3]>,
 }
-
-// SAFETY: a `Scatter` writes `positions[order[i]]` for the vertices `i` its
-// holder was given; the holders of copies are given distinct vertices (the
-// condition of `Scatter::new`), and `order` is a permutation, so no element is
-// written by two threads.
-unsafe impl Send for Scatter<'_> {}
 
 impl<'a> Scatter<'a> {
     /// # Safety
     /// `order` is a permutation of `0 .. positions.len()`, and each copy made
-    /// of the result is used for vertices that no other copy is used for.
+    /// of the result is used for vertices that no other copy is used for:
+    /// then the writes go to disjoint elements, the contract of
+    /// [`DisjointWriter`].
     pub(crate) unsafe fn new(positions: &'a mut [DVec3], order: &'a [u32]) -> Self {
         assert_eq!(positions.len(), order.len(), "one position per vertex");
         Self {
-            positions: positions.as_mut_ptr(),
+            positions: DisjointWriter::over(positions),
             order,
-            _positions: PhantomData,
         }
     }
 }
@@ -318,12 +313,12 @@ impl Sink for Scatter<'_> {
     #[inline(always)]
     unsafe fn put(&mut self, i: usize, p: P4) {
         debug_assert!(i < self.order.len());
-        // SAFETY: `i` is a vertex (the caller's promise), `order[i]` an index
-        // of `positions` (a permutation), written by this holder alone.
+        // SAFETY: `i` is a vertex (the `# Safety` contract of `Sink::put`),
+        // so `order[i]` is an index of `positions` (a permutation), which
+        // this holder alone writes (the `# Safety` contract of `Scatter::new`).
         unsafe {
             self.positions
-                .add(*self.order.get_unchecked(i) as usize)
-                .write(p.into())
+                .write_unchecked(*self.order.get_unchecked(i) as usize, p.into())
         };
     }
 }
