@@ -29,7 +29,7 @@
 use std::sync::Arc;
 
 use glam::DVec3;
-use surface_core::measure::signed_volume_about;
+use surface_core::measure::{Compensated, volume_and_centroid};
 use surface_core::{Aabb, Mesh};
 
 use crate::batch::for_each_point;
@@ -100,7 +100,7 @@ impl SignMethod {
                 let volume = if topology.is_closed() && topology.is_oriented() {
                     let pool = mesh.pool();
                     let centre = Aabb::of_points(pool.positions()).map_or(DVec3::ZERO, |b| b.center());
-                    signed_volume_about(pool, centre)
+                    volume_and_centroid::<Compensated>(pool.facets(), pool.positions(), centre, false).volume
                 } else {
                     f64::NAN
                 };

@@ -6,19 +6,22 @@
 //! `|(b − a) × (c − a)| == 0` in `f64` (collapsed ones included), and a
 //! *duplicate* when its sorted vertex triple occurred earlier (either winding).
 //!
-//! The signed volume `Σ (a − r) · ((b − r) × (c − r)) / 6` is summed about
-//! the centre `r` of the bounding box rather than the origin, so that far-off
-//! coordinates do not cancel digits away; for a closed, consistently oriented
-//! surface the value does not depend on `r`. Sums run over fixed-size chunks
-//! with compensated (Neumaier) addition, so they are the same for any number
-//! of threads.
+//! The signed volume and the centroid come from one routine,
+//! [`volume_and_centroid`] (and [`sum_in_chunks`] with [`FacetSums`] for
+//! callers that keep their facets in another order): the volume
+//! `Σ (a − r) · ((b − r) × (c − r)) / 6` is summed about a reference point `r`
+//! near the surface (the centre of the bounding box here) rather than the
+//! origin, so that far-off coordinates do not cancel digits away; for a
+//! closed, consistently oriented surface the value does not depend on `r`.
+//! The centroid is area-weighted. Sums run over fixed chunks of facets, so
+//! they are the same for any number of threads; [`Measures`] adds them with
+//! compensated (Neumaier) addition ([`Compensated`]), the smoother with plain
+//! `f64` addition, whose bits its volume rescale has always had.
 
 use glam::DVec3;
 use rayon::prelude::*;
 
 use crate::VertexPool;
-
-const CHUNK: usize = 1 << 14;
 
 /// An axis-aligned box.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -52,14 +55,41 @@ impl Aabb {
     }
 }
 
+/// Facets per chunk of [`volume_and_centroid`]: the chunks, not the
+/// threads, fix the order of the sums.
+pub const FACET_CHUNK: usize = 1 << 14;
+
+/// An accumulator of `f64` terms: plain addition (`f64` itself) or
+/// [`Compensated`].
+pub trait Summation: Copy + Default + Send {
+    /// Adds `x`.
+    fn add(&mut self, x: f64);
+    /// The sum so far.
+    #[must_use]
+    fn value(self) -> f64;
+}
+
+impl Summation for f64 {
+    #[inline(always)]
+    fn add(&mut self, x: f64) {
+        *self += x;
+    }
+
+    #[inline(always)]
+    fn value(self) -> f64 {
+        self
+    }
+}
+
 /// A compensated sum (Neumaier's variant of Kahan summation).
-#[derive(Clone, Copy, Default)]
-struct Sum {
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Compensated {
     s: f64,
     c: f64,
 }
 
-impl Sum {
+impl Summation for Compensated {
+    #[inline(always)]
     fn add(&mut self, x: f64) {
         let t = self.s + x;
         if self.s.abs() >= x.abs() {
@@ -70,32 +100,150 @@ impl Sum {
         self.s = t;
     }
 
+    #[inline(always)]
     fn value(self) -> f64 {
         self.s + self.c
     }
 }
 
-/// Sums `f` over `0..n` deterministically (fixed chunks, compensated).
-fn sum_over<const K: usize>(n: usize, f: impl Fn(usize) -> [f64; K] + Sync) -> [f64; K] {
-    let chunks: Vec<[Sum; K]> = (0..n.div_ceil(CHUNK))
-        .into_par_iter()
-        .map(|c| {
-            let mut s = [Sum::default(); K];
-            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                for (acc, x) in s.iter_mut().zip(f(i)) {
-                    acc.add(x);
-                }
-            }
-            s
-        })
-        .collect();
-    let mut total = [Sum::default(); K];
-    for s in chunks {
-        for (t, x) in total.iter_mut().zip(s) {
-            t.add(x.value());
+/// The signed volume, the area and the area-weighted centroid of some facets.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VolumeCentroid {
+    /// The signed enclosed volume (positive for outward-facing closed
+    /// surfaces); meaningful when the surface is closed and consistently
+    /// oriented.
+    pub volume: f64,
+    /// The sum of facet areas; 0 unless the centroid was asked for.
+    pub area: f64,
+    /// The area-weighted centroid; the reference point when the area is zero
+    /// or the centroid was not asked for.
+    pub centroid: DVec3,
+}
+
+/// The running sums of a run of facets, from corners relative to a
+/// reference point: `p · (q × s)` (six times the signed volume of the
+/// tetrahedron on the reference point), and, if the centroid is asked for,
+/// the doubled areas and the corner sums times the doubled areas. The
+/// divisions come once, in [`FacetSums::finish`].
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FacetSums<S: Summation = f64> {
+    volume6: S,
+    twice_area: S,
+    weighted: [S; 3],
+    centroid: bool,
+}
+
+impl<S: Summation> FacetSums<S> {
+    /// Empty sums; `centroid` says whether to sum areas and the centroid.
+    #[must_use]
+    pub fn new(centroid: bool) -> Self {
+        Self {
+            centroid,
+            ..Self::default()
         }
     }
-    total.map(Sum::value)
+
+    /// Adds the facet of corners `p, q, s` (in winding order, relative to
+    /// the reference point).
+    #[inline(always)]
+    pub fn add(&mut self, p: DVec3, q: DVec3, s: DVec3) {
+        self.volume6.add(p.dot(q.cross(s)));
+        if self.centroid {
+            let twice = (q - p).cross(s - p).length();
+            self.twice_area.add(twice);
+            let w = (p + q + s) * twice;
+            for (acc, x) in self.weighted.iter_mut().zip(w.to_array()) {
+                acc.add(x);
+            }
+        }
+    }
+
+    /// Adds the sums of another run, after these.
+    pub fn merge(&mut self, other: Self) {
+        self.volume6.add(other.volume6.value());
+        self.twice_area.add(other.twice_area.value());
+        for (acc, x) in self.weighted.iter_mut().zip(other.weighted) {
+            acc.add(x.value());
+        }
+    }
+
+    /// The volume, area and centroid, for the reference point `reference`
+    /// the corners were taken relative to.
+    #[must_use]
+    pub fn finish(self, reference: DVec3) -> VolumeCentroid {
+        let twice = self.twice_area.value();
+        let centroid = if self.centroid && twice > 0.0 {
+            let [x, y, z] = self.weighted.map(Summation::value);
+            reference + DVec3::new(x, y, z) / (3.0 * twice)
+        } else {
+            reference
+        };
+        VolumeCentroid {
+            volume: self.volume6.value() / 6.0,
+            area: 0.5 * twice,
+            centroid,
+        }
+    }
+}
+
+/// The chunk reduction behind [`volume_and_centroid`], for callers whose
+/// facets come in their own order: `visit(c, sums)` adds the facets of chunk
+/// `c` (of `chunks`) to `sums` and returns what else it counted; the chunks
+/// run in parallel and their sums are merged in chunk order, so the result
+/// does not depend on the number of threads.
+pub fn sum_in_chunks<S: Summation, T: Send>(
+    chunks: usize,
+    centroid: bool,
+    visit: impl Fn(usize, &mut FacetSums<S>) -> T + Sync,
+) -> (FacetSums<S>, Vec<T>) {
+    let parts: Vec<(FacetSums<S>, T)> = (0..chunks)
+        .into_par_iter()
+        .map(|c| {
+            let mut sums = FacetSums::new(centroid);
+            let other = visit(c, &mut sums);
+            (sums, other)
+        })
+        .collect();
+    let mut total = FacetSums::new(centroid);
+    let others = parts
+        .into_iter()
+        .map(|(sums, other)| {
+            total.merge(sums);
+            other
+        })
+        .collect();
+    (total, others)
+}
+
+/// The signed volume enclosed by `facets` at `positions`, summed about the
+/// point `reference` (near the surface, for precision: the volume of a
+/// closed, oriented surface does not depend on it), and, if `centroid`, the
+/// area and the area-weighted centroid of the surface. The facets are taken
+/// in chunks of [`FACET_CHUNK`] and added with `S` ([`f64`] or
+/// [`Compensated`]), so the result does not depend on threads.
+///
+/// # Panics
+/// If a facet names a vertex that `positions` does not hold.
+#[must_use]
+pub fn volume_and_centroid<S: Summation>(
+    facets: &[[u32; 3]],
+    positions: &[DVec3],
+    reference: DVec3,
+    centroid: bool,
+) -> VolumeCentroid {
+    let (sums, _) = sum_in_chunks::<S, ()>(facets.len().div_ceil(FACET_CHUNK), centroid, |c, sums| {
+        for f in chunk(facets, c) {
+            let [p, q, s] = f.map(|i| positions[i as usize] - reference);
+            sums.add(p, q, s);
+        }
+    });
+    sums.finish(reference)
+}
+
+/// Chunk `c` of `facets`, of [`FACET_CHUNK`] facets (the last may be shorter).
+#[must_use]
+pub fn chunk(facets: &[[u32; 3]], c: usize) -> &[[u32; 3]] {
+    &facets[c * FACET_CHUNK..((c + 1) * FACET_CHUNK).min(facets.len())]
 }
 
 /// The measures of a welded mesh.
@@ -125,26 +273,22 @@ impl Measures {
     pub fn of(pool: &VertexPool) -> Self {
         let bounding_box = Aabb::of_points(pool.positions());
         let r = bounding_box.map_or(DVec3::ZERO, |b| b.center());
-        let n = pool.facet_count();
-        let [area, volume, cx, cy, cz, zero] = sum_over(n, |i| {
-            let f = pool.facet(i);
-            let [a, b, c] = f.vertices.map(|p| p - r);
-            let twice = f.cross().length();
-            let centre = f.centroid() * (0.5 * twice);
-            [
-                0.5 * twice,
-                a.dot(b.cross(c)) / 6.0,
-                centre.x,
-                centre.y,
-                centre.z,
-                f64::from(u8::from(twice == 0.0)),
-            ]
-        });
-        let centroid = if area > 0.0 {
-            DVec3::new(cx, cy, cz) / area
-        } else {
-            r
-        };
+        let (facets, positions) = (pool.facets(), pool.positions());
+        let (sums, zero) =
+            sum_in_chunks::<Compensated, usize>(facets.len().div_ceil(FACET_CHUNK), true, |c, sums| {
+                let mut zero = 0;
+                for (k, f) in chunk(facets, c).iter().enumerate() {
+                    let [p, q, s] = f.map(|i| positions[i as usize] - r);
+                    sums.add(p, q, s);
+                    zero += usize::from(pool.facet(c * FACET_CHUNK + k).cross().length() == 0.0);
+                }
+                zero
+            });
+        let VolumeCentroid {
+            volume,
+            area,
+            centroid,
+        } = sums.finish(r);
         let collapsed_facets = pool
             .facets()
             .iter()
@@ -156,7 +300,7 @@ impl Measures {
             centroid,
             bounding_box,
             collapsed_facets,
-            zero_area_facets: zero as usize,
+            zero_area_facets: zero.into_iter().sum(),
             duplicate_facets: duplicate_facet_count(pool.facets()),
         }
     }
@@ -175,16 +319,6 @@ pub fn duplicate_facet_count(facets: &[[u32; 3]]) -> usize {
         .collect();
     keys.par_sort_unstable();
     keys.windows(2).filter(|w| w[0] == w[1]).count()
-}
-
-/// The signed volume about `reference` (see the module docs).
-#[must_use]
-pub fn signed_volume_about(pool: &VertexPool, reference: DVec3) -> f64 {
-    let [v] = sum_over(pool.facet_count(), |i| {
-        let [a, b, c] = pool.facet(i).vertices.map(|p| p - reference);
-        [a.dot(b.cross(c)) / 6.0]
-    });
-    v
 }
 
 /// Per-facet areas.

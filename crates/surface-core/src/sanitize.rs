@@ -12,6 +12,7 @@ use std::collections::VecDeque;
 
 use glam::DVec3;
 
+use crate::measure::FacetSums;
 use crate::{Aabb, Connectivity, Mesh, VertexMap, VertexPool};
 
 /// What [`sanitize`] does; use a preset.
@@ -296,15 +297,17 @@ fn outward_turns(pool: &VertexPool, c: &Connectivity, report: &mut SanitizeRepor
             hi[g] = hi[g].max(p);
         }
     }
-    let mut volume = vec![0.0f64; k];
+    // The sums of `measure`, one per component (its volume alone).
+    let mut volume = vec![FacetSums::<f64>::new(false); k];
     let mut size = vec![0usize; k];
     for (f, &g) in comp.iter().enumerate() {
         let g = g as usize;
         let r = 0.5 * (lo[g] + hi[g]);
         let [a, b, c] = pool.facet(f).vertices.map(|p| p - r);
-        volume[g] += a.dot(b.cross(c)) / 6.0;
+        volume[g].add(a, b, c);
         size[g] += 1;
     }
+    let volume: Vec<f64> = volume.into_iter().map(|s| s.finish(DVec3::ZERO).volume).collect();
     let turn: Vec<bool> = (0..k).map(|g| closed[g] && volume[g] < 0.0).collect();
     for g in (0..k).filter(|&g| turn[g]) {
         report.components_turned_outward += 1;

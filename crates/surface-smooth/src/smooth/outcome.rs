@@ -4,6 +4,7 @@
 
 use glam::DVec3;
 use rayon::prelude::*;
+use surface_core::measure::{self, FACET_CHUNK};
 
 use crate::{SmoothReport, Status, VolumeFailure};
 
@@ -155,8 +156,9 @@ pub(super) fn divergence(d0: f64, d1: f64) -> Option<f64> {
 
 /// The facets degenerate at `positions` (doubled area NaN or at most
 /// `twice_min_area`, the rule of the operators), and, if `about` is set, the
-/// signed volume summed about that point, in one pass over the facets. The
-/// chunks are fixed, so the result does not depend on threads.
+/// signed volume summed about that point, in one pass over the facets: the
+/// chunks and sums of [`measure::volume_and_centroid`], so the volume is the
+/// same as its.
 pub(super) fn degenerate_and_volume(
     facets: &[[u32; 3]],
     positions: &[DVec3],
@@ -164,60 +166,33 @@ pub(super) fn degenerate_and_volume(
     about: Option<DVec3>,
 ) -> (usize, f64) {
     let r = about.unwrap_or(DVec3::ZERO);
-    let parts: Vec<(usize, f64)> = facets
-        .par_chunks(1 << 14)
-        .map(|chunk| {
-            chunk.iter().fold((0, 0.0), |(n, v), f| {
+    let (sums, counts) =
+        measure::sum_in_chunks::<f64, usize>(facets.len().div_ceil(FACET_CHUNK), false, |c, sums| {
+            let mut n = 0;
+            for f in measure::chunk(facets, c) {
                 let [p, q, s] = f.map(|i| positions[i as usize] - r);
                 let twice = (q - p).cross(s - p).length();
-                let bad = twice.is_nan() || twice <= twice_min_area;
-                let v = if about.is_some() { v + p.dot(q.cross(s)) } else { v };
-                (n + usize::from(bad), v)
-            })
-        })
-        .collect();
-    let (n, v) = parts
-        .into_iter()
-        .fold((0, 0.0), |(n, v), (pn, pv)| (n + pn, v + pv));
-    (n, v / 6.0)
+                n += usize::from(twice.is_nan() || twice <= twice_min_area);
+                if about.is_some() {
+                    sums.add(p, q, s);
+                }
+            }
+            n
+        });
+    (counts.into_iter().sum(), sums.finish(r).volume)
 }
 
 /// The signed volume enclosed by the facets, summed about the reference
-/// point `r` (near the surface, for precision), and, if `centroid`, the
-/// area-weighted centroid of the surface. Each chunk of facets sums
-/// `p · (q × s)`, the doubled areas and the doubled areas times the corner
-/// sums (relative to `r`), the divisions come once at the end, and the chunks
-/// are fixed, so the result does not depend on threads.
+/// point `r`, and, if `centroid`, the area-weighted centroid of the surface:
+/// [`measure::volume_and_centroid`] with plain sums.
 pub(super) fn volume_and_centroid(
     facets: &[[u32; 3]],
     positions: &[DVec3],
     r: DVec3,
     centroid: bool,
 ) -> (f64, DVec3) {
-    let parts: Vec<(f64, f64, DVec3)> = facets
-        .par_chunks(1 << 14)
-        .map(|chunk| {
-            let corners = |f: &[u32; 3]| f.map(|i| positions[i as usize] - r);
-            if !centroid {
-                let v = chunk.iter().map(|f| {
-                    let [p, q, s] = corners(f);
-                    p.dot(q.cross(s))
-                });
-                return (v.sum(), 0.0, DVec3::ZERO);
-            }
-            chunk.iter().fold((0.0, 0.0, DVec3::ZERO), |(v, a, c), f| {
-                let [p, q, s] = corners(f);
-                let twice = (q - p).cross(s - p).length();
-                (v + p.dot(q.cross(s)), a + twice, c + (p + q + s) * twice)
-            })
-        })
-        .collect();
-    let (v, a, c) = parts
-        .into_iter()
-        .fold((0.0, 0.0, DVec3::ZERO), |(v, a, c), (pv, pa, pc)| {
-            (v + pv, a + pa, c + pc)
-        });
-    (v / 6.0, if a > 0.0 { r + c / (3.0 * a) } else { r })
+    let v = measure::volume_and_centroid::<f64>(facets, positions, r, centroid);
+    (v.volume, v.centroid)
 }
 
 #[cfg(test)]

@@ -3,40 +3,21 @@
 //! degenerate test takes them (its fused facets, with the winding recorded in
 //! [`FLIPPED`], then its fallback list), so that the reads follow the
 //! locality order. In the caller's order the corners of consecutive facets lie
-//! anywhere in memory: at ico8 the two sums took 30 ms there, more than the
-//! ten applications.
+//! anywhere in memory, and the sums would cost more than the applications
+//! (figures in `docs/benchmarks.md`).
 
 use glam::DVec3;
-use rayon::prelude::*;
+use surface_core::measure;
 
 use super::{CHUNK, FLIPPED, Fused, P4, Uniform, vertex};
-
-/// Sums over a run of facets: `p · (q × s)`, and the doubled areas and the
-/// corner sums times the doubled areas (corners relative to the reference).
-#[derive(Clone, Copy, Debug, Default)]
-struct Sums {
-    volume6: f64,
-    area2: f64,
-    weighted: DVec3,
-}
-
-impl Sums {
-    fn add(self, other: Self) -> Self {
-        Self {
-            volume6: self.volume6 + other.volume6,
-            area2: self.area2 + other.area2,
-            weighted: self.weighted + other.weighted,
-        }
-    }
-}
 
 impl Uniform {
     /// The signed volume enclosed by the facets at the engine-order positions
     /// `at`, summed about the reference point `r` (near the surface, for
     /// precision), and, if `centroid`, the area-weighted centroid of the
-    /// surface (else `r`). Collapsed facets, of zero volume and area, are
-    /// left out. The chunks are fixed, so the result does not depend on
-    /// threads.
+    /// surface (else `r`): the per-facet sums and chunk reduction of
+    /// [`measure::volume_and_centroid`], over chunks of vertices in engine
+    /// order. Collapsed facets, of zero volume and area, are left out.
     ///
     /// # Panics
     /// If `at` does not hold one position per vertex.
@@ -44,50 +25,32 @@ impl Uniform {
         let n = self.order.len();
         assert_eq!(at.len(), n, "one position per vertex");
         let corner = |s: u32| DVec3::from(at[vertex(s)]) - r;
-        let parts: Vec<Sums> = (0..n.div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                let mut sums = Sums::default();
-                let mut facet = |p: DVec3, q: DVec3, s: DVec3| {
-                    sums.volume6 += p.dot(q.cross(s));
-                    if centroid {
-                        let twice = (q - p).cross(s - p).length();
-                        sums.area2 += twice;
-                        sums.weighted += (p + q + s) * twice;
-                    }
-                };
-                let start = c * CHUNK;
-                for (k, &pi) in at[start..((c + 1) * CHUNK).min(n)].iter().enumerate() {
-                    let i = start + k;
-                    let p = DVec3::from(pi) - r;
-                    let flags = self.flags[i];
-                    let row = &self.neighbours[self.offsets[i] as usize..self.offsets[i + 1] as usize];
-                    for bit in 0..2 {
-                        if Fused::from(flags) & (1 << bit) != 0 {
-                            let (q, s) = (corner(row[bit]), corner(row[bit + 1]));
-                            if flags & (FLIPPED << bit) != 0 {
-                                facet(p, s, q);
-                            } else {
-                                facet(p, q, s);
-                            }
+        let (sums, _) = measure::sum_in_chunks::<f64, ()>(n.div_ceil(CHUNK), centroid, |c, sums| {
+            let start = c * CHUNK;
+            for (k, &pi) in at[start..((c + 1) * CHUNK).min(n)].iter().enumerate() {
+                let i = start + k;
+                let p = DVec3::from(pi) - r;
+                let flags = self.flags[i];
+                let row = &self.neighbours[self.offsets[i] as usize..self.offsets[i + 1] as usize];
+                for bit in 0..2 {
+                    if Fused::from(flags) & (1 << bit) != 0 {
+                        let (q, s) = (corner(row[bit]), corner(row[bit + 1]));
+                        if flags & (FLIPPED << bit) != 0 {
+                            sums.add(p, s, q);
+                        } else {
+                            sums.add(p, q, s);
                         }
                     }
-                    for &[_, b, c] in
-                        &self.owned[self.owned_offsets[i] as usize..self.owned_offsets[i + 1] as usize]
-                    {
-                        facet(p, corner(b), corner(c));
-                    }
                 }
-                sums
-            })
-            .collect();
-        let sums = parts.into_iter().fold(Sums::default(), Sums::add);
-        let centre = if centroid && sums.area2 > 0.0 {
-            r + sums.weighted / (3.0 * sums.area2)
-        } else {
-            r
-        };
-        (sums.volume6 / 6.0, centre)
+                for &[_, b, c] in
+                    &self.owned[self.owned_offsets[i] as usize..self.owned_offsets[i + 1] as usize]
+                {
+                    sums.add(p, corner(b), corner(c));
+                }
+            }
+        });
+        let v = sums.finish(r);
+        (v.volume, v.centroid)
     }
 }
 
