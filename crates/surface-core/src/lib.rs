@@ -48,6 +48,7 @@ struct ReadmeDoctests;
 
 mod connectivity;
 mod csr;
+pub mod degenerate;
 mod facet;
 pub mod measure;
 mod mesh;
@@ -61,6 +62,7 @@ mod weld;
 
 pub use connectivity::{Connectivity, EdgeKind};
 pub use csr::Csr;
+pub use degenerate::DegenerateRule;
 pub use facet::Facet;
 pub use measure::{Aabb, Measures};
 pub use mesh::{Mesh, TopologyId};

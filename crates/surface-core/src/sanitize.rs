@@ -13,18 +13,19 @@ use std::collections::VecDeque;
 use glam::DVec3;
 
 use crate::measure::FacetSums;
-use crate::{Aabb, Connectivity, Mesh, VertexMap, VertexPool};
+use crate::{Connectivity, DegenerateRule, Mesh, VertexMap, VertexPool};
 
 /// What [`sanitize`] does; use a preset.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SanitizeOptions {
     /// Remove facets with a repeated vertex.
     pub remove_collapsed: bool,
-    /// Remove facets whose area is at most `degenerate_relative_area` times the
-    /// squared bounding-box diagonal (zero area when the factor is 0).
+    /// Remove facets whose area is at most `degenerate_area` times the
+    /// squared bounding-box diagonal (zero area when the factor is 0): the
+    /// rule of [`DegenerateRule`].
     pub remove_degenerate: bool,
     /// The factor of `remove_degenerate`, finite and non-negative.
-    pub degenerate_relative_area: f64,
+    pub degenerate_area: f64,
     /// Remove later copies of a facet (same vertex set, any winding).
     pub remove_duplicates: bool,
     /// Make the winding consistent within each component.
@@ -38,7 +39,7 @@ impl SanitizeOptions {
     pub const ALL: Self = Self {
         remove_collapsed: true,
         remove_degenerate: true,
-        degenerate_relative_area: 0.0,
+        degenerate_area: 0.0,
         remove_duplicates: true,
         orient: true,
         outward: true,
@@ -92,7 +93,7 @@ impl SanitizeReport {
 #[non_exhaustive]
 pub enum SanitizeError {
     /// The degenerate-area factor is negative or not finite.
-    #[error("degenerate_relative_area {0} must be finite and non-negative")]
+    #[error("degenerate_area {0} must be finite and non-negative")]
     BadTolerance(f64),
 }
 
@@ -115,14 +116,13 @@ pub struct Sanitized {
 /// # Errors
 /// [`SanitizeError`] for bad options; nothing is computed then.
 pub fn sanitize(mesh: &Mesh, options: &SanitizeOptions) -> Result<Sanitized, SanitizeError> {
-    let tol = options.degenerate_relative_area;
+    let tol = options.degenerate_area;
     if !(tol.is_finite() && tol >= 0.0) {
         return Err(SanitizeError::BadTolerance(tol));
     }
     let mut report = SanitizeReport::default();
     let pool = mesh.pool();
-    let diagonal = Aabb::of_points(pool.positions()).map_or(0.0, |b| b.diagonal());
-    let max_area = tol * diagonal * diagonal;
+    let rule = DegenerateRule::of_points(tol, pool.positions());
 
     // 1. Removals, keeping the first copy of duplicates.
     let mut seen = std::collections::HashSet::new();
@@ -133,7 +133,7 @@ pub fn sanitize(mesh: &Mesh, options: &SanitizeOptions) -> Result<Sanitized, San
             report.removed_collapsed += 1;
             continue;
         }
-        if !collapsed && options.remove_degenerate && pool.facet(i).area() <= max_area {
+        if !collapsed && options.remove_degenerate && rule.is_degenerate(pool.facet(i).cross().length()) {
             report.removed_degenerate += 1;
             continue;
         }

@@ -80,9 +80,9 @@ impl System {
         positions: &[DVec3],
         moving: &[bool],
         tau: f64,
-        relative_min_area: f64,
+        degenerate_area: f64,
     ) -> Result<(Self, usize), SmoothError> {
-        let ops = Operators::at(mesh, positions, relative_min_area);
+        let ops = Operators::at(mesh, positions, degenerate_area);
         let h = mean_edge_length(mesh, positions);
         let tau_units = tau;
         let tau = tau * h * h;
@@ -169,10 +169,10 @@ pub(crate) fn run(
     positions: &mut [DVec3],
     moving: &[bool],
     implicit: &Implicit,
-    relative_min_area: f64,
+    degenerate_area: f64,
     observe: &mut dyn FnMut(Progress) -> ControlFlow<()>,
 ) -> Result<(usize, usize), SmoothError> {
-    let (system, degenerate) = System::new(mesh, positions, moving, implicit.tau, relative_min_area)?;
+    let (system, degenerate) = System::new(mesh, positions, moving, implicit.tau, degenerate_area)?;
     let total = implicit.iterations as usize;
     // Kept to undo an interrupted run (one copy, small beside the factor).
     let original = (total > 1).then(|| positions.to_vec());

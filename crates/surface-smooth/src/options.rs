@@ -42,14 +42,15 @@ pub struct SmoothOptions {
     /// rescaling moves every vertex, pinned ones included (pins hold during
     /// the smoothing steps).
     pub preserve_volume: bool,
-    /// A triangle whose area is below this factor times the squared
-    /// bounding-box diagonal is degenerate: it contributes no edges (uniform
+    /// A triangle whose area is at most this factor times the squared
+    /// bounding-box diagonal (or not a number) is degenerate, the rule of
+    /// [`surface_core::DegenerateRule`]: it contributes no edges (uniform
     /// steps) and no entries (cotangent operators). Finite, `≥ 0`.
     pub degenerate_area: f64,
 }
 
 impl SmoothOptions {
-    /// No constraint: every vertex moves, degenerate below 1e-14 · diagonal².
+    /// No constraint: every vertex moves, degenerate at most 1e-14 · diagonal².
     pub const NONE: Self = Self {
         boundary: Boundary::Free,
         mask: None,

@@ -9,7 +9,7 @@ use std::sync::{Mutex, OnceLock};
 
 use glam::DVec3;
 use rayon::prelude::*;
-use surface_core::{Aabb, Mesh};
+use surface_core::{Aabb, DegenerateRule, Mesh};
 
 use crate::uniform::{Limits, P4, Rings, Target, Uniform};
 use crate::{
@@ -34,8 +34,8 @@ pub struct Smoother<'m> {
     options: SmoothOptions,
     /// Original vertex index → whether it must stay in place.
     pinned: Vec<bool>,
-    /// The doubled degenerate-area threshold, from the mesh's box.
-    twice_min_area: f64,
+    /// The degenerate-facet rule, from the mesh's box.
+    rule: DegenerateRule,
     uniform: OnceLock<Uniform>,
     /// Working buffers of the uniform methods, kept between runs (a run that
     /// finds them taken by another thread allocates its own).
@@ -204,7 +204,7 @@ impl<'m> Smoother<'m> {
         };
         Ok(outcome::finish(
             self.mesh.facets(),
-            self.twice_min_area,
+            self.rule,
             positions,
             report,
             d0,
@@ -283,7 +283,7 @@ impl<'m> Smoother<'m> {
         }
         Ok(outcome::finish(
             self.mesh.facets(),
-            self.twice_min_area,
+            self.rule,
             positions,
             report,
             d0,
@@ -309,7 +309,6 @@ impl<'m> Smoother<'m> {
         observe: &mut dyn FnMut(Progress) -> ControlFlow<()>,
     ) -> Result<(SmoothReport, bool), SmoothError> {
         let u = self.uniform();
-        let twice_min_area = self.twice_min_area;
         let (mut worst, mut steps) = (0usize, 0usize);
         let mut plan = u.plan(
             applications,
@@ -335,7 +334,7 @@ impl<'m> Smoother<'m> {
                 } else {
                     Target::Engine(next)
                 };
-                if u.sweep(&mut plan, cur, target, &factors, twice_min_area) {
+                if u.sweep(&mut plan, cur, target, &factors, self.rule) {
                     if end {
                         written = true;
                     } else {
@@ -355,7 +354,7 @@ impl<'m> Smoother<'m> {
                 block = 1;
             }
             for k in k..k + len {
-                let degenerate = u.step(self.mesh, cur, next, factor(k), twice_min_area);
+                let degenerate = u.step(self.mesh, cur, next, factor(k), self.rule);
                 if !degenerate.is_empty() {
                     worst = worst.max(degenerate.len());
                     steps += 1;

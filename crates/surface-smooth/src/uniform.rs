@@ -35,8 +35,8 @@ use std::ops::Range;
 
 use glam::DVec3;
 use rayon::prelude::*;
-use surface_core::Mesh;
 use surface_core::par::prefetch;
+use surface_core::{DegenerateRule, Mesh};
 
 mod build;
 mod kernel;
@@ -239,8 +239,8 @@ impl Uniform {
     }
 
     /// One application `next = cur + factor · ΔV` over the moving vertices,
-    /// leaving out the edges whose facets are all degenerate at `cur` (doubled
-    /// area below `twice_min_area`). Returns those facets (original indices,
+    /// leaving out the edges whose facets are all degenerate at `cur` by
+    /// `rule`. Returns those facets (original indices,
     /// ascending).
     pub(crate) fn step(
         &self,
@@ -248,9 +248,9 @@ impl Uniform {
         cur: &[P4],
         next: &mut [P4],
         factor: f64,
-        twice_min_area: f64,
+        rule: DegenerateRule,
     ) -> Vec<u32> {
-        let limit = twice_min_area * twice_min_area;
+        let limit = rule.twice_area() * rule.twice_area();
         let n = self.order.len();
         assert!(
             cur.len() == n && next.len() == n,

@@ -5,12 +5,11 @@
 use std::fmt;
 use std::sync::{Mutex, OnceLock};
 
-use surface_core::{Mesh, TopologyId};
+use surface_core::{DegenerateRule, Mesh, TopologyId};
 
 use super::{Smoother, Work, pins};
 use crate::SmoothError;
 use crate::SmoothOptions;
-use crate::cotangent::min_area;
 use crate::uniform::{Limits, MAX_VERTICES, Uniform};
 
 /// The arrays and buffers a [`Smoother`] built for one topology and one set
@@ -148,7 +147,7 @@ impl<'m> Smoother<'m> {
             mesh,
             options: options.clone(),
             pinned,
-            twice_min_area: 2.0 * min_area(mesh, options.degenerate_area),
+            rule: DegenerateRule::of_points(options.degenerate_area, mesh.positions()),
             uniform: uniform.map_or_else(OnceLock::new, OnceLock::from),
             work: Mutex::new(work),
             limits: Limits::DEFAULT,

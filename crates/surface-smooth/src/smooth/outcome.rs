@@ -4,6 +4,7 @@
 
 use glam::DVec3;
 use rayon::prelude::*;
+use surface_core::DegenerateRule;
 use surface_core::measure::{self, FACET_CHUNK};
 
 use crate::{SmoothReport, Status, VolumeFailure};
@@ -18,7 +19,7 @@ use crate::{SmoothReport, Status, VolumeFailure};
 /// (one pass over the facets; two with a volume), and sets the status.
 pub(super) fn finish(
     facets: &[[u32; 3]],
-    twice_min_area: f64,
+    rule: DegenerateRule,
     positions: &mut [DVec3],
     mut report: SmoothReport,
     d0: f64,
@@ -26,7 +27,7 @@ pub(super) fn finish(
 ) -> SmoothReport {
     let d1 = diagonal(positions.par_iter().copied());
     if let Some(growth) = divergence(d0, d1) {
-        report.degenerate_facets = degenerate_and_volume(facets, positions, twice_min_area, None).0;
+        report.degenerate_facets = degenerate_and_volume(facets, positions, rule, None).0;
         report.status = Status::Diverged { growth };
         return report;
     }
@@ -35,7 +36,7 @@ pub(super) fn finish(
     if let Some((v0, r, v1, centre)) = volume {
         // Before a rescale, which would blow round-off up to full size.
         if !collapsed {
-            collapsed = degenerate_and_volume(facets, positions, twice_min_area, None).0 == facets.len();
+            collapsed = degenerate_and_volume(facets, positions, rule, None).0 == facets.len();
         }
         match if collapsed {
             Ok(None)
@@ -51,13 +52,13 @@ pub(super) fn finish(
             Ok(None) => {}
             Err(why) => failure = Some(why),
         }
-        let (remaining, v2) = degenerate_and_volume(facets, positions, twice_min_area, Some(r));
+        let (remaining, v2) = degenerate_and_volume(facets, positions, rule, Some(r));
         report.degenerate_facets = remaining;
         if report.volume_scale.is_some() && (v2 - v0).abs() > Status::VOLUME_TOLERANCE * v0.abs() {
             failure = Some(VolumeFailure::Inexact);
         }
     } else {
-        report.degenerate_facets = degenerate_and_volume(facets, positions, twice_min_area, None).0;
+        report.degenerate_facets = degenerate_and_volume(facets, positions, rule, None).0;
         collapsed |= report.degenerate_facets == facets.len();
     }
     let remaining = report.degenerate_facets;
@@ -154,15 +155,14 @@ pub(super) fn divergence(d0: f64, d1: f64) -> Option<f64> {
     }
 }
 
-/// The facets degenerate at `positions` (doubled area NaN or at most
-/// `twice_min_area`, the rule of the operators), and, if `about` is set, the
+/// The facets degenerate at `positions` by `rule`, and, if `about` is set, the
 /// signed volume summed about that point, in one pass over the facets: the
 /// chunks and sums of [`measure::volume_and_centroid`], so the volume is the
 /// same as its.
 pub(super) fn degenerate_and_volume(
     facets: &[[u32; 3]],
     positions: &[DVec3],
-    twice_min_area: f64,
+    rule: DegenerateRule,
     about: Option<DVec3>,
 ) -> (usize, f64) {
     let r = about.unwrap_or(DVec3::ZERO);
@@ -172,7 +172,7 @@ pub(super) fn degenerate_and_volume(
             for f in measure::chunk(facets, c) {
                 let [p, q, s] = f.map(|i| positions[i as usize] - r);
                 let twice = (q - p).cross(s - p).length();
-                n += usize::from(twice.is_nan() || twice <= twice_min_area);
+                n += usize::from(rule.is_degenerate(twice));
                 if about.is_some() {
                     sums.add(p, q, s);
                 }

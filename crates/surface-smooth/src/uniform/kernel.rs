@@ -54,7 +54,7 @@ pub(crate) trait Kernel {
     /// `V` be an operand of the subtraction.)
     ///
     /// Also returns the bits of `fused` whose facet has a doubled area squared
-    /// ([`twice_area_squared`]) below `limit`, or NaN, at `src`.
+    /// ([`twice_area_squared`]) at most `limit`, or NaN, at `src`.
     ///
     /// # Safety
     /// `row` (slots) is not empty and `src` covers all its vertices; bit 0 of
@@ -77,7 +77,7 @@ pub(crate) trait Kernel {
     ) -> (P4, Fused);
 
     /// Whether one of `facets` (`[a, b, c]` slots) has a doubled area squared
-    /// ([`twice_area_squared`]) below `limit`, or NaN, at `src`.
+    /// ([`twice_area_squared`]) at most `limit`, or NaN, at `src`.
     ///
     /// # Safety
     /// `src` covers every corner; with [`Avx2`], the CPU has AVX2.
@@ -122,12 +122,13 @@ pub(crate) fn cross_squared(u: P4, v: P4) -> f64 {
     (s[0] + s[1]) + s[2]
 }
 
-/// Below `limit`, or NaN: one comparison for both.
+/// The degenerate-facet rule ([`surface_core::degenerate`]) on a doubled
+/// area squared `area2` and the threshold squared `limit`: at most `limit`,
+/// or NaN, in one comparison.
 #[inline(always)]
 #[must_use]
-#[expect(clippy::neg_cmp_op_on_partial_ord, reason = "NaN must count as degenerate")]
 pub(crate) fn below(area2: f64, limit: f64) -> bool {
-    !(area2 >= limit)
+    surface_core::degenerate::at_most(area2, limit)
 }
 
 /// The inner loops in portable lane operations.
@@ -207,7 +208,7 @@ pub(crate) use avx2::Avx2;
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use std::arch::x86_64::{
-        __m256d, _CMP_GE_OQ, _CMP_NGE_UQ, _mm256_add_pd, _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_load_pd,
+        __m256d, _CMP_GT_OQ, _CMP_NGT_UQ, _mm256_add_pd, _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_load_pd,
         _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd, _mm256_permute2f128_pd, _mm256_permute4x64_pd,
         _mm256_set_epi64x, _mm256_set1_pd, _mm256_setzero_pd, _mm256_store_pd, _mm256_sub_pd,
         _mm256_testz_pd, _mm256_unpackhi_pd, _mm256_unpacklo_pd,
@@ -386,12 +387,12 @@ mod avx2 {
     /// [`Portable::update`](super::Portable::update)'s test of the facets
     /// with edge vectors `(d0, d1)` and `(d1, d2)`: the same decisions.
     ///
-    /// Usually a squared component of each cross product is at or above the
+    /// Usually a squared component of each cross product is above the
     /// limit on its own, and then so is the sum that the exact test compares
     /// (adding a non-negative term never lowers a sum, rounding included), so
     /// the facets are decided without summing. Otherwise both squared cross
     /// products are summed `(0 + 1) + 2` side by side (lane 3 is `+0`, as in
-    /// [`any_degenerate`]) and compared. A NaN is never at or above the limit,
+    /// [`any_degenerate`]) and compared. A NaN is never above the limit,
     /// so it takes the exact way, which reports it.
     #[inline]
     #[target_feature(enable = "avx2")]
@@ -401,14 +402,14 @@ mod avx2 {
         let limits = _mm256_set1_pd(limit);
         // The sign bits of lanes 0, 1 and 2.
         let xyz = _mm256_castsi256_pd(_mm256_set_epi64x(0, -1, -1, -1));
-        let large = |s| _mm256_testz_pd(_mm256_cmp_pd::<_CMP_GE_OQ>(s, limits), xyz) == 0;
+        let large = |s| _mm256_testz_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(s, limits), xyz) == 0;
         if large(s01) && large(s12) {
             return 0;
         }
         // [s01.0 + s01.1, s12.0 + s12.1, s01.2, s12.2].
         let h = _mm256_add_pd(_mm256_unpacklo_pd(s01, s12), _mm256_unpackhi_pd(s01, s12));
         let area2 = _mm256_add_pd(h, _mm256_permute2f128_pd::<0x01>(h, h));
-        let below = _mm256_cmp_pd::<_CMP_NGE_UQ>(area2, limits);
+        let below = _mm256_cmp_pd::<_CMP_NGT_UQ>(area2, limits);
         _mm256_movemask_pd(below) as Fused & fused
     }
 
@@ -471,7 +472,7 @@ mod avx2 {
                 _mm256_permute2f128_pd::<0x20>(h01, h23),
                 _mm256_permute2f128_pd::<0x31>(h01, h23),
             );
-            bad = _mm256_or_pd(bad, _mm256_cmp_pd::<_CMP_NGE_UQ>(area2, limits));
+            bad = _mm256_or_pd(bad, _mm256_cmp_pd::<_CMP_NGT_UQ>(area2, limits));
         }
         let mut found = _mm256_movemask_pd(bad) != 0;
         for &[a, b, c] in quads.remainder() {
@@ -533,7 +534,8 @@ mod avx2 {
                     }
                 }
                 // Each facet's decision in each lane of a quad, at its own
-                // area (not below) and just above it (below).
+                // area and just above it (degenerate: at most the limit), and
+                // at 0.
                 let m = points.len();
                 let facets: Vec<[u32; 3]> = (0..n)
                     .map(|k| [k, (k + 1) % m, (k + 2) % m].map(|v| super::super::slot(v as u32)))

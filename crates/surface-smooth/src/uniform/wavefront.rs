@@ -31,6 +31,7 @@ use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
+use surface_core::DegenerateRule;
 
 #[cfg(target_arch = "x86_64")]
 use super::Avx2;
@@ -305,14 +306,14 @@ impl Uniform {
         input: &[P4],
         output: Target<'_>,
         factors: &[f64],
-        twice_min_area: f64,
+        rule: DegenerateRule,
     ) -> bool {
         assert!(
             plan.block >= 2 && (2..=plan.block).contains(&factors.len()),
             "a sweep makes 2 to `block` applications"
         );
         let n = self.order.len();
-        let limit = twice_min_area * twice_min_area;
+        let limit = rule.twice_area() * rule.twice_area();
         let mut pieces = Vec::with_capacity(plan.parts.len());
         match output {
             Target::Engine(output) => {
@@ -529,7 +530,10 @@ mod tests {
     fn plain(mesh: &Mesh, u: &Uniform, start: &[P4], factors: &[f64]) -> Vec<P4> {
         let (mut cur, mut next) = (start.to_vec(), vec![P4::ZERO; start.len()]);
         for &f in factors {
-            assert!(u.step(mesh, &cur, &mut next, f, 1e-20).is_empty());
+            assert!(
+                u.step(mesh, &cur, &mut next, f, DegenerateRule::new(0.5e-20, 1.0))
+                    .is_empty()
+            );
             std::mem::swap(&mut cur, &mut next);
         }
         cur
@@ -552,12 +556,24 @@ mod tests {
                     let mut plan = u.plan(k, threads, EVERYWHERE, Vec::new());
                     assert_eq!(plan.block, k);
                     let mut out = vec![P4::ZERO; start.len()];
-                    assert!(u.sweep(&mut plan, &start, Target::Engine(&mut out), &factors, 1e-20));
+                    assert!(u.sweep(
+                        &mut plan,
+                        &start,
+                        Target::Engine(&mut out),
+                        &factors,
+                        DegenerateRule::new(0.5e-20, 1.0)
+                    ));
                     let expected = plain(&mesh, &u, &start, &factors);
                     assert!(out == expected, "{threads} threads, {k} applications");
                     // Into the caller's order: the same values, permuted.
                     let mut positions = vec![DVec3::NAN; start.len()];
-                    assert!(u.sweep(&mut plan, &start, Target::Caller(&mut positions), &factors, 1e-20));
+                    assert!(u.sweep(
+                        &mut plan,
+                        &start,
+                        Target::Caller(&mut positions),
+                        &factors,
+                        DegenerateRule::new(0.5e-20, 1.0)
+                    ));
                     assert!(
                         (0..start.len()).all(|i| positions[u.order[i] as usize] == DVec3::from(expected[i])),
                         "{threads} threads, {k} applications, caller's order"
@@ -627,14 +643,14 @@ mod tests {
                 &flat,
                 Target::Engine(&mut out),
                 &[0.5, -0.53, 0.5, -0.53],
-                1e-12
+                DegenerateRule::new(0.5e-12, 1.0)
             ));
             assert!(u.sweep(
                 &mut plan,
                 &start,
                 Target::Engine(&mut out),
                 &[0.5, -0.53, 0.5, -0.53],
-                1e-12
+                DegenerateRule::new(0.5e-12, 1.0)
             ));
         }
     }
