@@ -44,6 +44,7 @@
 
 #![deny(missing_docs)]
 
+mod constraints;
 mod cotangent;
 mod curvature;
 mod error;

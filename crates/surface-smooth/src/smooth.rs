@@ -2,7 +2,6 @@
 
 mod cache;
 mod outcome;
-mod pins;
 
 use std::ops::ControlFlow;
 use std::sync::{Mutex, OnceLock};
@@ -11,14 +10,13 @@ use glam::DVec3;
 use rayon::prelude::*;
 use surface_core::{Aabb, DegenerateRule, Mesh};
 
-use crate::uniform::{Limits, P4, Rings, Target, Uniform};
+use crate::uniform::{Limits, Uniform, Work};
 use crate::{
     Implicit, Method, Parameter, Progress, SmoothError, SmoothOptions, SmoothReport, Status, implicit,
 };
 
 pub use cache::SmootherCache;
 use outcome::{diagonal, volume_and_centroid};
-use pins::pins;
 
 /// A smoother for one mesh and one set of options.
 ///
@@ -72,14 +70,14 @@ impl<'m> Smoother<'m> {
             .work
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner);
-        let (positions, spare) = match slot.take() {
-            Some(w) => (w.positions, w.rings),
-            None => (u.buffers(), Vec::new()),
-        };
-        let rings = u
-            .plan(applications, rayon::current_num_threads(), self.limits, spare)
-            .into_rings();
-        *slot = Some(Work { positions, rings });
+        *slot = Some(Work::prepared(slot.take(), u, applications, self.limits));
+    }
+
+    /// Makes the uniform methods sweep as `limits` say (for tests that
+    /// force sweeps or plain applications).
+    #[cfg(test)]
+    pub(crate) fn set_limits(&mut self, limits: Limits) {
+        self.limits = limits;
     }
 
     fn uniform(&self) -> &Uniform {
@@ -222,10 +220,7 @@ impl<'m> Smoother<'m> {
     ) -> Result<SmoothReport, SmoothError> {
         let u = self.uniform();
         let kept = self.work.try_lock().ok().and_then(|mut w| w.take());
-        let mut work = kept.unwrap_or_else(|| Work {
-            positions: u.buffers(),
-            rings: Vec::new(),
-        });
+        let mut work = kept.unwrap_or_else(|| Work::new(u));
         let result = self.run_uniform_with(u, method, positions, &mut work, observe);
         if let Ok(mut w) = self.work.try_lock() {
             *w = Some(work);
@@ -250,130 +245,45 @@ impl<'m> Smoother<'m> {
             Method::Implicit(_) => unreachable!("handled by the caller"),
         };
         let applications = applications(method).expect("a uniform method");
-        let [cur, next] = &mut work.positions;
-        if !u.gather(positions, cur) {
+        if !u.load(positions, work) {
             return Err(not_finite(positions));
         }
         // The volume before, and the reference point its sums were taken about.
         let before = if self.options.preserve_volume {
             let r = Aabb::of_points(positions).map_or(DVec3::ZERO, |b| b.center());
-            Some((self.enclosed(u.volume(cur, r, false).0)?, r))
+            Some((self.enclosed(u.volume_of(work, r, false).0)?, r))
         } else {
             None
         };
         let d0 = diagonal(positions.par_iter().copied());
-        let (report, written) = self.apply(
+        let stats = u.run(
+            self.mesh,
             applications,
             &factor,
-            [cur, next],
+            self.rule,
+            self.limits,
+            work,
             positions,
-            &mut work.rings,
             before.is_none(),
             observe,
         )?;
         // The volume and centroid in engine order (the fast order), then
         // the result in the caller's.
         let volume = before.map(|(v0, r)| {
-            debug_assert!(!written, "the result stays in engine order");
-            let (v1, centre) = u.volume(cur, r, true);
+            debug_assert!(!stats.written, "the result stays in engine order");
+            let (v1, centre) = u.volume_of(work, r, true);
             (v0, r, v1, centre)
         });
-        if !written {
-            u.scatter(cur, positions, |p| p);
-        }
-        Ok(outcome::finish(
-            self.mesh.facets(),
-            self.rule,
-            positions,
-            report,
-            d0,
-            volume,
-        ))
-    }
-
-    /// Makes the applications on `cur` (engine order), `next` being scratch,
-    /// with the ring buffers of `rings` if they fit (and leaves the ones it
-    /// used there). Returns whether the result went straight to `positions`
-    /// (a final sweep writes there if `direct`); if not, it is in `cur`.
-    /// Stops with [`SmoothError::Interrupted`] when `observe` says so before
-    /// the last block, `positions` then untouched.
-    #[allow(clippy::too_many_arguments, reason = "the run's state, passed down once")]
-    fn apply(
-        &self,
-        applications: usize,
-        factor: &dyn Fn(usize) -> f64,
-        [cur, next]: [&mut Vec<P4>; 2],
-        positions: &mut [DVec3],
-        rings: &mut Rings,
-        direct: bool,
-        observe: &mut dyn FnMut(Progress) -> ControlFlow<()>,
-    ) -> Result<(SmoothReport, bool), SmoothError> {
-        let u = self.uniform();
-        let (mut worst, mut steps) = (0usize, 0usize);
-        let mut plan = u.plan(
-            applications,
-            rayon::current_num_threads(),
-            self.limits,
-            std::mem::take(rings),
-        );
-        // Blocks of equal length (the last may be shorter); after a sweep
-        // meets a degenerate facet, the rest goes one plain application at a
-        // time (such facets tend to stay).
-        let blocks = applications.div_ceil(plan.block);
-        let mut block = applications.div_ceil(blocks.max(1));
-        let (mut k, mut written) = (0, false);
-        while k < applications {
-            let len = block.min(applications - k);
-            if len >= 2 {
-                let factors: Vec<f64> = (k..k + len).map(factor).collect();
-                // The last sweep writes the caller's positions; if it meets a
-                // degenerate facet, they are all written again at the end.
-                let end = direct && k + len == applications;
-                let target = if end {
-                    Target::Caller(&mut *positions)
-                } else {
-                    Target::Engine(next)
-                };
-                if u.sweep(&mut plan, cur, target, &factors, self.rule) {
-                    if end {
-                        written = true;
-                    } else {
-                        std::mem::swap(cur, next);
-                    }
-                    if !u.collapsed().is_empty() {
-                        worst = worst.max(u.collapsed().len());
-                        steps += len;
-                    }
-                    k += len;
-                    if k < applications && observe(progress(k, applications)).is_break() {
-                        *rings = plan.into_rings();
-                        return Err(interrupted(k, applications));
-                    }
-                    continue;
-                }
-                block = 1;
-            }
-            for k in k..k + len {
-                let degenerate = u.step(self.mesh, cur, next, factor(k), self.rule);
-                if !degenerate.is_empty() {
-                    worst = worst.max(degenerate.len());
-                    steps += 1;
-                }
-                std::mem::swap(cur, next);
-            }
-            k += len;
-            if k < applications && observe(progress(k, applications)).is_break() {
-                *rings = plan.into_rings();
-                return Err(interrupted(k, applications));
-            }
+        if !stats.written {
+            u.scatter_result(work, positions);
         }
         let report = SmoothReport {
-            status: if steps == 0 {
+            status: if stats.degenerate_steps == 0 {
                 Status::Ok
             } else {
                 Status::Degenerate {
-                    triangles: worst,
-                    steps,
+                    triangles: stats.worst,
+                    steps: stats.degenerate_steps,
                 }
             },
             laplacian_applications: applications,
@@ -382,8 +292,14 @@ impl<'m> Smoother<'m> {
             volume_scale: None,
             degenerate_facets: 0,
         };
-        *rings = plan.into_rings();
-        Ok((report, written))
+        Ok(outcome::finish(
+            self.mesh.facets(),
+            self.rule,
+            positions,
+            report,
+            d0,
+            volume,
+        ))
     }
 }
 
@@ -414,15 +330,6 @@ fn not_finite(positions: &[DVec3]) -> SmoothError {
         parameter: Parameter::Positions,
         value,
     }
-}
-
-/// What a run of the uniform methods keeps for the next.
-#[derive(Debug)]
-struct Work {
-    /// Engine-order positions and scratch.
-    positions: [Vec<P4>; 2],
-    /// The sweeps' ring buffers (empty until a run sweeps).
-    rings: Rings,
 }
 
 /// The Laplacian applications of a uniform method; `None` for the implicit one.
@@ -464,7 +371,7 @@ mod tests {
         threads: usize,
     ) -> (Vec<DVec3>, SmoothReport) {
         let mut smoother = Smoother::new(mesh, options).expect("valid options");
-        smoother.limits = limits;
+        smoother.set_limits(limits);
         let mut p = mesh.positions().to_vec();
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)

@@ -41,6 +41,7 @@ use surface_core::{DegenerateRule, Mesh};
 mod build;
 mod kernel;
 mod lanes;
+mod run;
 mod volume;
 mod wavefront;
 
@@ -48,9 +49,9 @@ mod wavefront;
 use kernel::Avx2;
 pub(crate) use kernel::MAX_VERTICES;
 use kernel::{Fused, Kernel, Portable, below, slot, twice_area_squared, vertex};
-pub(crate) use lanes::P4;
-use lanes::{Ring, Run, Scatter, Sink, Values, Whole, Window};
-pub(crate) use wavefront::{Limits, Rings, Target};
+use lanes::{P4, Ring, Run, Scatter, Sink, Values, Whole, Window};
+pub(crate) use run::Work;
+pub(crate) use wavefront::Limits;
 
 /// Vertices per parallel task.
 const CHUNK: usize = 8192;

@@ -7,10 +7,11 @@ use std::sync::{Mutex, OnceLock};
 
 use surface_core::{DegenerateRule, Mesh, TopologyId};
 
-use super::{Smoother, Work, pins};
+use super::Smoother;
 use crate::SmoothError;
 use crate::SmoothOptions;
-use crate::uniform::{Limits, MAX_VERTICES, Uniform};
+use crate::constraints::pins;
+use crate::uniform::{Limits, MAX_VERTICES, Uniform, Work};
 
 /// The arrays and buffers a [`Smoother`] built for one topology and one set
 /// of pinned vertices, owned, to hand to the next smoother of that topology

@@ -1,4 +1,4 @@
-//! The vertices a [`Smoother`](super::Smoother) keeps in place: the mask,
+//! The vertices a [`Smoother`](crate::Smoother) keeps in place: the mask,
 //! the fixed boundary and the feature lock.
 
 use glam::DVec3;
@@ -15,7 +15,7 @@ const MIN_LEN: usize = 1 << 12;
 /// Every smoother computes them again, since feature-angle pins depend on
 /// the positions; with a feature angle, the facet normals are computed once
 /// each (an edge reads two) and the edges are judged in parallel.
-pub(super) fn pins(mesh: &Mesh, options: &SmoothOptions) -> Vec<bool> {
+pub(crate) fn pins(mesh: &Mesh, options: &SmoothOptions) -> Vec<bool> {
     let n = mesh.positions().len();
     let mut pinned: Vec<bool> = match &options.mask {
         Some(mask) => mask.iter().map(|&m| !m).collect(),
