@@ -439,7 +439,8 @@ mod avx2 {
     /// compiler may load the slots of four facets as one vector, wrap them
     /// with one vector `and` and take them out lane by lane: the extractions
     /// compete with the cross products' lane rotations for the one port that
-    /// shuffles, and the test got 7% slower than with plain loads.
+    /// shuffles, and the test is slower than with plain loads (figures in
+    /// `docs/benchmarks.md`).
     #[inline(always)]
     fn opaque(mut s: u32) -> u32 {
         // SAFETY: an empty template: the register is left as it is.

@@ -60,10 +60,10 @@ pub(crate) struct Limits {
 impl Limits {
     /// For caches of 2–4 MiB per core: half of it for the values in flight,
     /// the rest for the neighbour arrays. Below 768 KiB (about 8.5k
-    /// vertices, at some 90 bytes each) plain applications are as fast:
-    /// measured here, they won up to 7k vertices, and sweeps from 10k on
-    /// (20k facets: 1.25 → 0.77 ms for ten applications), though the mesh is
-    /// cached either way, by fewer parallel dispatches.
+    /// vertices, at some 90 bytes each) the mesh stays in cache and plain
+    /// applications are as fast; above it sweeps win, though the mesh is
+    /// cached either way, by fewer parallel dispatches (the measurements are
+    /// in `docs/benchmarks.md`, engine design figures).
     pub(crate) const DEFAULT: Self = Self {
         ring_bytes: 1 << 20,
         cached_bytes: 768 << 10,
@@ -243,8 +243,8 @@ struct Share<'a> {
 
 impl Uniform {
     /// The grouping for `applications` applications on `threads` threads,
-    /// with the ring buffers of `spare` if they have the length it needs
-    /// (allocating and mapping them again each run cost 0.5 ms at ico8).
+    /// with the ring buffers of `spare` if they have the length it needs,
+    /// so that a run does not allocate and map them again.
     pub(crate) fn plan(&self, applications: usize, threads: usize, limits: Limits, spare: Rings) -> Plan {
         let tiles = &self.tiles;
         let n = self.order.len();
