@@ -185,29 +185,20 @@ impl<'m> Smoother<'m> {
             let (v1, centre) = volume_and_centroid(self.mesh.facets(), positions, r, true);
             (v0, r, v1, centre)
         });
-        let report = SmoothReport {
-            status: if degenerate > 0 {
-                Status::Degenerate {
-                    triangles: degenerate,
-                    steps: 1,
-                }
-            } else {
-                Status::Ok
-            },
-            laplacian_applications: 0,
-            solves: imp.iterations as usize,
-            pinned_vertices: pinned,
-            volume_scale: None,
-            degenerate_facets: 0,
-        };
-        Ok(outcome::finish(
-            self.mesh.facets(),
-            self.rule,
-            positions,
-            report,
-            d0,
-            volume,
-        ))
+        let steps = usize::from(degenerate > 0);
+        let report = started(met(degenerate, steps), 0, imp.iterations as usize, pinned);
+        Ok(self.finish(positions, report, d0, volume))
+    }
+
+    /// [`outcome::finish`] for this smoother's mesh and rule.
+    fn finish(
+        &self,
+        positions: &mut [DVec3],
+        report: SmoothReport,
+        d0: f64,
+        volume: Option<(f64, DVec3, f64, DVec3)>,
+    ) -> SmoothReport {
+        outcome::finish(self.mesh.facets(), self.rule, positions, report, d0, volume)
     }
 
     /// Runs an explicit or Taubin method, and the volume rescale if asked,
@@ -277,29 +268,37 @@ impl<'m> Smoother<'m> {
         if !stats.written {
             u.scatter_result(work, positions);
         }
-        let report = SmoothReport {
-            status: if stats.degenerate_steps == 0 {
-                Status::Ok
-            } else {
-                Status::Degenerate {
-                    triangles: stats.worst,
-                    steps: stats.degenerate_steps,
-                }
-            },
-            laplacian_applications: applications,
-            solves: 0,
-            pinned_vertices: u.pinned_count(),
-            volume_scale: None,
-            degenerate_facets: 0,
-        };
-        Ok(outcome::finish(
-            self.mesh.facets(),
-            self.rule,
-            positions,
-            report,
-            d0,
-            volume,
-        ))
+        let status = met(stats.worst, stats.degenerate_steps);
+        let report = started(status, applications, 0, u.pinned_count());
+        Ok(self.finish(positions, report, d0, volume))
+    }
+}
+
+/// The status of the steps of a run: [`Status::Degenerate`] if `steps` of
+/// them met degenerate triangles (`triangles` at the most in one), else
+/// [`Status::Ok`].
+fn met(triangles: usize, steps: usize) -> Status {
+    if steps == 0 {
+        Status::Ok
+    } else {
+        Status::Degenerate { triangles, steps }
+    }
+}
+
+/// The report of a run before [`outcome::finish`] completes it.
+fn started(
+    status: Status,
+    laplacian_applications: usize,
+    solves: usize,
+    pinned_vertices: usize,
+) -> SmoothReport {
+    SmoothReport {
+        status,
+        laplacian_applications,
+        solves,
+        pinned_vertices,
+        volume_scale: None,
+        degenerate_facets: 0,
     }
 }
 
