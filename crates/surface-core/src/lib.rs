@@ -48,11 +48,12 @@ struct ReadmeDoctests;
 
 mod connectivity;
 mod csr;
+pub mod degenerate;
 mod facet;
 pub mod measure;
 mod mesh;
 pub mod output;
-mod par;
+pub mod par;
 pub mod points;
 mod sanitize;
 pub mod stl;
@@ -61,6 +62,7 @@ mod weld;
 
 pub use connectivity::{Connectivity, EdgeKind};
 pub use csr::Csr;
+pub use degenerate::DegenerateRule;
 pub use facet::Facet;
 pub use measure::{Aabb, Measures};
 pub use mesh::{Mesh, TopologyId};

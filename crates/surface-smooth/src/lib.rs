@@ -47,6 +47,7 @@
 
 #![deny(missing_docs)]
 
+mod constraints;
 mod cotangent;
 mod curvature;
 mod error;

@@ -27,10 +27,11 @@ pub(crate) struct Outcome {
 ///
 /// - A facet is *degenerate* at the current positions `x` when it repeats a
 ///   vertex (collapsed: then in every step), or when its doubled area
-///   squared `|(x_a − x_b) × (x_a − x_c)|²` is NaN or strictly below
-///   `(2 · degenerate_area · d²)²`, `d` being the diagonal of the box of the
-///   *mesh's* positions (fixed for the run). At `degenerate_area = 0` an
-///   exactly flat facet is therefore not degenerate.
+///   squared `|(x_a − x_b) × (x_a − x_c)|²` is NaN or at most
+///   `(2 · degenerate_area · d²)²` (its area at most `degenerate_area · d²`),
+///   `d` being the diagonal of the box of the *mesh's* positions (fixed for
+///   the run). At `degenerate_area = 0` an exactly flat facet is therefore
+///   degenerate.
 /// - The neighbours `N(i)` of vertex `i` are the distinct other vertices that
 ///   share a non-degenerate facet with it: an edge counts once however many
 ///   facets hold it (boundary and non-manifold edges weigh as any other),
@@ -67,7 +68,7 @@ pub(crate) fn smooth(
         for &t in facets {
             let [a, b, c] = t.map(|v| x[v as usize]);
             let area2 = (a - b).cross(a - c).length_squared();
-            if collapsed(t) || area2.is_nan() || area2 < limit {
+            if collapsed(t) || area2.is_nan() || area2 <= limit {
                 degenerate += 1;
                 continue;
             }

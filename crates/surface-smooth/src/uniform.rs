@@ -35,11 +35,13 @@ use std::ops::Range;
 
 use glam::DVec3;
 use rayon::prelude::*;
-use surface_core::Mesh;
+use surface_core::par::prefetch;
+use surface_core::{DegenerateRule, Mesh};
 
 mod build;
 mod kernel;
 mod lanes;
+mod run;
 mod volume;
 mod wavefront;
 
@@ -47,9 +49,9 @@ mod wavefront;
 use kernel::Avx2;
 pub(crate) use kernel::MAX_VERTICES;
 use kernel::{Fused, Kernel, Portable, below, slot, twice_area_squared, vertex};
-pub(crate) use lanes::P4;
-use lanes::{Ring, Run, Scatter, Sink, Values, Whole, Window};
-pub(crate) use wavefront::{Limits, Rings, Target};
+use lanes::{P4, Ring, Run, Scatter, Sink, Values, Whole, Window};
+pub(crate) use run::Work;
+pub(crate) use wavefront::Limits;
 
 /// Vertices per parallel task.
 const CHUNK: usize = 8192;
@@ -238,8 +240,8 @@ impl Uniform {
     }
 
     /// One application `next = cur + factor · ΔV` over the moving vertices,
-    /// leaving out the edges whose facets are all degenerate at `cur` (doubled
-    /// area below `twice_min_area`). Returns those facets (original indices,
+    /// leaving out the edges whose facets are all degenerate at `cur` by
+    /// `rule`. Returns those facets (original indices,
     /// ascending).
     pub(crate) fn step(
         &self,
@@ -247,9 +249,9 @@ impl Uniform {
         cur: &[P4],
         next: &mut [P4],
         factor: f64,
-        twice_min_area: f64,
+        rule: DegenerateRule,
     ) -> Vec<u32> {
-        let limit = twice_min_area * twice_min_area;
+        let limit = rule.twice_area() * rule.twice_area();
         let n = self.order.len();
         assert!(
             cur.len() == n && next.len() == n,
@@ -569,17 +571,4 @@ fn prefetch_row(graph: &surface_core::Csr, v: u32) {
     if let Some(first) = graph.row(v as usize).first() {
         prefetch(first);
     }
-}
-
-/// Asks the cache for the line holding `x`.
-#[inline(always)]
-fn prefetch<T>(x: &T) {
-    // SAFETY: SSE is part of the x86_64 baseline, and a prefetch has no
-    // effect but on the cache.
-    #[cfg(target_arch = "x86_64")]
-    unsafe {
-        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(std::ptr::from_ref(x).cast());
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = x;
 }

@@ -21,8 +21,8 @@ use proptest::prelude::*;
 use surface_core::Mesh;
 use surface_testkit::{Rng, uv_sphere};
 
-use super::pins::pins;
 use super::{Limits, Smoother};
+use crate::constraints::pins;
 use crate::{Boundary, Explicit, Method, SmoothOptions, SmoothReport, Status, Taubin, reference};
 
 /// The random choices of one case; each shrinks toward a plainer mesh.

@@ -31,6 +31,7 @@ use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
+use surface_core::DegenerateRule;
 
 #[cfg(target_arch = "x86_64")]
 use super::Avx2;
@@ -61,10 +62,10 @@ pub(crate) struct Limits {
 impl Limits {
     /// For caches of 2–4 MiB per core: half of it for the values in flight,
     /// the rest for the neighbour arrays. Below 768 KiB (about 8.5k
-    /// vertices, at some 90 bytes each) plain applications are as fast:
-    /// measured here, they won up to 7k vertices, and sweeps from 10k on
-    /// (20k facets: 1.25 → 0.77 ms for ten applications), though the mesh is
-    /// cached either way, by fewer parallel dispatches.
+    /// vertices, at some 90 bytes each) the mesh stays in cache and plain
+    /// applications are as fast; above it sweeps win, though the mesh is
+    /// cached either way, by fewer parallel dispatches (the measurements are
+    /// in `docs/benchmarks.md`, engine design figures).
     pub(crate) const DEFAULT: Self = Self {
         ring_bytes: 1 << 20,
         cached_bytes: 768 << 10,
@@ -244,8 +245,8 @@ struct Share<'a> {
 
 impl Uniform {
     /// The grouping for `applications` applications on `threads` threads,
-    /// with the ring buffers of `spare` if they have the length it needs
-    /// (allocating and mapping them again each run cost 0.5 ms at ico8).
+    /// with the ring buffers of `spare` if they have the length it needs,
+    /// so that a run does not allocate and map them again.
     pub(crate) fn plan(&self, applications: usize, threads: usize, limits: Limits, spare: Rings) -> Plan {
         let tiles = &self.tiles;
         let n = self.order.len();
@@ -315,14 +316,14 @@ impl Uniform {
         input: &[P4],
         output: Target<'_>,
         factors: &[f64],
-        twice_min_area: f64,
+        rule: DegenerateRule,
     ) -> bool {
         assert!(
             plan.block >= 2 && (2..=plan.block).contains(&factors.len()),
             "a sweep makes 2 to `block` applications"
         );
         let n = self.order.len();
-        let limit = twice_min_area * twice_min_area;
+        let limit = rule.twice_area() * rule.twice_area();
         let mut pieces = Vec::with_capacity(plan.parts.len());
         match output {
             Target::Engine(output) => {
@@ -539,7 +540,10 @@ mod tests {
     fn plain(mesh: &Mesh, u: &Uniform, start: &[P4], factors: &[f64]) -> Vec<P4> {
         let (mut cur, mut next) = (start.to_vec(), vec![P4::ZERO; start.len()]);
         for &f in factors {
-            assert!(u.step(mesh, &cur, &mut next, f, 1e-20).is_empty());
+            assert!(
+                u.step(mesh, &cur, &mut next, f, DegenerateRule::new(0.5e-20, 1.0))
+                    .is_empty()
+            );
             std::mem::swap(&mut cur, &mut next);
         }
         cur
@@ -562,12 +566,24 @@ mod tests {
                     let mut plan = u.plan(k, threads, EVERYWHERE, Vec::new());
                     assert_eq!(plan.block, k);
                     let mut out = vec![P4::ZERO; start.len()];
-                    assert!(u.sweep(&mut plan, &start, Target::Engine(&mut out), &factors, 1e-20));
+                    assert!(u.sweep(
+                        &mut plan,
+                        &start,
+                        Target::Engine(&mut out),
+                        &factors,
+                        DegenerateRule::new(0.5e-20, 1.0)
+                    ));
                     let expected = plain(&mesh, &u, &start, &factors);
                     assert!(out == expected, "{threads} threads, {k} applications");
                     // Into the caller's order: the same values, permuted.
                     let mut positions = vec![DVec3::NAN; start.len()];
-                    assert!(u.sweep(&mut plan, &start, Target::Caller(&mut positions), &factors, 1e-20));
+                    assert!(u.sweep(
+                        &mut plan,
+                        &start,
+                        Target::Caller(&mut positions),
+                        &factors,
+                        DegenerateRule::new(0.5e-20, 1.0)
+                    ));
                     assert!(
                         (0..start.len()).all(|i| positions[u.order[i] as usize] == DVec3::from(expected[i])),
                         "{threads} threads, {k} applications, caller's order"
@@ -638,14 +654,14 @@ mod tests {
                 &flat,
                 Target::Engine(&mut out),
                 &[0.5, -0.53, 0.5, -0.53],
-                1e-12
+                DegenerateRule::new(0.5e-12, 1.0)
             ));
             assert!(u.sweep(
                 &mut plan,
                 &start,
                 Target::Engine(&mut out),
                 &[0.5, -0.53, 0.5, -0.53],
-                1e-12
+                DegenerateRule::new(0.5e-12, 1.0)
             ));
         }
     }
