@@ -9,12 +9,13 @@
 //! what [`Operators::new`] and [`Operators::at`] assemble, and what the
 //! implicit smoother uses) or its mixed Voronoi area (Meyer et al.'s, the
 //! default of curvature); with either, `Σ M_ii` is the surface area.
-//! Degenerate facets (area below the tolerance) contribute to neither: their
+//! Degenerate facets (by [`DegenerateRule`]: area at most `degenerate_area`
+//! times the squared diagonal) contribute to neither: their
 //! cotangents are unbounded.
 
 use faer::sparse::{SparseColMat, Triplet};
 use glam::DVec3;
-use surface_core::{Aabb, Mesh};
+use surface_core::{DegenerateRule, Mesh};
 
 use crate::SparseMatrix;
 use crate::mass::{Mass, corner_areas};
@@ -36,11 +37,10 @@ pub struct Operators {
 /// For each facet, the three half cotangents opposite its sides
 /// (`[side 0 = (a,b), side 1 = (b,c), side 2 = (c,a)]`) and its area, or
 /// `None` when the facet is degenerate.
-pub(crate) fn facet_cotangents(p: [DVec3; 3], min_area: f64) -> Option<([f64; 3], f64)> {
+pub(crate) fn facet_cotangents(p: [DVec3; 3], rule: DegenerateRule) -> Option<([f64; 3], f64)> {
     let [a, b, c] = p;
     let twice = (b - a).cross(c - a).length();
-    // A NaN area is degenerate too.
-    if twice.is_nan() || twice <= 2.0 * min_area {
+    if rule.is_degenerate(twice) {
         return None;
     }
     // cot of the angle at a corner = dot / |cross| of its two edges.
@@ -51,35 +51,29 @@ pub(crate) fn facet_cotangents(p: [DVec3; 3], min_area: f64) -> Option<([f64; 3]
     ))
 }
 
-/// The absolute area below which a facet is degenerate.
-pub(crate) fn min_area(mesh: &Mesh, relative: f64) -> f64 {
-    let d = Aabb::of_points(mesh.positions()).map_or(0.0, |b| b.diagonal());
-    relative * d * d
-}
-
 impl Operators {
     /// Assembles `L` and the barycentric `M` at `positions` (one per vertex
-    /// of `mesh`); facets with area below `relative_min_area · diagonal²`
+    /// of `mesh`); facets with area below `degenerate_area · diagonal²`
     /// are left out.
     #[must_use]
-    pub fn at(mesh: &Mesh, positions: &[DVec3], relative_min_area: f64) -> Self {
-        Self::with_mass(mesh, positions, relative_min_area, Mass::Barycentric)
+    pub fn at(mesh: &Mesh, positions: &[DVec3], degenerate_area: f64) -> Self {
+        Self::with_mass(mesh, positions, degenerate_area, Mass::Barycentric)
     }
 
     /// Assembles `L` and `M` with vertex areas by the `mass` rule at
     /// `positions` (one per vertex of `mesh`); facets with area below
-    /// `relative_min_area · diagonal²` are left out. `L` does not depend on
+    /// `degenerate_area · diagonal²` are left out. `L` does not depend on
     /// `mass`.
     #[must_use]
-    pub fn with_mass(mesh: &Mesh, positions: &[DVec3], relative_min_area: f64, mass_rule: Mass) -> Self {
+    pub fn with_mass(mesh: &Mesh, positions: &[DVec3], degenerate_area: f64, mass_rule: Mass) -> Self {
         let n = positions.len();
-        let tol = min_area(mesh, relative_min_area);
+        let rule = DegenerateRule::of_points(degenerate_area, mesh.positions());
         let mut triplets = Vec::with_capacity(mesh.facets().len() * 12);
         let mut mass = vec![0.0; n];
         let mut degenerate_facets = 0;
         for f in mesh.facets() {
             let p = f.map(|v| positions[v as usize]);
-            let Some((w, area)) = facet_cotangents(p, tol) else {
+            let Some((w, area)) = facet_cotangents(p, rule) else {
                 degenerate_facets += 1;
                 continue;
             };
@@ -107,8 +101,8 @@ impl Operators {
 
     /// Assembles `L` and the barycentric `M` at the mesh's own positions.
     #[must_use]
-    pub fn new(mesh: &Mesh, relative_min_area: f64) -> Self {
-        Self::at(mesh, mesh.positions(), relative_min_area)
+    pub fn new(mesh: &Mesh, degenerate_area: f64) -> Self {
+        Self::at(mesh, mesh.positions(), degenerate_area)
     }
 
     /// `L · x` for one coordinate column ([`SparseMatrix::mul_vec`]).

@@ -40,10 +40,10 @@ mod tensor;
 use std::f64::consts::PI;
 
 use glam::DVec3;
-use surface_core::Mesh;
+use surface_core::{DegenerateRule, Mesh};
 
 pub use self::principal::{Curvature, curvature, principal_values};
-use crate::cotangent::{Operators, facet_cotangents, min_area};
+use crate::cotangent::{Operators, facet_cotangents};
 use crate::mass::{Mass, corner_areas};
 
 /// What the curvature functions compute with.
@@ -184,13 +184,13 @@ fn mean_from(mesh: &Mesh, ops: &Operators, normal: &[DVec3], usable: &[bool]) ->
 }
 
 /// The angle sum and the area by `mass` at every vertex.
-fn angles_and_areas(mesh: &Mesh, mass: Mass, tol: f64) -> (Vec<f64>, Vec<f64>) {
+fn angles_and_areas(mesh: &Mesh, mass: Mass, rule: DegenerateRule) -> (Vec<f64>, Vec<f64>) {
     let p = mesh.positions();
     let mut angle = vec![0.0f64; p.len()];
     let mut area = vec![0.0f64; p.len()];
     for f in mesh.facets() {
         let q = f.map(|v| p[v as usize]);
-        let Some((w, facet_area)) = facet_cotangents(q, tol) else {
+        let Some((w, facet_area)) = facet_cotangents(q, rule) else {
             continue;
         };
         let shares = corner_areas(mass, q, w, facet_area);
@@ -224,7 +224,7 @@ pub fn mean_curvature(mesh: &Mesh, options: &CurvatureOptions) -> Vec<Option<f64
 /// edges and vertices, and where the vertex has no area.
 #[must_use]
 pub fn gaussian_curvature(mesh: &Mesh, options: &CurvatureOptions) -> Vec<Option<f64>> {
-    let tol = min_area(mesh, options.degenerate_area);
-    let (angle, area) = angles_and_areas(mesh, options.mass, tol);
+    let rule = DegenerateRule::of_points(options.degenerate_area, mesh.positions());
+    let (angle, area) = angles_and_areas(mesh, options.mass, rule);
     gaussian_from(&angle, &area, &interior(mesh))
 }

@@ -10,10 +10,10 @@
 //! `κ₁ = κ₂ = H` there, as Meyer et al. do.
 
 use glam::DVec3;
-use surface_core::Mesh;
+use surface_core::{DegenerateRule, Mesh};
 
 use super::{CurvatureOptions, angles_and_areas, area_normals, gaussian_from, interior, mean_from, tensor};
-use crate::cotangent::{Operators, min_area};
+use crate::cotangent::Operators;
 
 /// The curvature of a surface at one vertex.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -56,11 +56,11 @@ pub fn curvature(mesh: &Mesh, options: &CurvatureOptions) -> Vec<Option<Curvatur
     let normal = area_normals(mesh);
     let usable = interior(mesh);
     let h = mean_from(mesh, &ops, &normal, &usable);
-    let tol = min_area(mesh, options.degenerate_area);
-    let (angle, area) = angles_and_areas(mesh, options.mass, tol);
+    let rule = DegenerateRule::of_points(options.degenerate_area, mesh.positions());
+    let (angle, area) = angles_and_areas(mesh, options.mass, rule);
     let k = gaussian_from(&angle, &area, &usable);
     let unit: Vec<DVec3> = normal.iter().map(|n| n.normalize_or_zero()).collect();
-    let d1 = tensor::max_directions(mesh, &unit, &usable, tol);
+    let d1 = tensor::max_directions(mesh, &unit, &usable, rule);
     (0..h.len())
         .map(|i| {
             let (mean, gaussian, d1) = (h[i]?, k[i]?, d1[i]?);

@@ -18,12 +18,17 @@
 //! The dihedral sign needs consistently oriented facets around the edge.
 
 use glam::{DMat3, DVec3};
-use surface_core::Mesh;
+use surface_core::{DegenerateRule, Mesh};
 
 /// The direction of the larger principal curvature at every vertex where
-/// `usable` and the unit normal `normal` is not zero; facets with area at or
-/// below `tol` (and the edges they touch) are left out.
-pub(super) fn max_directions(mesh: &Mesh, normal: &[DVec3], usable: &[bool], tol: f64) -> Vec<Option<DVec3>> {
+/// `usable` and the unit normal `normal` is not zero; facets degenerate by
+/// `rule`, or of infinite area, (and the edges they touch) are left out.
+pub(super) fn max_directions(
+    mesh: &Mesh,
+    normal: &[DVec3],
+    usable: &[bool],
+    rule: DegenerateRule,
+) -> Vec<Option<DVec3>> {
     let p = mesh.positions();
     let facets = mesh.facets();
     let c = mesh.connectivity();
@@ -31,7 +36,7 @@ pub(super) fn max_directions(mesh: &Mesh, normal: &[DVec3], usable: &[bool], tol
         let [a, b, c] = facets[f].map(|v| p[v as usize]);
         let n = (b - a).cross(c - a);
         let twice = n.length();
-        (twice.is_finite() && twice > 2.0 * tol).then(|| n / twice)
+        (twice.is_finite() && !rule.is_degenerate(twice)).then(|| n / twice)
     };
     let mut tensor = vec![DMat3::ZERO; p.len()];
     for (e, &[a, b]) in c.edges().iter().enumerate() {
