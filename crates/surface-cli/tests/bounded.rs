@@ -5,18 +5,14 @@
 
 use std::io::Write;
 use std::path::PathBuf;
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
 use flate2::write::GzEncoder;
 use serde_json::Value;
 
-fn surface(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_surface"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+mod common;
+use common::{surface, surface_fed};
 
 /// A fresh, empty folder for one test.
 fn scratch(test: &str) -> PathBuf {
@@ -179,28 +175,15 @@ fn a_broken_or_oversized_gzip_is_refused_saying_gzip() {
 
 #[test]
 fn points_from_standard_input_past_the_limit_are_refused() {
+    let bunny = bunny();
+    let mesh = bunny.to_str().unwrap();
+    let many = "1 2 3\n".repeat(100_000);
     for command in ["distance", "winding"] {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_surface"))
-            .args([
-                command,
-                bunny().to_str().unwrap(),
-                "--points",
-                "-",
-                "--max-bytes",
-                "1000",
-            ])
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        let mut stdin = child.stdin.take().unwrap();
-        let writer = std::thread::spawn(move || {
-            // The command stops reading at the limit: a broken pipe then.
-            let _ = stdin.write_all("1 2 3\n".repeat(100_000).as_bytes());
-        });
-        let out = child.wait_with_output().unwrap();
-        writer.join().unwrap();
+        // The command stops reading at the limit: a broken pipe for the writer.
+        let out = surface_fed(
+            &[command, mesh, "--points", "-", "--max-bytes", "1000"],
+            many.as_bytes(),
+        );
         assert_eq!(
             failure_line(&out),
             "surface: standard input: the input (of unknown size) goes on past the limit of 1000 \
@@ -209,26 +192,10 @@ fn points_from_standard_input_past_the_limit_are_refused() {
         );
     }
     // Within the limit, the points are read.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_surface"))
-        .args([
-            "winding",
-            bunny().to_str().unwrap(),
-            "--points",
-            "-",
-            "--max-bytes",
-            "1000",
-        ])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(b"0 3 0\n100 0 0\n")
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
+    let out = surface_fed(
+        &["winding", mesh, "--points", "-", "--max-bytes", "1000"],
+        b"0 3 0\n100 0 0\n",
+    );
     assert!(out.status.success(), "{out:?}");
     assert_eq!(String::from_utf8(out.stdout).unwrap().lines().count(), 2);
 }

@@ -6,18 +6,14 @@
 use std::error::Error;
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use surface::SurfaceError;
 use surface::core::{Facet, ReadOptions, StlFormat, read_stl, write_stl};
 use surface::glam::DVec3;
 
-fn surface(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_surface"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+mod common;
+use common::surface;
 
 /// A fresh, empty folder for one test.
 fn scratch(test: &str) -> PathBuf {

@@ -2,19 +2,14 @@
 //! Skips when the corpus is absent unless `SURFACE_REQUIRE_CORPUS=1`.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
 use serde_json::Value;
 
+mod common;
+use common::surface;
+
 fn corpus() -> Option<(PathBuf, Vec<Value>)> {
     surface_testkit::Corpus::open().map(|c| (c.dir, c.entries))
-}
-
-fn surface(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_surface"))
-        .args(args)
-        .output()
-        .expect("runs")
 }
 
 #[test]

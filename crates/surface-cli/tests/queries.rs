@@ -3,37 +3,15 @@
 //! every closed, consistently oriented corpus mesh, as a user runs them.
 //! Skips when the corpus is absent unless `SURFACE_REQUIRE_CORPUS=1`.
 
-use std::io::Write;
 use std::path::PathBuf;
-use std::process::{Command, Output, Stdio};
 
 use serde_json::Value;
 
+mod common;
+use common::{surface, surface_fed};
+
 fn corpus() -> Option<(PathBuf, Vec<Value>)> {
     surface_testkit::Corpus::open().map(|c| (c.dir, c.entries))
-}
-
-fn surface(args: &[&str], stdin: Option<&str>) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_surface"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("runs");
-    let mut input = child.stdin.take().expect("stdin");
-    // A command that refuses its arguments may exit before reading its input:
-    // the write then fails with a broken pipe, which is not the test's concern.
-    let written = input.write_all(stdin.unwrap_or("").as_bytes());
-    if let Err(e) = written {
-        assert_eq!(
-            e.kind(),
-            std::io::ErrorKind::BrokenPipe,
-            "writing the points: {e}"
-        );
-    }
-    drop(input);
-    child.wait_with_output().expect("finishes")
 }
 
 fn numbers(line: &str) -> Vec<f64> {
@@ -67,7 +45,7 @@ fn winding_exact_and_distance_reproduce_the_catalog_probes() {
                 c.join(" ") + "\n"
             })
             .collect();
-        let out = surface(&["winding", mesh, "--points", "-", "--exact"], Some(&text));
+        let out = surface_fed(&["winding", mesh, "--points", "-", "--exact"], text.as_bytes());
         assert!(
             out.status.success(),
             "{name}: {}",
@@ -86,7 +64,7 @@ fn winding_exact_and_distance_reproduce_the_catalog_probes() {
         ] {
             let mut args = vec!["distance", mesh, "--points", "-"];
             args.extend_from_slice(extra);
-            let out = surface(&args, Some(&text));
+            let out = surface_fed(&args, text.as_bytes());
             assert!(
                 out.status.success(),
                 "{name}: {}",
@@ -131,7 +109,7 @@ fn timings_are_one_json_object_on_stderr() {
         &["distance", mesh, "--points", "-", "--signed", "--timings"][..],
         &["winding", mesh, "--points", "-", "--timings"][..],
     ] {
-        let out = surface(args, Some("0 0 0\n1,2,3\n"));
+        let out = surface_fed(args, b"0 0 0\n1,2,3\n");
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         assert_eq!(std::str::from_utf8(&out.stdout).unwrap().lines().count(), 2);
         let t: Value = serde_json::from_slice(&out.stderr).expect("one JSON object");
@@ -146,16 +124,13 @@ fn a_bad_points_line_is_an_error_naming_it_with_status_2() {
     let file = std::env::temp_dir().join(format!("surface-bad-points-{}.txt", std::process::id()));
     std::fs::write(&file, "0 0 0\n1 2\n").unwrap();
     for sub in ["distance", "winding"] {
-        let out = surface(&[sub, mesh, "--points", file.to_str().unwrap()], None);
+        let out = surface(&[sub, mesh, "--points", file.to_str().unwrap()]);
         assert_eq!(out.status.code(), Some(2), "{sub}");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains("line 2") && err.lines().count() == 1, "{sub}: {err}");
         assert!(out.stdout.is_empty());
     }
-    let out = surface(
-        &["winding", mesh, "--points", "-", "--beta", "0.5"],
-        Some("0 0 0\n"),
-    );
+    let out = surface_fed(&["winding", mesh, "--points", "-", "--beta", "0.5"], b"0 0 0\n");
     assert_eq!(out.status.code(), Some(2));
     let _ = std::fs::remove_file(file);
 }

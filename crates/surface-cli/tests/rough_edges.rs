@@ -1,23 +1,12 @@
 //! Small cases a new user meets: an empty file, a points file with a
 //! byte-order mark.
 
-use std::io::Write;
 use std::path::PathBuf;
-use std::process::{Command, Output, Stdio};
 
 use serde_json::Value;
 
-fn surface(args: &[&str], stdin: &[u8]) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_surface"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("runs");
-    child.stdin.take().unwrap().write_all(stdin).unwrap();
-    child.wait_with_output().unwrap()
-}
+mod common;
+use common::surface_fed;
 
 /// A binary STL without facets: 80 header bytes and a count of 0.
 fn empty_stl() -> PathBuf {
@@ -33,7 +22,7 @@ const BUNNY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/bunny.s
 #[test]
 fn an_empty_file_is_not_closed_and_has_no_box() {
     let empty = empty_stl();
-    let run = surface(&["info", empty.to_str().unwrap(), "--json"], b"");
+    let run = surface_fed(&["info", empty.to_str().unwrap(), "--json"], b"");
     assert!(run.status.success());
     let r: Value = serde_json::from_slice(&run.stdout).unwrap();
     assert_eq!(
@@ -41,7 +30,7 @@ fn an_empty_file_is_not_closed_and_has_no_box() {
         (Some(0), Some(false))
     );
     assert!(r["bbox_min"].is_null() && r["bbox_max"].is_null());
-    let run = surface(&["info", empty.to_str().unwrap()], b"");
+    let run = surface_fed(&["info", empty.to_str().unwrap()], b"");
     let text = String::from_utf8_lossy(&run.stdout);
     assert!(text.contains("closed      no"), "{text}");
     assert!(
@@ -62,7 +51,7 @@ fn distance_and_winding_refuse_an_empty_surface_alike() {
         vec!["winding", e, "--points", "-"],
         vec!["winding", e, "--points", "-", "--exact"],
     ] {
-        let run = surface(&args, b"0 0 0\n");
+        let run = surface_fed(&args, b"0 0 0\n");
         assert_eq!(run.status.code(), Some(2), "{args:?}");
         assert_eq!(String::from_utf8_lossy(&run.stderr), expected, "{args:?}");
         assert!(run.stdout.is_empty(), "{args:?}");
@@ -71,8 +60,8 @@ fn distance_and_winding_refuse_an_empty_surface_alike() {
 
 #[test]
 fn a_points_file_may_open_with_a_byte_order_mark() {
-    let plain = surface(&["winding", BUNNY, "--points", "-"], b"0 0 0\n1 2 3\n");
-    let marked = surface(
+    let plain = surface_fed(&["winding", BUNNY, "--points", "-"], b"0 0 0\n1 2 3\n");
+    let marked = surface_fed(
         &["winding", BUNNY, "--points", "-"],
         b"\xEF\xBB\xBF0 0 0\n1 2 3\n",
     );

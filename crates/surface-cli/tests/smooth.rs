@@ -1,16 +1,12 @@
 //! `surface smooth` as a user runs it.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Command;
 
 use serde_json::Value;
 
-fn surface(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_surface"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+mod common;
+use common::surface;
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("surface-cli-smooth-{}", std::process::id()));

@@ -10,16 +10,11 @@
 //! unless `SURFACE_REQUIRE_CORPUS=1`.
 
 use std::path::Path;
-use std::process::{Command, Output};
 
 use serde_json::Value;
 
-fn surface(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_surface"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+mod common;
+use common::surface;
 
 /// The stdout of a run that must succeed with nothing on stderr.
 fn quiet_stdout(args: &[&str]) -> String {

@@ -1,13 +1,7 @@
 //! `surface curvature` and `surface convert` as a user runs them.
 
-use std::process::{Command, Output};
-
-fn surface(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_surface"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+mod common;
+use common::surface;
 
 fn scratch(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("surface-cli-tools-{}", std::process::id()));
