@@ -78,7 +78,7 @@ pub(crate) fn pins(mesh: &Mesh, options: &SmoothOptions) -> Vec<bool> {
 
 #[cfg(test)]
 mod tests {
-    use surface_testkit::{Rng, uv_sphere};
+    use surface_testkit::{jittered, uv_sphere};
 
     use super::*;
 
@@ -123,12 +123,7 @@ mod tests {
         // A noisy sphere with a hole, a flipped facet, a fin on one edge (a
         // non-manifold edge) and a facet collapsed to a point.
         let base = uv_sphere(30, 40);
-        let mut rng = Rng::new(4);
-        let mut p: Vec<DVec3> = base
-            .positions()
-            .iter()
-            .map(|&x| x + 0.01 * rng.direction())
-            .collect();
+        let mut p = jittered(&base, 0.01, 4);
         let mut f = base.facets().to_vec();
         f.remove(7);
         let flipped = f.len() / 3;

@@ -359,7 +359,7 @@ pub fn smooth(
 
 #[cfg(test)]
 mod tests {
-    use surface_testkit::{Rng, uv_sphere};
+    use surface_testkit::{jittered, uv_sphere};
 
     use super::*;
     use crate::Taubin;
@@ -387,12 +387,7 @@ mod tests {
     /// A noisy UV sphere with a collapsed facet, and optionally a flat one.
     fn sphere(flat: bool) -> Mesh {
         let base = uv_sphere(120, 160);
-        let mut rng = Rng::new(11);
-        let mut p: Vec<DVec3> = base
-            .positions()
-            .iter()
-            .map(|&x| x + 0.01 * rng.direction())
-            .collect();
+        let mut p = jittered(&base, 0.01, 11);
         let mut f = base.facets().to_vec();
         let [a, b, _] = f[f.len() / 3];
         f.push([a, a, b]);

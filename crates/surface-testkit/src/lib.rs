@@ -188,6 +188,17 @@ pub fn uv_sphere(rings: usize, segments: usize) -> Mesh {
     Mesh::adopt_facets(&facets, &WeldOptions::EXACT).expect("finite facets weld")
 }
 
+/// The positions of `mesh`, each moved by `amplitude` along a random unit
+/// direction of `Rng::new(seed)` (a fixed distance, random directions).
+#[must_use]
+pub fn jittered(mesh: &Mesh, amplitude: f64, seed: u64) -> Vec<DVec3> {
+    let mut rng = Rng::new(seed);
+    mesh.positions()
+        .iter()
+        .map(|&x| x + amplitude * rng.direction())
+        .collect()
+}
+
 /// The unit icosahedron subdivided `levels` times (each facet into four),
 /// projected on the sphere of `radius`: `20 · 4^levels` facets, closed and
 /// outward.
