@@ -269,7 +269,9 @@ impl Uniform {
                     // vertices are vertices and `cur` covers them (checked above).
                     return unsafe { self.step_chunk_avx2(k * CHUNK, out, src, &scale, limit) };
                 }
-                // SAFETY: as above.
+                // SAFETY: the chunk's vertices are below `n`, which `cur`
+                // (asserted above) covers; the portable kernels need no CPU
+                // feature (`step_chunk`'s `# Safety` section).
                 unsafe { self.step_chunk::<Portable>(k * CHUNK, out, src, &scale, limit) }
             })
             .collect();
@@ -294,7 +296,9 @@ impl Uniform {
     /// are degenerate at `src` (original indices).
     ///
     /// # Safety
-    /// The chunk's vertices are vertices and `src` covers them all.
+    /// The chunk's vertices are vertices, `src` covers every vertex (the
+    /// facets a vertex owns reach past the chunk) and, with [`Avx2`], the
+    /// CPU has AVX2.
     #[inline(always)]
     unsafe fn step_chunk<K: Kernel>(
         &self,
@@ -305,12 +309,17 @@ impl Uniform {
         limit: f64,
     ) -> Vec<u32> {
         let vertices = start..start + out.len();
-        // SAFETY (all three): the caller's promise; `out` holds the chunk's
-        // vertices from `start` on.
+        // SAFETY: `vertices` and `src` as this function's `# Safety` section
+        // states (AVX2 too, for `Avx2`), and `Run::new(out, start)` is made
+        // for `start .. start + out.len()`, exactly `vertices`.
         let fused = unsafe { K::updates(self, vertices.clone(), src, scale, limit, Run::new(out, start)) };
         let mut degenerate = Vec::new();
+        // SAFETY: `vertices.end` is a vertex count at most, `src` covers
+        // every vertex (this function's `# Safety` section).
         if fused || unsafe { self.run_degenerate::<K>(vertices.clone(), src, limit) } {
             for i in vertices {
+                // SAFETY: `i` is a vertex and `src` covers every vertex, as
+                // this function's `# Safety` section states.
                 unsafe { self.owned_degenerate(i, src, limit, |f| degenerate.push(f)) };
             }
         }
@@ -331,7 +340,8 @@ impl Uniform {
         scale: &Factor,
         limit: f64,
     ) -> Vec<u32> {
-        // SAFETY: the caller's promise.
+        // SAFETY: AVX2 is this function's `# Safety` section (`step` checks
+        // it with `is_x86_feature_detected!`), the rest passed on unchanged.
         unsafe { self.step_chunk::<Avx2>(start, out, src, scale, limit) }
     }
 
@@ -405,6 +415,7 @@ impl Uniform {
     ///
     /// # Safety
     /// `vertices.end` is at most the vertex count, `src` covers them all and
+    /// their neighbours (the rows, by `Uniform::new`, hold vertices) and
     /// `dst` was made for them; with [`Avx2`], the CPU has AVX2.
     #[inline(always)]
     unsafe fn updates<K: Kernel>(

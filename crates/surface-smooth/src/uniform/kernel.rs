@@ -99,7 +99,10 @@ pub(crate) trait Kernel {
     where
         Self: Sized,
     {
-        // SAFETY: the caller's promise.
+        // SAFETY: `Uniform::updates` asks what this method's `# Safety`
+        // section passes on unchanged: `vertices` within the vertex count,
+        // `src` covering them and their rows, `dst` made for them, and AVX2
+        // when `Self` is `Avx2`.
         unsafe { u.updates::<Self>(vertices, src, factor, limit, dst) }
     }
 }
@@ -136,6 +139,11 @@ pub(crate) fn below(area2: f64, limit: f64) -> bool {
 pub(crate) struct Portable;
 
 impl Kernel for Portable {
+    /// # Safety
+    /// As for [`Kernel::update`], without the CPU feature: `row` is not
+    /// empty and `src` covers every slot in it (reads are unchecked). The
+    /// `fused` condition only makes the returned bits meaningful: a bit
+    /// without its entries tests a repeated difference, and reads nothing.
     #[inline(always)]
     unsafe fn update(p: P4, row: &[u32], src: impl Values, q: f64, fused: Fused, limit: f64) -> (P4, Fused) {
         debug_assert!(!row.is_empty());
@@ -173,6 +181,9 @@ impl Kernel for Portable {
         (p - sum * q, bad)
     }
 
+    /// # Safety
+    /// As for [`Kernel::update6`], without the CPU feature: `src` covers
+    /// the six slots of `row`.
     #[inline(always)]
     unsafe fn update6(
         p: P4,
@@ -190,11 +201,15 @@ impl Kernel for Portable {
         (p - sum * q, (bit(d0, d1) | bit(d1, d2) << 1) & fused)
     }
 
+    /// # Safety
+    /// As for [`Kernel::any_degenerate`], without the CPU feature: `src`
+    /// covers every corner of every facet.
     #[inline(always)]
     unsafe fn any_degenerate(facets: &[[u32; 3]], src: impl Values, limit: f64) -> bool {
         let mut bad = false;
         for &[a, b, c] in facets {
-            // SAFETY: the caller's promise.
+            // SAFETY: `a`, `b` and `c` are corners of one of `facets`, which
+            // `src` covers by this method's `# Safety` section.
             let area2 = unsafe { twice_area_squared(src.at(a), src.at(b), src.at(c)) };
             bad |= below(area2, limit);
         }
@@ -223,6 +238,10 @@ mod avx2 {
     pub(crate) struct Avx2;
 
     impl Kernel for Avx2 {
+        /// # Safety
+        /// As for [`Kernel::update`]: the CPU has AVX2 (callers check it
+        /// with `is_x86_feature_detected!`), `row` is not empty and `src`
+        /// covers every slot in it.
         #[inline(always)]
         unsafe fn update(
             p: P4,
@@ -232,10 +251,14 @@ mod avx2 {
             fused: Fused,
             limit: f64,
         ) -> (P4, Fused) {
-            // SAFETY: the caller's promise.
+            // SAFETY: the `update` function asks for this method's own
+            // `# Safety` section (AVX2, a non-empty row that `src` covers).
             unsafe { update(p, row, src, q, fused, limit) }
         }
 
+        /// # Safety
+        /// As for [`Kernel::update6`]: the CPU has AVX2 and `src` covers
+        /// the six slots of `row`.
         #[inline(always)]
         unsafe fn update6(
             p: P4,
@@ -245,16 +268,25 @@ mod avx2 {
             fused: Fused,
             limit: f64,
         ) -> (P4, Fused) {
-            // SAFETY: the caller's promise.
+            // SAFETY: the `update6` function asks for this method's own
+            // `# Safety` section: AVX2, and `src` covering the row.
             unsafe { update6(p, row, src, q, fused, limit) }
         }
 
+        /// # Safety
+        /// As for [`Kernel::any_degenerate`]: the CPU has AVX2 and `src`
+        /// covers every corner of every facet.
         #[inline(always)]
         unsafe fn any_degenerate(facets: &[[u32; 3]], src: impl Values, limit: f64) -> bool {
-            // SAFETY: the caller's promise.
+            // SAFETY: the `any_degenerate` function asks for this method's
+            // own `# Safety` section: AVX2, and `src` covering every corner.
             unsafe { any_degenerate(facets, src, limit) }
         }
 
+        /// # Safety
+        /// As for [`Uniform::updates`] with [`Avx2`]: the CPU has AVX2,
+        /// `vertices.end` is at most the vertex count, `src` covers them
+        /// and their rows, and `dst` was made for them.
         #[inline(always)]
         unsafe fn updates(
             u: &Uniform,
@@ -264,7 +296,8 @@ mod avx2 {
             limit: f64,
             dst: impl Sink,
         ) -> bool {
-            // SAFETY: the caller's promise.
+            // SAFETY: the `updates` function asks for this method's own
+            // `# Safety` section, `Uniform::updates`'s with AVX2.
             unsafe { updates(u, vertices, src, factor, limit, dst) }
         }
     }
@@ -284,7 +317,8 @@ mod avx2 {
         limit: f64,
         dst: impl Sink,
     ) -> bool {
-        // SAFETY: the caller's promise.
+        // SAFETY: `Uniform::updates::<Avx2>` asks for this function's
+        // `# Safety` section, AVX2 included, which its caller gives.
         unsafe { u.updates::<Avx2>(vertices, src, factor, limit, dst) }
     }
 
@@ -421,7 +455,9 @@ mod avx2 {
     #[target_feature(enable = "avx2")]
     unsafe fn squares(src: impl Values, corners: [u32; 3]) -> __m256d {
         let [a, b, c] = corners.map(opaque);
-        // SAFETY: the caller's promise.
+        // SAFETY: `load` needs AVX2 and `src` covering each slot: `opaque`
+        // returns the corners unchanged, which this function's `# Safety`
+        // section (as for `load`) has `src` cover.
         unsafe {
             let a = load(src, a);
             let u = _mm256_sub_pd(a, load(src, b));
@@ -464,7 +500,8 @@ mod avx2 {
         let limits = _mm256_set1_pd(limit);
         let mut bad = _mm256_setzero_pd();
         for quad in &mut quads {
-            // SAFETY: the caller's promise.
+            // SAFETY: `quad[k]` is one of `facets`, whose corners `src`
+            // covers, on a CPU with AVX2: this function's `# Safety` section.
             let [s0, s1, s2, s3] = std::array::from_fn(|k| unsafe { squares(src, quad[k]) });
             // [s0.0 + s0.1, s1.0 + s1.1, s0.2, s1.2] and the same for 2, 3.
             let h01 = _mm256_add_pd(_mm256_unpacklo_pd(s0, s1), _mm256_unpackhi_pd(s0, s1));
@@ -477,7 +514,8 @@ mod avx2 {
         }
         let mut found = _mm256_movemask_pd(bad) != 0;
         for &[a, b, c] in quads.remainder() {
-            // SAFETY: the caller's promise.
+            // SAFETY: `a`, `b` and `c` are corners of one of `facets`, which
+            // `src` covers by this function's `# Safety` section.
             let area2 = unsafe { twice_area_squared(src.at(a), src.at(b), src.at(c)) };
             found |= below(area2, limit);
         }
@@ -553,7 +591,9 @@ mod avx2 {
                         for lane in 0..4 {
                             let mut quad = [good; 4];
                             quad[lane] = f;
-                            // SAFETY: as above.
+                            // SAFETY: every slot of `quad` is one of `big`'s
+                            // points, which `src` wraps; the CPU has AVX2
+                            // (checked at the top of the test).
                             let (a, b) = unsafe {
                                 (
                                     Portable::any_degenerate(&quad, src, limit),

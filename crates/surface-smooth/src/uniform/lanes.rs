@@ -105,7 +105,8 @@ pub(crate) trait Values: Copy {
     ///
     /// # Safety
     /// `slot` is a multiple of four and `slot / 4 < self.covers()`; for a
-    /// [`Window`], its vertex is also in the window's period.
+    /// [`Window`], its vertex is also in the window's period, and for a
+    /// [`Ring`] in its two periods (`covers` says nothing for them).
     unsafe fn ptr(&self, slot: u32) -> *const f64;
 
     /// The vertex at `slot`.
@@ -128,6 +129,9 @@ impl Values for Whole<'_> {
         self.0.len()
     }
 
+    /// # Safety
+    /// As for [`Values::ptr`]: `slot` is a multiple of four and
+    /// `slot / 4 < self.0.len()`.
     #[inline(always)]
     unsafe fn ptr(&self, slot: u32) -> *const f64 {
         debug_assert!(slot % 4 == 0 && (slot / 4) < self.0.len() as u32);
@@ -174,6 +178,11 @@ impl Values for Ring<'_> {
         usize::MAX
     }
 
+    /// # Safety
+    /// As for [`Values::ptr`]: `slot` is a multiple of four and its vertex
+    /// lies in the two periods, `start .. start + 2 len` (the slots from
+    /// `slot(start)` to below `wrap + len`); only the upper end is
+    /// debug-asserted.
     #[inline(always)]
     unsafe fn ptr(&self, slot: u32) -> *const f64 {
         debug_assert!(slot < self.wrap + self.len);
@@ -217,6 +226,9 @@ impl Values for Window<'_> {
         usize::MAX
     }
 
+    /// # Safety
+    /// As for [`Values::ptr`]: `slot` is a multiple of four and its vertex
+    /// lies in the period, `start .. start + data.len()`.
     #[inline(always)]
     unsafe fn ptr(&self, slot: u32) -> *const f64 {
         debug_assert!(
@@ -271,6 +283,9 @@ impl<'a> Run<'a> {
 }
 
 impl Sink for Run<'_> {
+    /// # Safety
+    /// As for [`Sink::put`]: `i` is in `base .. base + data.len()`, the
+    /// vertices given to [`Run::new`].
     #[inline(always)]
     unsafe fn put(&mut self, i: usize, p: P4) {
         debug_assert!(self.vertices.contains(&i));
@@ -310,6 +325,9 @@ impl<'a> Scatter<'a> {
 }
 
 impl Sink for Scatter<'_> {
+    /// # Safety
+    /// As for [`Sink::put`]: `i < order.len()`, and no other copy of this
+    /// sink writes vertex `i` (the contract of [`Scatter::new`]).
     #[inline(always)]
     unsafe fn put(&mut self, i: usize, p: P4) {
         debug_assert!(i < self.order.len());
@@ -340,6 +358,8 @@ mod tests {
                 // and in the window's one for the first six.
                 assert_eq!(unsafe { wrapped.at(slot) }, expected);
                 if v < start + 6 {
+                    // SAFETY: the first six vertices from `start` are the
+                    // window's one period.
                     assert_eq!(unsafe { window.at(slot) }, expected);
                 }
             }

@@ -359,10 +359,10 @@ impl Uniform {
             .map(|share| {
                 #[cfg(target_arch = "x86_64")]
                 if std::arch::is_x86_feature_detected!("avx2") {
-                    // SAFETY: the CPU has AVX2, just checked.
+                    // SAFETY: the CPU has AVX2, just checked; `share` was built above.
                     return unsafe { self.sweep_part_avx2(input, share, factors, limit, &failed) };
                 }
-                // SAFETY: the portable kernels have no requirement.
+                // SAFETY: `share` was built above; portable kernels need no CPU feature.
                 unsafe { self.sweep_part::<Portable>(input, share, factors, limit, &failed) }
             })
             .collect::<Vec<bool>>()
@@ -373,7 +373,7 @@ impl Uniform {
     /// [`Uniform::sweep_part`] with the [`Avx2`] kernels (the same bits).
     ///
     /// # Safety
-    /// The CPU has AVX2.
+    /// The CPU has AVX2, and `share` is as [`Uniform::sweep_part`] asks.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     unsafe fn sweep_part_avx2(
@@ -384,14 +384,17 @@ impl Uniform {
         limit: f64,
         failed: &AtomicBool,
     ) -> bool {
-        // SAFETY: the caller's promise.
+        // SAFETY: AVX2 and `share` as this function's `# Safety` section (AVX2
+        // checked by `is_x86_feature_detected!` in `sweep`).
         unsafe { self.sweep_part::<Avx2>(input, share, factors, limit, failed) }
     }
 
     /// One thread's share of [`Uniform::sweep`].
     ///
     /// # Safety
-    /// With [`Avx2`], the CPU has AVX2.
+    /// `share` is one `sweep` built: an engine `out` holds the vertices of
+    /// `share.own`'s tiles from `own.start * TILE` on (unchecked here); with
+    /// [`Avx2`], the CPU has AVX2.
     #[inline(always)]
     unsafe fn sweep_part<K: Kernel>(
         &self,
@@ -439,13 +442,15 @@ impl Uniform {
                     _ => (Some(odd), even),
                 };
                 // The last application writes the thread's own tiles, the
-                // others their ring. SAFETY: the tile's vertices are
-                // vertices; `input` covers them all (checked above) and a ring
-                // covers any index. The last application's tiles are the
-                // thread's own, which `out` holds from `base` on (or the
-                // caller's positions, all of them).
-                // A tile whose neighbours lie in one period of the ring reads
-                // it without the wrap; the others straddle two periods.
+                // others their ring. A tile whose neighbours lie in one period
+                // of the ring reads it without the wrap; the others straddle two.
+                // SAFETY: the tile's vertices are vertices; `input` covers them
+                // all (asserted above); `period`, from the bounds built in `new`
+                // (`Tiles::validate`, debug builds), puts the neighbours in the
+                // `Window`'s period or the `Ring`'s two (the rings are asserted
+                // `ring_len` long above). The last application's tiles are the
+                // thread's own, which `out` holds from `base` on (`sweep_part`'s
+                // `# Safety`), or the caller's positions, all.
                 let ok = unsafe {
                     let (v, f) = (vertices, factor);
                     macro_rules! into {
@@ -486,8 +491,8 @@ impl Uniform {
     /// is degenerate.
     ///
     /// # Safety
-    /// `vertices` are vertices, `src` covers them all and `dst` was made for
-    /// them; with [`Avx2`], the CPU has AVX2.
+    /// `vertices` are vertices, `src` covers them and their neighbours and
+    /// `dst` was made for them; with [`Avx2`], the CPU has AVX2.
     #[inline(always)]
     unsafe fn tile<K: Kernel>(
         &self,
@@ -498,7 +503,8 @@ impl Uniform {
         test: bool,
         dst: impl Sink,
     ) -> bool {
-        // SAFETY: the caller's promise.
+        // SAFETY: `run_degenerate` and `updates` ask for what this function's
+        // `# Safety` section states: vertices, `src`, `dst`, and AVX2.
         unsafe {
             if test && self.run_degenerate::<K>(vertices.clone(), src, limit) {
                 return false;
