@@ -12,7 +12,7 @@ use flate2::write::GzEncoder;
 use serde_json::Value;
 
 mod common;
-use common::{surface, surface_fed};
+use common::{failure_line, surface, surface_fed};
 
 /// A fresh, empty folder for one test.
 fn scratch(test: &str) -> PathBuf {
@@ -20,15 +20,6 @@ fn scratch(test: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
-}
-
-/// The one stderr line of a run that failed with status 2 and printed nothing.
-fn failure_line(out: &Output) -> String {
-    assert_eq!(out.status.code(), Some(2), "{out:?}");
-    assert!(out.stdout.is_empty(), "{out:?}");
-    let stderr = String::from_utf8(out.stderr.clone()).unwrap();
-    assert_eq!(stderr.lines().count(), 1, "{stderr}");
-    stderr.trim_end().to_owned()
 }
 
 fn gzip(bytes: &[u8]) -> Vec<u8> {

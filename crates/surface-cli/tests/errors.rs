@@ -6,14 +6,13 @@
 use std::error::Error;
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::Output;
 
 use surface::SurfaceError;
 use surface::core::{Facet, ReadOptions, StlFormat, read_stl, write_stl};
 use surface::glam::DVec3;
 
 mod common;
-use common::surface;
+use common::{failure_line, surface};
 
 /// A fresh, empty folder for one test.
 fn scratch(test: &str) -> PathBuf {
@@ -36,16 +35,6 @@ fn checked_links(e: &(dyn Error + 'static)) -> Vec<String> {
         }
     }
     links
-}
-
-/// The one line of a failed run, after checking the exit status and that
-/// nothing went to stdout.
-fn failure_line(out: &Output) -> String {
-    assert_eq!(out.status.code(), Some(2), "{out:?}");
-    assert!(out.stdout.is_empty(), "{out:?}");
-    let stderr = String::from_utf8(out.stderr.clone()).unwrap();
-    assert_eq!(stderr.lines().count(), 1, "{stderr}");
-    stderr.trim_end().to_owned()
 }
 
 #[test]

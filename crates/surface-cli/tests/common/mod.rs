@@ -5,6 +5,16 @@
 use std::io::Write;
 use std::process::{Command, Output, Stdio};
 
+/// The one stderr line of a run that failed with status 2 and printed
+/// nothing on standard output (both checked).
+pub(crate) fn failure_line(out: &Output) -> String {
+    assert_eq!(out.status.code(), Some(2), "{out:?}");
+    assert!(out.stdout.is_empty(), "{out:?}");
+    let stderr = String::from_utf8(out.stderr.clone()).expect("UTF-8");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    stderr.trim_end().to_owned()
+}
+
 /// Runs `surface args`, standard input empty.
 pub(crate) fn surface(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_surface"))
