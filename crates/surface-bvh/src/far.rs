@@ -30,6 +30,7 @@ use glam::DVec3;
 use surface_core::Aabb;
 
 use crate::Feature;
+use crate::triangle::ratio;
 
 /// Points farther than this many half-extents of the mesh's box from its
 /// centre, in the max norm, take the far paths (`2¹⁶`: there a squared
@@ -227,16 +228,6 @@ impl Place {
             Self::Side { side, .. } => Feature::Edge(side),
             Self::Face { .. } => Feature::Face,
         }
-    }
-}
-
-/// `num / den` clamped to `[0, 1]` when `den > 0`, else 0.
-#[inline(always)]
-fn ratio(num: f64, den: f64) -> f64 {
-    if den > 0.0 {
-        (num / den).clamp(0.0, 1.0)
-    } else {
-        0.0
     }
 }
 

@@ -43,7 +43,7 @@ pub struct TriangleClosest {
 
 /// `num / den` when `den > 0`, else 0 (the start of a zero-length side).
 #[inline(always)]
-fn ratio(num: f64, den: f64) -> f64 {
+pub(crate) fn ratio(num: f64, den: f64) -> f64 {
     if den > 0.0 {
         (num / den).clamp(0.0, 1.0)
     } else {

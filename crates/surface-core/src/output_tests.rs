@@ -1,37 +1,7 @@
 use std::io::Write;
-use std::sync::atomic::{AtomicU64, Ordering};
+use surface_testkit::Scratch;
 
 use super::*;
-
-/// A new empty folder under the system's temporary folder.
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(what: &str) -> Self {
-        static N: AtomicU64 = AtomicU64::new(0);
-        let n = N.fetch_add(1, Ordering::Relaxed);
-        let dir = std::env::temp_dir().join(format!("surface-output-{what}-{}-{n}", std::process::id()));
-        let _ = fs::remove_dir_all(&dir);
-        fs::create_dir_all(&dir).unwrap();
-        Self(dir)
-    }
-
-    /// The names in the folder, sorted.
-    fn names(&self) -> Vec<String> {
-        let mut names: Vec<String> = fs::read_dir(&self.0)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
-        names
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = fs::remove_dir_all(&self.0);
-    }
-}
 
 fn put(bytes: &'static [u8]) -> impl FnOnce(&mut dyn Write) -> Result<(), OutputError> {
     |w| w.write_all(bytes).map_err(|e| OutputError::new("", e))
@@ -58,13 +28,13 @@ fn names_are_unpredictable_and_beside_the_target() {
 fn a_planted_link_or_file_at_the_temporary_name_is_never_opened() {
     use std::os::unix::fs::symlink;
     let dir = Scratch::new("planted");
-    let (victim, out) = (dir.0.join("victim"), dir.0.join("out.csv"));
+    let (victim, out) = (dir.path("victim"), dir.path("out.csv"));
     fs::write(&victim, b"precious").unwrap();
     // The first two names drawn are taken: a link to the victim, then a file.
-    let (link, file) = (dir.0.join(".planted-link.tmp"), dir.0.join(".planted-file.tmp"));
+    let (link, file) = (dir.path(".planted-link.tmp"), dir.path(".planted-file.tmp"));
     symlink(&victim, &link).unwrap();
     fs::write(&file, b"someone else's").unwrap();
-    let mut drawn = vec![dir.0.join(".fresh.tmp"), file.clone(), link.clone()];
+    let mut drawn = vec![dir.path(".fresh.tmp"), file.clone(), link.clone()];
     let mut names = |_: &Path| drawn.pop().unwrap();
     write_with_names(&out, put(b"new"), &mut names).unwrap();
     assert_eq!(fs::read(&victim).unwrap(), b"precious");
@@ -80,9 +50,9 @@ fn a_planted_link_or_file_at_the_temporary_name_is_never_opened() {
 #[test]
 fn no_free_name_is_an_error_naming_the_destination() {
     let dir = Scratch::new("taken");
-    let taken = dir.0.join(".taken.tmp");
+    let taken = dir.path(".taken.tmp");
     fs::write(&taken, b"").unwrap();
-    let out = dir.0.join("out.csv");
+    let out = dir.path("out.csv");
     let err = write_with_names(&out, put(b"new"), &mut |_| taken.clone()).unwrap_err();
     assert_eq!(err.path(), out);
     assert_eq!(err.io_error().kind(), io::ErrorKind::AlreadyExists);
@@ -94,10 +64,10 @@ fn no_free_name_is_an_error_naming_the_destination() {
 fn an_existing_destination_keeps_its_permissions() {
     use std::os::unix::fs::PermissionsExt;
     let dir = Scratch::new("mode");
-    let out = dir.0.join("p.csv");
+    let out = dir.path("p.csv");
     fs::write(&out, b"old").unwrap();
     fs::set_permissions(&out, fs::Permissions::from_mode(0o600)).unwrap();
-    let dir_path = dir.0.clone();
+    let dir_path = dir.dir().to_path_buf();
     write_atomically(&out, |w| {
         // The temporary file is private from its creation.
         let tmp = fs::read_dir(&dir_path)
@@ -128,11 +98,11 @@ fn an_existing_destination_keeps_its_permissions() {
 fn a_linked_destination_is_written_through() {
     use std::os::unix::fs::symlink;
     let dir = Scratch::new("link");
-    fs::create_dir(dir.0.join("real")).unwrap();
-    let target = dir.0.join("real/target.csv");
+    fs::create_dir(dir.path("real")).unwrap();
+    let target = dir.path("real/target.csv");
     fs::write(&target, b"old").unwrap();
     // A chain: link -> hop (relative) -> real/target.csv.
-    let (link, hop) = (dir.0.join("link.csv"), dir.0.join("hop.csv"));
+    let (link, hop) = (dir.path("link.csv"), dir.path("hop.csv"));
     symlink("real/target.csv", &hop).unwrap();
     symlink(&hop, &link).unwrap();
     write_atomically(&link, put(b"new")).unwrap();
@@ -142,13 +112,13 @@ fn a_linked_destination_is_written_through() {
     assert_eq!(fs::read(&target).unwrap(), b"new");
     // The temporary file went in the target's folder and is gone.
     assert_eq!(dir.names(), ["hop.csv", "link.csv", "real"]);
-    assert_eq!(fs::read_dir(dir.0.join("real")).unwrap().count(), 1);
+    assert_eq!(fs::read_dir(dir.path("real")).unwrap().count(), 1);
     // A dangling link creates its target.
-    let dangling = dir.0.join("dangling.csv");
+    let dangling = dir.path("dangling.csv");
     symlink("real/new.csv", &dangling).unwrap();
     write_atomically(&dangling, put(b"made")).unwrap();
     assert!(fs::symlink_metadata(&dangling).unwrap().file_type().is_symlink());
-    assert_eq!(fs::read(dir.0.join("real/new.csv")).unwrap(), b"made");
+    assert_eq!(fs::read(dir.path("real/new.csv")).unwrap(), b"made");
 }
 
 #[cfg(unix)]
@@ -156,7 +126,7 @@ fn a_linked_destination_is_written_through() {
 fn a_fifo_is_written_into_not_replaced() {
     use std::io::Read;
     let dir = Scratch::new("fifo");
-    let fifo = dir.0.join("pipe");
+    let fifo = dir.path("pipe");
     let made = std::process::Command::new("mkfifo").arg(&fifo).status();
     if !made.is_ok_and(|s| s.success()) {
         eprintln!("skipped: mkfifo is not available");
@@ -185,7 +155,7 @@ use std::os::unix::fs::FileTypeExt;
 fn dev_null_is_written_into_not_replaced_when_root() {
     use std::os::unix::fs::MetadataExt;
     let dir = Scratch::new("root");
-    let probe = dir.0.join("probe");
+    let probe = dir.path("probe");
     fs::write(&probe, b"").unwrap();
     if fs::metadata(&probe).unwrap().uid() != 0 {
         // Only root could replace /dev/null; for others the folder refuses.
@@ -202,20 +172,20 @@ fn dev_null_is_written_into_not_replaced_when_root() {
 fn a_folder_is_refused_before_writing() {
     let dir = Scratch::new("folder");
     let mut called = false;
-    let err = write_atomically(&dir.0, |_| {
+    let err = write_atomically(dir.dir(), |_| {
         called = true;
         Ok::<(), OutputError>(())
     })
     .unwrap_err();
     assert!(!called);
-    assert_eq!(err.path(), dir.0);
-    assert_eq!(err.to_string(), format!("{}: cannot write", dir.0.display()));
+    assert_eq!(err.path(), dir.dir());
+    assert_eq!(err.to_string(), format!("{}: cannot write", dir.dir().display()));
 }
 
 #[test]
 fn a_failure_midway_keeps_the_old_file_and_leaves_no_temporary() {
     let dir = Scratch::new("midway");
-    let out = dir.0.join("keep.csv");
+    let out = dir.path("keep.csv");
     fs::write(&out, b"old contents").unwrap();
     let err = write_atomically(&out, |w| {
         // Past the buffer, so that part of it reached the temporary file.
@@ -227,7 +197,7 @@ fn a_failure_midway_keeps_the_old_file_and_leaves_no_temporary() {
     assert_eq!(err.io_error().to_string(), "gave up midway");
     assert_eq!(fs::read(&out).unwrap(), b"old contents");
     assert_eq!(dir.names(), ["keep.csv"]);
-    assert!(registry().live.iter().all(|p| !p.starts_with(&dir.0)));
+    assert!(registry().live.iter().all(|p| !p.starts_with(dir.dir())));
 }
 
 #[test]
@@ -242,7 +212,7 @@ fn a_missing_folder_is_an_error_naming_the_destination() {
 #[test]
 fn a_panic_while_writing_leaves_no_temporary_file() {
     let dir = Scratch::new("panic");
-    let out = dir.0.join("keep.csv");
+    let out = dir.path("keep.csv");
     fs::write(&out, b"old").unwrap();
     let caught = std::panic::catch_unwind(|| {
         let _: Result<(), OutputError> = write_atomically(&out, |w| {
