@@ -9,6 +9,7 @@ use surface::core::{StlFormat, WriteError};
 use surface::{ConvertOptions, Normals, SurfaceError};
 
 use crate::chain::one_line;
+use crate::timings::{Stage, Timings};
 
 /// The output encodings.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -38,9 +39,12 @@ pub(crate) struct Args {
     /// Write normals computed from the corners instead of the stored ones.
     #[arg(long)]
     recompute_normals: bool,
+    #[command(flatten)]
+    timings: crate::timings::Arg,
 }
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
+    let mut timings = Timings::new("convert", args.timings);
     let mut options = if args.lenient {
         ConvertOptions::LENIENT
     } else {
@@ -80,6 +84,9 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             _ => crate::file::line(&args.output, &e),
         })?
     };
+    timings.add(Stage::Read, converted.read_time);
+    timings.add(Stage::Write, converted.write_time);
+    timings.note("facets", converted.facets);
     for w in &converted.warnings {
         eprintln!("surface: warning: {}: {w}", args.input.display());
     }
@@ -100,5 +107,6 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     if replacing {
         crate::file::note_replaced_input(&args.output);
     }
+    timings.print();
     Ok(())
 }

@@ -8,6 +8,8 @@ use std::path::PathBuf;
 use surface::Surface;
 use surface::smooth::{Curvature, CurvatureOptions, Mass};
 
+use crate::timings::{Stage, Timings};
+
 /// The vertex areas that curvature is divided by, by name.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
 pub(crate) enum MassName {
@@ -44,6 +46,8 @@ pub(crate) struct Args {
     mass: MassName,
     #[command(flatten)]
     limits: crate::file::Limits,
+    #[command(flatten)]
+    timings: crate::timings::Arg,
 }
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
@@ -65,17 +69,20 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             args.output.display()
         ));
     }
+    let mut timings = Timings::new("curvature", args.timings);
     let phase = crate::progress::Phase::start("curvature");
-    let surface = crate::file::load_surface(&args.mesh, args.limits)?;
+    let surface = crate::file::load_surface(&args.mesh, args.limits, &mut timings)?;
     let options = CurvatureOptions::DEFAULT.with_mass(args.mass.mass());
-    let curvature = surface.curvature(&options);
+    let curvature = timings.time(Stage::Algorithm, || surface.curvature(&options));
     let h: Vec<Option<f64>> = curvature.iter().map(|c| c.map(|c| c.mean)).collect();
-    let written = crate::file::write_output(&args.output, |w| {
-        if ply {
-            write_ply(w, &surface, &h)
-        } else {
-            write_csv(w, &surface, &curvature)
-        }
+    let written = timings.time(Stage::Write, || {
+        crate::file::write_output(&args.output, |w| {
+            if ply {
+                write_ply(w, &surface, &h)
+            } else {
+                write_csv(w, &surface, &curvature)
+            }
+        })
     });
     drop(phase);
     written?;
@@ -92,6 +99,8 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     } else {
         println!("{summary}");
     }
+    timings.print();
+    crate::file::leave_to_exit(surface);
     Ok(())
 }
 

@@ -1,14 +1,13 @@
 //! `surface distance MESH --points FILE`: the distance from every point to
 //! the surface (signed with `--signed`), then the closest point and facet.
 
-use std::io::{BufWriter, Write};
 use std::path::PathBuf;
-use std::time::Instant;
 
 use surface::Prepare;
 use surface::bvh::{ClosestPoint, SignMethod, SignOptions, SignedClosestPoint};
 
-use crate::points::{read_points, seconds};
+use crate::points::read_points;
+use crate::timings::{Stage, Timings};
 
 /// Where the sign comes from (with `--signed`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -35,21 +34,21 @@ pub(crate) struct Args {
     /// How the sign is decided (with --signed).
     #[arg(long, value_enum, default_value_t = SignArg::Auto, requires = "signed")]
     sign_method: SignArg,
-    /// Print {"build_seconds", "query_seconds", ...} as one JSON object to stderr.
-    #[arg(long)]
-    timings: bool,
+    #[command(flatten)]
+    timings: crate::timings::Arg,
     #[command(flatten)]
     limits: crate::file::Limits,
 }
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
+    let mut timings = Timings::new("distance", args.timings);
     let phase = crate::progress::Phase::start("reading");
-    let surface = crate::file::load_queryable(&args.mesh, args.limits)?;
-    let points = read_points(&args.points, args.limits.max_bytes)?;
+    let surface = crate::file::load_queryable(&args.mesh, args.limits, &mut timings)?;
+    let points = timings.time(Stage::Read, || read_points(&args.points, args.limits.max_bytes))?;
     drop(phase);
     let failed = |e| crate::file::line(&args.mesh, &e);
     let rows: Vec<Option<(f64, ClosestPoint)>>;
-    let (build_seconds, query_seconds, method);
+    let method;
     if args.signed {
         let (wanted, prepare) = match args.sign_method {
             SignArg::Auto => (SignMethod::Auto, Prepare::SIGNED),
@@ -57,32 +56,30 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             SignArg::Winding => (SignMethod::WindingNumber, Prepare::WINDING),
         };
         let options = SignOptions::AUTO.with_method(wanted);
-        let build = Instant::now();
-        surface.prepare(&prepare);
-        build_seconds = seconds(build);
+        timings.time(Stage::Setup, || surface.prepare(&prepare));
         let mut out: Vec<Option<SignedClosestPoint>> = vec![None; points.len()];
-        let query = Instant::now();
-        crate::progress::batched(points.len(), "signed distances", |r| {
-            surface.signed_closest_points_into(&points[r.clone()], &options, &mut out[r])
-        })
-        .map_err(failed)?;
-        query_seconds = seconds(query);
+        timings
+            .time(Stage::Algorithm, || {
+                crate::progress::batched(points.len(), "signed distances", |r| {
+                    surface.signed_closest_points_into(&points[r.clone()], &options, &mut out[r])
+                })
+            })
+            .map_err(failed)?;
         method = Some(surface.sign_method(wanted));
         rows = out
             .iter()
             .map(|r| r.map(|s| (s.signed_distance, s.closest)))
             .collect();
     } else {
-        let build = Instant::now();
-        surface.prepare(&Prepare::UNSIGNED);
-        build_seconds = seconds(build);
+        timings.time(Stage::Setup, || surface.prepare(&Prepare::UNSIGNED));
         let mut out: Vec<Option<ClosestPoint>> = vec![None; points.len()];
-        let query = Instant::now();
-        crate::progress::batched(points.len(), "distances", |r| {
-            surface.closest_points_into(&points[r.clone()], &mut out[r])
-        })
-        .map_err(failed)?;
-        query_seconds = seconds(query);
+        timings
+            .time(Stage::Algorithm, || {
+                crate::progress::batched(points.len(), "distances", |r| {
+                    surface.closest_points_into(&points[r.clone()], &mut out[r])
+                })
+            })
+            .map_err(failed)?;
         method = None;
         rows = out.iter().map(|r| r.map(|c| (c.distance(), c))).collect();
     }
@@ -94,24 +91,21 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             i + 1
         ));
     }
-    let stdout = std::io::stdout();
-    let mut w = BufWriter::new(stdout.lock());
-    for (d, c) in rows.into_iter().flatten() {
-        let p = c.point;
-        writeln!(w, "{d:?} {:?} {:?} {:?} {}", p.x, p.y, p.z, c.facet)
-            .map_err(|e| format!("standard output: {e}"))?;
-    }
-    w.flush().map_err(|e| format!("standard output: {e}"))?;
-    if args.timings {
-        let timings = serde_json::json!({
-            "build_seconds": build_seconds,
-            "query_seconds": query_seconds,
-            "points": points.len(),
-            "facets": surface.facet_count(),
-            "queries_per_second": points.len() as f64 / query_seconds,
-            "sign_method": method.map(|m| format!("{m:?}")),
-        });
-        eprintln!("{timings}");
-    }
+    timings.time(Stage::Write, || {
+        crate::points::print_lines(&rows, |w, row| match row {
+            Some((d, c)) => {
+                let p = c.point;
+                writeln!(w, "{d:?} {:?} {:?} {:?} {}", p.x, p.y, p.z, c.facet)
+            }
+            None => Ok(()),
+        })
+    })?;
+    let query_seconds = timings.spent(Stage::Algorithm).as_secs_f64();
+    timings.note("points", points.len());
+    timings.note("facets", surface.facet_count());
+    timings.note("queries_per_second", points.len() as f64 / query_seconds);
+    timings.note("sign_method", method.map(|m| format!("{m:?}")));
+    timings.print();
+    crate::file::leave_to_exit(surface);
     Ok(())
 }

@@ -15,6 +15,7 @@ use surface::core::{StlErrorKind, StlFormat, WriteError};
 use surface::{LoadOptions, Loaded, Surface, SurfaceError};
 
 use crate::chain::one_line;
+use crate::timings::Timings;
 
 /// The option of every subcommand that reads: how much of an input of
 /// unknown size it reads.
@@ -56,9 +57,12 @@ pub(crate) fn load(path: &Path, options: &LoadOptions, limits: Limits) -> Result
     Surface::load(path, &options.with_max_bytes(limits.max_bytes)).map_err(|e| line(path, &e))
 }
 
-/// Loads `path` strictly, welded exactly: the surface alone.
-pub(crate) fn load_surface(path: &Path, limits: Limits) -> Result<Surface, String> {
-    load(path, &LoadOptions::STRICT, limits).map(|loaded| loaded.surface)
+/// Loads `path` strictly, welded exactly: the surface alone, the load's
+/// stages added to `timings`.
+pub(crate) fn load_surface(path: &Path, limits: Limits, timings: &mut Timings) -> Result<Surface, String> {
+    let loaded = load(path, &LoadOptions::STRICT, limits)?;
+    timings.add_load(&loaded.timings);
+    Ok(loaded.surface)
 }
 
 /// What an input past `--max-bytes` says, `decompressed` when the limit was
@@ -74,8 +78,8 @@ pub(crate) fn too_long(limit: u64, decompressed: bool) -> String {
 
 /// Loads `path` as [`load_surface`] does, refusing a surface without facets
 /// (what `distance` and `winding` measure points against).
-pub(crate) fn load_queryable(path: &Path, limits: Limits) -> Result<Surface, String> {
-    let surface = load_surface(path, limits)?;
+pub(crate) fn load_queryable(path: &Path, limits: Limits, timings: &mut Timings) -> Result<Surface, String> {
+    let surface = load_surface(path, limits, timings)?;
     if surface.facet_count() == 0 {
         return Err(format!(
             "{}: the surface has no facets: there is nothing to measure the points against",
@@ -115,6 +119,14 @@ pub(crate) fn note_replaced_input(path: &Path) {
         "surface: note: {} was both input and output; it was replaced only once the new file was complete",
         path.display()
     );
+}
+
+/// Leaves `surface` to the end of the process rather than dropping it:
+/// the operating system takes a process's memory back at once, where
+/// freeing a large surface's arrays one by one costs tens of milliseconds
+/// at exit. Called by each subcommand once it has written its output.
+pub(crate) fn leave_to_exit(surface: Surface) {
+    std::mem::forget(surface);
 }
 
 /// Whether `path` names standard output (`-`).
@@ -250,7 +262,7 @@ mod tests {
             )
         );
         let missing = Path::new("/nonexistent-surface-dir/part.stl");
-        let line = load_surface(missing, DEFAULT).unwrap_err();
+        let line = load_surface(missing, DEFAULT, &mut Timings::new("info", crate::timings::Arg { timings: false })).unwrap_err();
         assert_eq!(line.matches(missing.to_str().unwrap()).count(), 1, "{line}");
         assert!(
             line.starts_with("/nonexistent-surface-dir/part.stl: cannot read: "),

@@ -6,6 +6,8 @@ use serde_json::{Value, json};
 use surface::core::WeldOptions;
 use surface::{LoadOptions, Loaded};
 
+use crate::timings::{Stage, Timings};
+
 /// Arguments of `surface info`.
 #[derive(clap::Args)]
 pub(crate) struct Args {
@@ -23,6 +25,8 @@ pub(crate) struct Args {
     lenient: bool,
     #[command(flatten)]
     limits: crate::file::Limits,
+    #[command(flatten)]
+    timings: crate::timings::Arg,
 }
 
 pub(crate) fn run(args: &Args) -> Result<(), String> {
@@ -36,18 +40,26 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     } else {
         LoadOptions::STRICT
     };
+    let mut timings = Timings::new("info", args.timings);
     let phase = crate::progress::Phase::start("reading");
     let loaded = crate::file::load(&args.file, &options.with_weld(weld), args.limits)?;
+    timings.add_load(&loaded.timings);
+    timings.time(Stage::Measures, || loaded.surface.measures());
     let report = summary(&loaded);
     drop(phase);
-    if args.json {
-        println!("{report}");
-    } else {
-        print_text(&args.file, &report);
-    }
+    timings.time(Stage::Write, || {
+        if args.json {
+            println!("{report}");
+        } else {
+            print_text(&args.file, &report);
+        }
+    });
     for w in &loaded.warnings {
         eprintln!("surface: warning: {}: {w}", args.file.display());
     }
+    timings.note("facets", loaded.surface.facet_count());
+    timings.print();
+    crate::file::leave_to_exit(loaded.surface);
     Ok(())
 }
 

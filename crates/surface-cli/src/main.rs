@@ -14,6 +14,7 @@ mod info;
 mod points;
 mod progress;
 mod smooth;
+mod timings;
 mod winding;
 
 use std::process::ExitCode;
@@ -63,6 +64,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    timings::mark_start();
     // Errors are reported as values; should a bug still panic, the user sees
     // one line rather than a backtrace.
     std::panic::set_hook(Box::new(|info| {

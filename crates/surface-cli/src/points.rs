@@ -4,7 +4,7 @@
 //! unknown size at most `--max-bytes`.
 
 use std::fs::File;
-use std::io::Read;
+use std::io::{Read, Write};
 use std::path::Path;
 
 use surface::glam::DVec3;
@@ -47,9 +47,22 @@ fn read_at_most(reader: impl Read, limit: u64) -> std::io::Result<Option<Vec<u8>
     Ok((bytes.len() as u64 <= limit).then_some(bytes))
 }
 
-/// Seconds since `start`.
-pub(crate) fn seconds(start: std::time::Instant) -> f64 {
-    start.elapsed().as_secs_f64()
+/// Prints one line per item of `rows` on standard output, as `line`
+/// writes it.
+///
+/// # Errors
+/// A message naming standard output and the I/O error.
+pub(crate) fn print_lines<T>(
+    rows: &[T],
+    line: impl Fn(&mut dyn Write, &T) -> std::io::Result<()>,
+) -> Result<(), String> {
+    let stdout = std::io::stdout();
+    let mut w = std::io::BufWriter::with_capacity(1 << 20, stdout.lock());
+    let failed = |e: std::io::Error| format!("standard output: {e}");
+    for row in rows {
+        line(&mut w, row).map_err(failed)?;
+    }
+    w.flush().map_err(failed)
 }
 
 #[cfg(test)]

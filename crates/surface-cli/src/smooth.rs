@@ -1,10 +1,11 @@
 //! `surface smooth IN -o OUT`: denoise a surface and report what changed.
 
 use std::path::PathBuf;
-use std::time::Instant;
 
 use serde_json::json;
 use surface::SurfaceError;
+
+use crate::timings::{Stage, Timings};
 use surface::core::StlFormat;
 use surface::smooth::{
     Boundary, Explicit, Implicit, Method, Parameter, SmoothError, SmoothOptions, Status, Taubin,
@@ -72,6 +73,8 @@ pub(crate) struct Args {
     json: bool,
     #[command(flatten)]
     limits: crate::file::Limits,
+    #[command(flatten)]
+    timings: crate::timings::Arg,
 }
 
 fn method(args: &Args) -> Method {
@@ -148,10 +151,11 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         Boundary::Free
     });
     options.feature_angle = args.feature_angle;
+    let mut timings = Timings::new("smooth", args.timings);
     let phase = crate::progress::Phase::start("reading");
-    let mut surface = crate::file::load_surface(&args.input, args.limits)?;
+    let mut surface = crate::file::load_surface(&args.input, args.limits, &mut timings)?;
     drop(phase);
-    let before = surface.measures().clone();
+    let before = timings.time(Stage::Measures, || surface.measures().clone());
     let c = surface.mesh().connectivity();
     let options = options.with_preserve_volume(
         args.preserve_volume
@@ -171,11 +175,10 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     };
     // The smoother's set-up (vertex order, neighbour arrays, buffers) apart
     // from the smoothing itself.
-    let t0 = Instant::now();
-    surface
-        .prepare_smoothing(&method, &options)
+    timings
+        .time(Stage::Setup, || surface.prepare_smoothing(&method, &options))
         .map_err(explain_surface)?;
-    let setup = t0.elapsed().as_secs_f64();
+    let setup = timings.spent(Stage::Setup).as_secs_f64();
     drop(phase);
     let total = match method {
         Method::Taubin(t) => 2 * t.iterations as usize,
@@ -184,20 +187,21 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         _ => 0,
     };
     let steps = crate::progress::Steps::start(method.name(), total);
-    let t1 = Instant::now();
-    let report = surface
-        .smooth_observed(&method, &options, &mut |p| steps.observe(p))
+    let report = timings
+        .time(Stage::Algorithm, || {
+            surface.smooth_observed(&method, &options, &mut |p| steps.observe(p))
+        })
         .map_err(explain_surface)?;
-    let seconds = t1.elapsed().as_secs_f64();
+    let seconds = timings.spent(Stage::Algorithm).as_secs_f64();
     drop(steps);
-    let after = surface.measures();
+    let after = timings.time(Stage::Measures, || surface.measures().clone());
     let format = if args.ascii {
         StlFormat::Ascii
     } else {
         StlFormat::Binary
     };
     let replacing = crate::file::is_same_file(&args.input, &args.output);
-    crate::file::save(&surface, &args.output, format)?;
+    timings.time(Stage::Write, || crate::file::save(&surface, &args.output, format))?;
     if replacing {
         crate::file::note_replaced_input(&args.output);
     }
@@ -281,5 +285,8 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             say("  note    the surface is not closed: its volume depends on the reference point".to_string());
         }
     }
+    timings.note("facets", surface.facet_count());
+    timings.print();
+    crate::file::leave_to_exit(surface);
     Ok(())
 }

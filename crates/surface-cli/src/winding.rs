@@ -1,14 +1,13 @@
 //! `surface winding MESH --points FILE`: the generalized winding number of
 //! every point, exact or fast (Barill et al. 2018, accuracy β).
 
-use std::io::{BufWriter, Write};
 use std::path::PathBuf;
-use std::time::Instant;
 
 use surface::Prepare;
 use surface::bvh::WindingAccuracy;
 
-use crate::points::{read_points, seconds};
+use crate::points::read_points;
+use crate::timings::{Stage, Timings};
 
 /// Arguments of `surface winding`.
 #[derive(clap::Args)]
@@ -24,9 +23,8 @@ pub(crate) struct Args {
     /// Accuracy of the fast expansion (≥ 1; larger is slower and more accurate).
     #[arg(long, value_name = "B", default_value_t = 2.0)]
     beta: f64,
-    /// Print {"build_seconds", "query_seconds", ...} as one JSON object to stderr.
-    #[arg(long)]
-    timings: bool,
+    #[command(flatten)]
+    timings: crate::timings::Arg,
     #[command(flatten)]
     limits: crate::file::Limits,
 }
@@ -37,34 +35,25 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     } else {
         WindingAccuracy::fast(args.beta).map_err(|e| format!("--beta: {e}"))?
     };
-    let surface = crate::file::load_queryable(&args.mesh, args.limits)?;
-    let points = read_points(&args.points, args.limits.max_bytes)?;
-    let build = Instant::now();
-    surface.prepare(&Prepare::WINDING);
-    let build_seconds = seconds(build);
+    let mut timings = Timings::new("winding", args.timings);
+    let surface = crate::file::load_queryable(&args.mesh, args.limits, &mut timings)?;
+    let points = timings.time(Stage::Read, || read_points(&args.points, args.limits.max_bytes))?;
+    timings.time(Stage::Setup, || surface.prepare(&Prepare::WINDING));
     let mut out = vec![0.0; points.len()];
-    let query = Instant::now();
-    crate::progress::batched(points.len(), "winding numbers", |r| {
-        surface.winding_numbers_into(&points[r.clone()], accuracy, &mut out[r])
-    })
-    .map_err(|e| crate::file::line(&args.mesh, &e))?;
-    let query_seconds = seconds(query);
-    let stdout = std::io::stdout();
-    let mut w = BufWriter::new(stdout.lock());
-    for v in &out {
-        writeln!(w, "{v:?}").map_err(|e| format!("standard output: {e}"))?;
-    }
-    w.flush().map_err(|e| format!("standard output: {e}"))?;
-    if args.timings {
-        let timings = serde_json::json!({
-            "build_seconds": build_seconds,
-            "query_seconds": query_seconds,
-            "points": points.len(),
-            "facets": surface.facet_count(),
-            "queries_per_second": points.len() as f64 / query_seconds,
-            "beta": accuracy.beta(),
-        });
-        eprintln!("{timings}");
-    }
+    timings
+        .time(Stage::Algorithm, || {
+            crate::progress::batched(points.len(), "winding numbers", |r| {
+                surface.winding_numbers_into(&points[r.clone()], accuracy, &mut out[r])
+            })
+        })
+        .map_err(|e| crate::file::line(&args.mesh, &e))?;
+    timings.time(Stage::Write, || crate::points::print_lines(&out, |w, v| writeln!(w, "{v:?}")))?;
+    let query_seconds = timings.spent(Stage::Algorithm).as_secs_f64();
+    timings.note("points", points.len());
+    timings.note("facets", surface.facet_count());
+    timings.note("queries_per_second", points.len() as f64 / query_seconds);
+    timings.note("beta", accuracy.beta());
+    timings.print();
+    crate::file::leave_to_exit(surface);
     Ok(())
 }

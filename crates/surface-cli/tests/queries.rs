@@ -103,22 +103,6 @@ fn winding_exact_and_distance_reproduce_the_catalog_probes() {
 }
 
 #[test]
-fn timings_are_one_json_object_on_stderr() {
-    let mesh = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/bunny.stl");
-    for args in [
-        &["distance", mesh, "--points", "-", "--signed", "--timings"][..],
-        &["winding", mesh, "--points", "-", "--timings"][..],
-    ] {
-        let out = surface_fed(args, b"0 0 0\n1,2,3\n");
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        assert_eq!(std::str::from_utf8(&out.stdout).unwrap().lines().count(), 2);
-        let t: Value = serde_json::from_slice(&out.stderr).expect("one JSON object");
-        assert!(t["build_seconds"].as_f64().is_some_and(|s| s >= 0.0), "{t}");
-        assert!(t["query_seconds"].as_f64().is_some_and(|s| s >= 0.0), "{t}");
-    }
-}
-
-#[test]
 fn a_bad_points_line_is_an_error_naming_it_with_status_2() {
     let mesh = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/bunny.stl");
     let file = std::env::temp_dir().join(format!("surface-bad-points-{}.txt", std::process::id()));

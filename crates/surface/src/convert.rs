@@ -12,6 +12,7 @@
 
 use std::io::Write;
 use std::path::Path;
+use std::time::{Duration, Instant};
 
 use surface_core::stl::{read_stl_records_as, write_stl_records_to};
 use surface_core::{
@@ -118,6 +119,10 @@ pub struct Converted {
     pub solids: usize,
     /// What the reading went past (empty for a clean file).
     pub warnings: Vec<ReadWarning>,
+    /// How long the reading took.
+    pub read_time: Duration,
+    /// How long the writing took.
+    pub write_time: Duration,
 }
 
 fn read(input: &Path, options: &ConvertOptions) -> Result<StlRecords, SurfaceError> {
@@ -127,8 +132,10 @@ fn read(input: &Path, options: &ConvertOptions) -> Result<StlRecords, SurfaceErr
     })
 }
 
-fn report(records: StlRecords, output_format: StlFormat) -> Converted {
+fn report(records: StlRecords, output_format: StlFormat, read_time: Duration, write_time: Duration) -> Converted {
     Converted {
+        read_time,
+        write_time,
         input_format: records.format,
         output_format,
         facets: records.records.len(),
@@ -165,11 +172,14 @@ pub fn convert_file(
     output: impl AsRef<Path>,
     options: &ConvertOptions,
 ) -> Result<Converted, SurfaceError> {
+    let start = Instant::now();
     let records = read(input.as_ref(), options)?;
+    let read_time = start.elapsed();
     let format = options.output_for(records.format);
     let write = RecordsWriteOptions::new(format).with_normals(options.normals);
+    let start = Instant::now();
     write_stl_records(output, &records, &write)?;
-    Ok(report(records, format))
+    Ok(report(records, format, read_time, start.elapsed()))
 }
 
 /// Converts the STL file `input`, writing to `out` (standard output, a
@@ -183,9 +193,12 @@ pub fn convert_file_to<W: Write + ?Sized>(
     out: &mut W,
     options: &ConvertOptions,
 ) -> Result<Converted, SurfaceError> {
+    let start = Instant::now();
     let records = read(input.as_ref(), options)?;
+    let read_time = start.elapsed();
     let format = options.output_for(records.format);
     let write = RecordsWriteOptions::new(format).with_normals(options.normals);
+    let start = Instant::now();
     write_stl_records_to(out, &records, &write)?;
-    Ok(report(records, format))
+    Ok(report(records, format, read_time, start.elapsed()))
 }

@@ -53,7 +53,7 @@ mod surface;
 pub use convert::{ConvertOptions, Converted, convert_file, convert_file_to};
 pub use derived::Prepare;
 pub use error::SurfaceError;
-pub use load::{LoadOptions, Loaded};
+pub use load::{LoadOptions, LoadTimings, Loaded};
 pub use surface::Surface;
 pub use surface_core::Normals;
 

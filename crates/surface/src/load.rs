@@ -3,10 +3,11 @@
 //! surface ([`Loaded`]), and the shorthands `load_from_file*`.
 
 use std::path::Path;
+use std::time::{Duration, Instant};
 
 use glam::Vec3;
 use surface_core::{
-    Compression, Mesh, PoolError, ReadOptions, ReadWarning, Solid, StlFile, StlFormat, WeldOptions,
+    Compression, Mesh, PoolError, ReadOptions, ReadWarning, Solid, StlFile, StlFormat, VertexPool, WeldOptions,
     read_stl_with_compression,
 };
 
@@ -126,6 +127,20 @@ pub struct Loaded {
     pub compression: Compression,
     /// How many facets the reading gave: the surface's facet count.
     pub facets_read: usize,
+    /// How long each stage of the load took.
+    pub timings: LoadTimings,
+}
+
+/// How long each stage of [`Surface::load`] took (wall-clock time).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct LoadTimings {
+    /// Reading and parsing the file (and decompressing it).
+    pub read: Duration,
+    /// Merging corners into vertices (or numbering them, unwelded).
+    pub weld: Duration,
+    /// Deriving edges, incidences and components.
+    pub connectivity: Duration,
 }
 
 impl Surface {
@@ -151,11 +166,18 @@ impl Surface {
     /// [`SurfaceError::Mesh`] for a bad weld tolerance or too many facets.
     pub fn load(path: impl AsRef<Path>, options: &LoadOptions) -> Result<Loaded, SurfaceError> {
         let path = path.as_ref();
+        let start = Instant::now();
         let (stl, compression) = read_stl_with_compression(path, options.format, options.read)?;
-        let mesh = match &options.weld {
-            Some(weld) => Mesh::from_stl(&stl, weld)?,
+        let read = start.elapsed();
+        let start = Instant::now();
+        let pool = match &options.weld {
+            Some(weld) => VertexPool::weld_f32(&stl.facets, weld)?,
             None => unwelded(&stl.facets)?,
         };
+        let weld = start.elapsed();
+        let start = Instant::now();
+        let mesh = Mesh::from_pool(pool);
+        let connectivity = start.elapsed();
         let StlFile {
             facets,
             format,
@@ -172,6 +194,11 @@ impl Surface {
             warnings,
             compression,
             facets_read,
+            timings: LoadTimings {
+                read,
+                weld,
+                connectivity,
+            },
         })
     }
 
@@ -210,7 +237,7 @@ impl Surface {
 }
 
 /// The facets with every corner a vertex of its own, in corner order.
-fn unwelded(facets: &[[Vec3; 3]]) -> Result<Mesh, PoolError> {
+fn unwelded(facets: &[[Vec3; 3]]) -> Result<VertexPool, PoolError> {
     // The pool's own limit on facets, which keeps `3 * facets` within `u32`.
     const MAX_FACETS: usize = i32::MAX as usize / 3;
     if facets.len() > MAX_FACETS {
@@ -223,5 +250,5 @@ fn unwelded(facets: &[[Vec3; 3]]) -> Result<Mesh, PoolError> {
     let indices = (0..facets.len() as u32)
         .map(|f| [3 * f, 3 * f + 1, 3 * f + 2])
         .collect();
-    Mesh::from_indexed(positions, indices)
+    VertexPool::from_indexed(positions, indices)
 }
