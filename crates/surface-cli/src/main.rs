@@ -63,6 +63,11 @@ enum Command {
     Convert(convert::Args),
 }
 
+/// See the workspace's `Cargo.toml` for why the command does not use the
+/// system allocator.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> ExitCode {
     timings::mark_start();
     // Errors are reported as values; should a bug still panic, the user sees
