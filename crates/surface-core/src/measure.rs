@@ -21,7 +21,7 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
-use crate::VertexPool;
+use crate::{Mesh, VertexPool};
 
 /// An axis-aligned box.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -268,9 +268,37 @@ pub struct Measures {
 }
 
 impl Measures {
-    /// Computes every measure of `pool`.
+    /// Computes every measure of `pool`: the plain reference that
+    /// [`Measures::of_mesh`] is held to.
     #[must_use]
     pub fn of(pool: &VertexPool) -> Self {
+        Self::with_counts(pool, |pool| {
+            let collapsed = pool
+                .facets()
+                .iter()
+                .filter(|f| f[0] == f[1] || f[1] == f[2] || f[0] == f[2])
+                .count();
+            (collapsed, duplicate_facet_count(pool.facets()))
+        })
+    }
+
+    /// Computes every measure of a mesh, taking the collapsed facets from
+    /// its connectivity and finding duplicate facets along its edges
+    /// ([`duplicate_facet_count_by_edges`]) rather than by sorting every
+    /// facet. Equal to [`Measures::of`] of the mesh's pool.
+    #[must_use]
+    pub fn of_mesh(mesh: &Mesh) -> Self {
+        Self::with_counts(mesh.pool(), |_| {
+            (
+                mesh.connectivity().collapsed_facet_count(),
+                duplicate_facet_count_by_edges(mesh),
+            )
+        })
+    }
+
+    /// The sums in one parallel pass, the box, and the collapsed and
+    /// duplicate counts from `counts`.
+    fn with_counts(pool: &VertexPool, counts: impl FnOnce(&VertexPool) -> (usize, usize)) -> Self {
         let bounding_box = Aabb::of_points(pool.positions());
         let r = bounding_box.map_or(DVec3::ZERO, |b| b.center());
         let (facets, positions) = (pool.facets(), pool.positions());
@@ -289,11 +317,7 @@ impl Measures {
             area,
             centroid,
         } = sums.finish(r);
-        let collapsed_facets = pool
-            .facets()
-            .iter()
-            .filter(|f| f[0] == f[1] || f[1] == f[2] || f[0] == f[2])
-            .count();
+        let (collapsed_facets, duplicate_facets) = counts(pool);
         Self {
             area,
             volume,
@@ -301,7 +325,7 @@ impl Measures {
             bounding_box,
             collapsed_facets,
             zero_area_facets: zero.into_iter().sum(),
-            duplicate_facets: duplicate_facet_count(pool.facets()),
+            duplicate_facets,
         }
     }
 }
@@ -319,6 +343,55 @@ pub fn duplicate_facet_count(facets: &[[u32; 3]]) -> usize {
         .collect();
     keys.par_sort_unstable();
     keys.windows(2).filter(|w| w[0] == w[1]).count()
+}
+
+/// [`duplicate_facet_count`] of a mesh's facets, found along its edges:
+/// facets with one vertex set share every edge, so a facet without a
+/// repeated vertex is a copy when an earlier facet on the edge of its two
+/// lowest vertices has its vertex set. Collapsed facets (rare) are counted
+/// among themselves by sorting. One parallel pass over the facets, reading
+/// each edge's few half-edges, instead of a sort of them all.
+#[must_use]
+pub fn duplicate_facet_count_by_edges(mesh: &Mesh) -> usize {
+    let (facets, c) = (mesh.facets(), mesh.connectivity());
+    let sorted = |f: &[u32; 3]| {
+        let mut s = *f;
+        s.sort_unstable();
+        s
+    };
+    let copies = (0..facets.len())
+        .into_par_iter()
+        .with_min_len(1 << 12)
+        .filter(|&f| {
+            let t = facets[f];
+            let s = sorted(&t);
+            if s[0] == s[1] || s[1] == s[2] {
+                return false;
+            }
+            // The side of `f` joining its two lowest vertices.
+            let side = (0..3)
+                .find(|&k| {
+                    let (a, b) = (t[k], t[(k + 1) % 3]);
+                    a.min(b) == s[0] && a.max(b) == s[1]
+                })
+                .expect("a facet without a repeated vertex has the edge of its two lowest");
+            let e = c
+                .halfedge_edge(3 * f + side)
+                .expect("a side joining two vertices is an edge");
+            c.edge_halfedges()
+                .row(e as usize)
+                .iter()
+                .map(|&h| (h / 3) as usize)
+                .any(|g| g < f && sorted(&facets[g]) == s)
+        })
+        .count();
+    let collapsed: Vec<[u32; 3]> = facets
+        .par_iter()
+        .with_min_len(1 << 14)
+        .filter(|f| f[0] == f[1] || f[1] == f[2] || f[0] == f[2])
+        .copied()
+        .collect();
+    copies + duplicate_facet_count(&collapsed)
 }
 
 /// Per-facet areas.
@@ -387,5 +460,34 @@ mod tests {
             duplicate_facet_count(&[[0, 1, 2], [2, 1, 0], [1, 2, 0], [0, 1, 3]]),
             2
         );
+    }
+
+    #[test]
+    fn duplicates_along_edges_equal_the_sorted_count() {
+        // Copies in both windings, a triple copy, copies across a
+        // non-manifold fan, collapsed facets with and without copies, and
+        // facets that share two vertices but not the third.
+        let facets = vec![
+            [0, 1, 2],
+            [2, 1, 0],
+            [1, 2, 0],
+            [0, 1, 3],
+            [1, 0, 4],
+            [4, 0, 1],
+            [0, 1, 5],
+            [5, 5, 0],
+            [0, 5, 5],
+            [5, 0, 5],
+            [3, 3, 3],
+            [3, 3, 3],
+            [2, 2, 4],
+            [2, 3, 4],
+            [4, 3, 2],
+        ];
+        let positions = (0..6).map(|i| DVec3::new(f64::from(i), f64::from(i * i), 1.0)).collect();
+        let mesh = Mesh::from_indexed(positions, facets.clone()).unwrap();
+        assert_eq!(duplicate_facet_count_by_edges(&mesh), duplicate_facet_count(&facets));
+        assert_eq!(duplicate_facet_count(&facets), 2 + 1 + 2 + 1 + 1);
+        assert_eq!(Measures::of_mesh(&mesh), Measures::of(mesh.pool()));
     }
 }

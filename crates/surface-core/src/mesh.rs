@@ -164,7 +164,7 @@ impl Mesh {
     /// Every measure (area, volume, centroid, box, degenerate counts).
     #[must_use]
     pub fn measures(&self) -> Measures {
-        Measures::of(&self.pool)
+        Measures::of_mesh(self)
     }
 
     /// Takes the mesh apart.
