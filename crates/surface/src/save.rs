@@ -3,8 +3,8 @@
 use std::io::Write;
 use std::path::Path;
 
-use surface_core::stl::write_stl_to;
-use surface_core::{StlFormat, write_stl};
+use surface_core::stl::write_pool_to;
+use surface_core::{StlFormat, write_pool};
 
 use crate::{Surface, SurfaceError};
 
@@ -17,7 +17,7 @@ impl Surface {
     /// # Errors
     /// [`SurfaceError::Write`].
     pub fn save_into_file(&self, path: impl AsRef<Path>, format: StlFormat) -> Result<(), SurfaceError> {
-        write_stl(path, &self.name, self.mesh.pool().iter_facets(), format)?;
+        write_pool(path, &self.name, self.mesh.pool(), format)?;
         Ok(())
     }
 
@@ -27,7 +27,7 @@ impl Surface {
     /// # Errors
     /// [`SurfaceError::Write`]; the path of an I/O error is empty.
     pub fn save_to_writer<W: Write>(&self, out: &mut W, format: StlFormat) -> Result<(), SurfaceError> {
-        write_stl_to(out, &self.name, self.mesh.pool().iter_facets(), format)?;
+        write_pool_to(out, &self.name, self.mesh.pool(), format)?;
         Ok(())
     }
 }

@@ -62,6 +62,7 @@ mod detect;
 mod input;
 mod records;
 mod write;
+mod write_pool;
 
 use std::error::Error;
 use std::fmt;
@@ -79,6 +80,7 @@ pub use records::{
     read_stl_records_bytes, read_stl_records_bytes_as, write_stl_records, write_stl_records_to,
 };
 pub use write::{WriteError, write_stl, write_stl_to};
+pub use write_pool::{write_pool, write_pool_to};
 
 /// The two encodings of STL.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

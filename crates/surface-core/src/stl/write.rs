@@ -125,29 +125,14 @@ where
             out.write_all(&count.to_le_bytes()).map_err(io)?;
             let mut record = [0u8; 50];
             for (i, facet) in facets.enumerate() {
-                let corners = to_f32(&facet).ok_or(WriteError::NotRepresentable { facet: i })?;
-                let n = facet.normal_or_zero().as_vec3();
-                for (k, v) in std::iter::once(n).chain(corners).enumerate() {
-                    for (j, x) in v.to_array().into_iter().enumerate() {
-                        let at = 12 * k + 4 * j;
-                        record[at..at + 4].copy_from_slice(&x.to_le_bytes());
-                    }
-                }
+                encode_record(&facet, i, &mut record)?;
                 out.write_all(&record).map_err(io)?;
             }
         }
         StlFormat::Ascii => {
             writeln!(out, "solid {name}").map_err(io)?;
             for (i, facet) in facets.enumerate() {
-                let [a, b, c] = to_f32(&facet).ok_or(WriteError::NotRepresentable { facet: i })?;
-                let n = facet.normal_or_zero().as_vec3();
-                // `{:e}` prints the shortest digits that read back to the same f32.
-                writeln!(
-                    out,
-                    "  facet normal {:e} {:e} {:e}\n    outer loop\n      vertex {:e} {:e} {:e}\n      vertex {:e} {:e} {:e}\n      vertex {:e} {:e} {:e}\n    endloop\n  endfacet",
-                    n.x, n.y, n.z, a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z
-                )
-                .map_err(io)?;
+                write_ascii_facet(out, &facet, i)?;
             }
             writeln!(out, "endsolid {name}").map_err(io)?;
         }
@@ -175,6 +160,38 @@ pub(super) fn header_from_name(name: &str) -> [u8; 80] {
 }
 
 /// The corners as `f32`, or `None` when one is not finite after rounding.
+/// The 50-byte binary record of `facet` (number `i`, for the error): the
+/// normal computed from the corners, the corners as `f32`, attribute 0.
+pub(super) fn encode_record(facet: &Facet, i: usize, record: &mut [u8]) -> Result<(), WriteError> {
+    let corners = to_f32(facet).ok_or(WriteError::NotRepresentable { facet: i })?;
+    let n = facet.normal_or_zero().as_vec3();
+    for (k, v) in std::iter::once(n).chain(corners).enumerate() {
+        for (j, x) in v.to_array().into_iter().enumerate() {
+            let at = 12 * k + 4 * j;
+            record[at..at + 4].copy_from_slice(&x.to_le_bytes());
+        }
+    }
+    record[48..50].fill(0);
+    Ok(())
+}
+
+/// The ASCII `facet … endfacet` block of `facet` (number `i`, for the
+/// error), each number in the shortest digits that read back to the same
+/// `f32`.
+pub(super) fn write_ascii_facet(out: &mut (impl Write + ?Sized), facet: &Facet, i: usize) -> Result<(), WriteError> {
+    let [a, b, c] = to_f32(facet).ok_or(WriteError::NotRepresentable { facet: i })?;
+    let n = facet.normal_or_zero().as_vec3();
+    writeln!(
+        out,
+        "  facet normal {:e} {:e} {:e}\n    outer loop\n      vertex {:e} {:e} {:e}\n      vertex {:e} {:e} {:e}\n      vertex {:e} {:e} {:e}\n    endloop\n  endfacet",
+        n.x, n.y, n.z, a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z
+    )
+    .map_err(|source| WriteError::Io {
+        path: PathBuf::new(),
+        source,
+    })
+}
+
 fn to_f32(facet: &Facet) -> Option<[glam::Vec3; 3]> {
     let v = facet.vertices.map(|p| p.as_vec3());
     v.iter().all(|p| p.is_finite()).then_some(v)
