@@ -175,9 +175,6 @@ impl Surface {
             None => unwelded(&stl.facets)?,
         };
         let weld = start.elapsed();
-        let start = Instant::now();
-        let mesh = Mesh::from_pool(pool);
-        let connectivity = start.elapsed();
         let StlFile {
             facets,
             format,
@@ -185,7 +182,11 @@ impl Surface {
             warnings,
         } = stl;
         let facets_read = facets.len();
+        // Freed before the connectivity is built, which reuses the memory.
         drop(facets);
+        let start = Instant::now();
+        let mesh = Mesh::from_pool(pool);
+        let connectivity = start.elapsed();
         let name = solids.first().map(|s| s.name.clone()).unwrap_or_default();
         Ok(Loaded {
             surface: Self::from_mesh(name, mesh)?,
