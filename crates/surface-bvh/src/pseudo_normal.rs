@@ -74,7 +74,7 @@ impl PseudoNormals {
                 })
             })
             .collect();
-        let incident = topology.vertex_facets();
+        let incident = mesh.vertex_facets();
         let vertex: Vec<DVec3> = (0..positions.len())
             .into_par_iter()
             .with_min_len(CHUNK)

@@ -46,10 +46,6 @@ pub struct Connectivity {
     edge_halfedges: Csr,
     /// Half-edge → its edge, or `NO_EDGE` for a self-edge; `3 · facets` entries.
     halfedge_edge: Vec<u32>,
-    /// Vertex → the facets using it, ascending, each once.
-    vertex_facets: Csr,
-    /// Vertex → the vertices sharing an edge with it, ascending.
-    vertex_neighbours: Csr,
     /// Facet → its component; components are numbered by their lowest facet.
     facet_component: Vec<u32>,
     /// Number of components (facets connected through shared edges).
@@ -183,23 +179,6 @@ impl Connectivity {
         let edge_halfedges =
             Csr::try_from_parts(edge_offsets, sorted).expect("edge runs tile the half-edges");
 
-        let vertex_facets = Csr::from_counting(
-            nv,
-            nh,
-            |c| {
-                let (f, s) = (&facets[c / 3], c % 3);
-                // A vertex repeated in a collapsed facet lists the facet once.
-                (!f[..s].contains(&f[s])).then_some(f[s])
-            },
-            |c| (c / 3) as u32,
-        );
-        // Lower neighbours first (edges are sorted by their low end), then higher.
-        let vertex_neighbours = Csr::from_counting(
-            nv,
-            2 * ne,
-            |i| Some(if i < ne { edges[i][1] } else { edges[i - ne][0] }),
-            |i| if i < ne { edges[i][0] } else { edges[i - ne][1] },
-        );
         let collapsed_facets = facets
             .par_iter()
             .with_min_len(1 << 14)
@@ -211,8 +190,6 @@ impl Connectivity {
             edges,
             edge_halfedges,
             halfedge_edge,
-            vertex_facets,
-            vertex_neighbours,
             facet_component,
             component_count,
             collapsed_facets,
@@ -279,18 +256,6 @@ impl Connectivity {
             .flat_map(move |e| self.edge_halfedges.row(e as usize).iter())
             .map(|&h| h / 3)
             .filter(move |&f| f as usize != facet)
-    }
-
-    /// Vertex → the facets using it.
-    #[must_use]
-    pub fn vertex_facets(&self) -> &Csr {
-        &self.vertex_facets
-    }
-
-    /// Vertex → its neighbour vertices (across edges), ascending.
-    #[must_use]
-    pub fn vertex_neighbours(&self) -> &Csr {
-        &self.vertex_neighbours
     }
 
     /// Facet → its component index.
@@ -389,11 +354,6 @@ impl Connectivity {
                 return Err(format!("half-edge {h} and edge {e} disagree"));
             }
         }
-        for v in 0..self.vertex_count {
-            if self.vertex_neighbours.row(v).windows(2).any(|w| w[0] >= w[1]) {
-                return Err(format!("neighbours of vertex {v} are not sorted"));
-            }
-        }
         if self
             .facet_component
             .iter()
@@ -403,6 +363,33 @@ impl Connectivity {
         }
         Ok(())
     }
+}
+
+/// Vertex → the facets using it, ascending, each once (a vertex repeated in
+/// a collapsed facet lists it once).
+pub(crate) fn vertex_facets(pool: &VertexPool) -> Csr {
+    let facets = pool.facets();
+    Csr::from_counting(
+        pool.vertex_count(),
+        facets.len() * 3,
+        |c| {
+            let (f, s) = (&facets[c / 3], c % 3);
+            (!f[..s].contains(&f[s])).then_some(f[s])
+        },
+        |c| (c / 3) as u32,
+    )
+}
+
+/// Vertex → the vertices sharing an edge with it, ascending: lower
+/// neighbours first (edges are sorted by their low end), then higher.
+pub(crate) fn vertex_neighbours(c: &Connectivity) -> Csr {
+    let (edges, ne) = (&c.edges, c.edges.len());
+    Csr::from_counting(
+        c.vertex_count,
+        2 * ne,
+        |i| Some(if i < ne { edges[i][1] } else { edges[i - ne][0] }),
+        |i| if i < ne { edges[i][0] } else { edges[i - ne][1] },
+    )
 }
 
 /// Facet components through shared edges, numbered by their lowest facet.
@@ -469,8 +456,8 @@ mod tests {
         assert_eq!(c.euler_characteristic(), 2);
         assert!(c.is_closed() && c.is_manifold() && c.is_oriented());
         assert_eq!(c.component_count(), 1);
-        assert_eq!(c.vertex_neighbours().row(0), &[1, 2, 3]);
-        assert_eq!(c.vertex_facets().row(3), &[1, 2, 3]);
+        assert_eq!(vertex_neighbours(&c).row(0), &[1, 2, 3]);
+        assert_eq!(vertex_facets(&pool).row(3), &[1, 2, 3]);
         let mut n: Vec<u32> = c.facet_neighbours(0).collect();
         n.sort_unstable();
         assert_eq!(n, vec![1, 2, 3]);
@@ -497,7 +484,7 @@ mod tests {
         assert_eq!(c.halfedge_edge(3), None);
         // Edge {0,1}: side 0 of facet 0, sides 1 and 2 of facet 1.
         assert_eq!(c.edge_use_count(0), 3);
-        assert_eq!(c.vertex_facets().row(0), &[0, 1]);
+        assert_eq!(vertex_facets(&pool).row(0), &[0, 1]);
         assert!(!c.is_closed());
         assert_eq!(c.component_count(), 1);
     }

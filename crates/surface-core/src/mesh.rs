@@ -3,11 +3,12 @@
 //! Building returns the queryable structure: there is no "analyse first" step,
 //! and a mesh's connectivity always describes its pool.
 
+use std::sync::OnceLock;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::{DVec3, Vec3};
 
-use crate::{Connectivity, Facet, Measures, PoolError, StlFile, VertexMap, VertexPool, WeldOptions};
+use crate::{Connectivity, Csr, Facet, Measures, PoolError, StlFile, VertexMap, VertexPool, WeldOptions};
 
 /// The identity of a mesh's topology (its facets and connectivity): a new
 /// one for every mesh built, kept by clones and by
@@ -39,6 +40,12 @@ pub struct Mesh {
     connectivity: Connectivity,
     /// Fresh for every facet list built; kept when only positions change.
     topology: TopologyId,
+    /// Vertex → the facets using it, built on first need from `pool`'s
+    /// facets (so, like `connectivity`, kept when only positions change).
+    vertex_facets: OnceLock<Csr>,
+    /// Vertex → its neighbours, built on first need from `connectivity`'s
+    /// edges.
+    vertex_neighbours: OnceLock<Csr>,
 }
 
 impl PartialEq for Mesh {
@@ -90,6 +97,8 @@ impl Mesh {
             pool,
             connectivity,
             topology: TopologyId::fresh(),
+            vertex_facets: OnceLock::new(),
+            vertex_neighbours: OnceLock::new(),
         }
     }
 
@@ -143,6 +152,22 @@ impl Mesh {
         &self.connectivity
     }
 
+    /// Vertex → the facets using it, ascending, each once (built on first
+    /// call: the commands that only report topology never pay for it).
+    #[must_use]
+    pub fn vertex_facets(&self) -> &Csr {
+        self.vertex_facets
+            .get_or_init(|| crate::connectivity::vertex_facets(&self.pool))
+    }
+
+    /// Vertex → the vertices sharing an edge with it, ascending (built on
+    /// first call).
+    #[must_use]
+    pub fn vertex_neighbours(&self) -> &Csr {
+        self.vertex_neighbours
+            .get_or_init(|| crate::connectivity::vertex_neighbours(&self.connectivity))
+    }
+
     /// The vertex positions.
     #[must_use]
     pub fn positions(&self) -> &[DVec3] {
@@ -182,6 +207,19 @@ impl Mesh {
         if self.connectivity != Connectivity::new(&self.pool) {
             return Err("connectivity is stale".into());
         }
-        self.connectivity.validate(&self.pool)
+        self.connectivity.validate(&self.pool)?;
+        if self.vertex_facets.get().is_some_and(|c| *c != crate::connectivity::vertex_facets(&self.pool)) {
+            return Err("vertex facets are stale".into());
+        }
+        let neighbours = self.vertex_neighbours();
+        if neighbours.rows() != self.pool.vertex_count() {
+            return Err("neighbour rows are not one per vertex".into());
+        }
+        for v in 0..neighbours.rows() {
+            if neighbours.row(v).windows(2).any(|w| w[0] >= w[1]) {
+                return Err(format!("neighbours of vertex {v} are not sorted"));
+            }
+        }
+        Ok(())
     }
 }

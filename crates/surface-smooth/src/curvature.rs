@@ -114,7 +114,7 @@ fn interior(mesh: &Mesh) -> Vec<bool> {
         // fan when those sides make one connected cycle: a union–find over
         // their ends.
         link.clear();
-        for &f in c.vertex_facets().row(v) {
+        for &f in mesh.vertex_facets().row(v) {
             let f = facets[f as usize];
             if let Some(k) = f.iter().position(|&w| w as usize == v) {
                 link.push((f[(k + 1) % 3], f[(k + 2) % 3]));

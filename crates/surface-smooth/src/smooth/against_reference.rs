@@ -122,7 +122,7 @@ fn build(c: &Case) -> (Mesh, SmoothOptions) {
         p.push((p[a as usize] + p[b as usize]) / 2.0 + 0.03 * rng.direction());
         f.push([a, b, (p.len() - 1) as u32]);
     }
-    let near = base.connectivity().vertex_neighbours();
+    let near = base.vertex_neighbours();
     for k in 0..c.collapsed {
         let [a, b, _] = pick(&mut rng, &f);
         let t = match k % 3 {

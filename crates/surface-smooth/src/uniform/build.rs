@@ -42,7 +42,7 @@ struct OwnedPiece {
 /// Breadth-first order over the neighbour graph, each component from its
 /// lowest vertex.
 fn breadth_first_order(mesh: &Mesh) -> Vec<u32> {
-    let graph = mesh.connectivity().vertex_neighbours();
+    let graph = mesh.vertex_neighbours();
     let n = graph.rows();
     let mut seen = vec![false; n];
     let mut order = Vec::with_capacity(n);
@@ -138,7 +138,7 @@ impl Uniform {
         for (new, &old) in order.iter().enumerate() {
             rank[old as usize] = new as u32;
         }
-        let graph = mesh.connectivity().vertex_neighbours();
+        let graph = mesh.vertex_neighbours();
         let mut offsets: Vec<u32> = Vec::with_capacity(n + 1);
         offsets.push(0);
         for &old in &order {
@@ -198,7 +198,7 @@ impl Uniform {
         // ascending facet order, with its other two corners (in its row) in
         // winding order; it tests one or two of them in its update and puts
         // their corners first in its row.
-        let facets_of = mesh.connectivity().vertex_facets();
+        let facets_of = mesh.vertex_facets();
         let pieces: Vec<OwnedPiece> = split_rows(&offsets, &mut neighbours)
             .into_par_iter()
             .map(|(start, end, rows)| {

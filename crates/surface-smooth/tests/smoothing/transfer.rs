@@ -57,7 +57,7 @@ fn jacobi(mut a: Vec<Vec<f64>>) -> (Vec<f64>, Vec<Vec<f64>>) {
 
 /// `K = I − W` of the uniform Laplacian, dense.
 fn k_matrix(mesh: &Mesh) -> Vec<Vec<f64>> {
-    let g = mesh.connectivity().vertex_neighbours();
+    let g = mesh.vertex_neighbours();
     let n = mesh.positions().len();
     let mut k = vec![vec![0.0; n]; n];
     for i in 0..n {
