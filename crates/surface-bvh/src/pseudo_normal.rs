@@ -19,16 +19,23 @@ use crate::tree::CHUNK;
 pub struct PseudoNormals {
     /// Per facet: its unit normal (zero for a zero-area facet).
     face: Vec<DVec3>,
-    /// Per facet and side `s` (corner `s` to `(s + 1) % 3`): the sum of the
-    /// unit normals of all facets on that edge (the face normal for the
-    /// self-edge of a collapsed facet).
-    edge: Vec<[DVec3; 3]>,
+    /// Per edge of the mesh: the sum of the unit normals of all facets on
+    /// it.
+    edge: Vec<DVec3>,
+    /// Per facet and side `s` (corner `s` to `(s + 1) % 3`): its edge, an
+    /// index into `edge`, or [`SELF_EDGE`] for the self-edge of a collapsed
+    /// facet, whose pseudo-normal is the face normal. Stored per edge, the
+    /// normals take a third of the memory that three per facet would.
+    side_edge: Vec<[u32; 3]>,
     /// Per facet: its vertex indices (into `vertex`).
     corners: Vec<[u32; 3]>,
     /// Per vertex: `Σ αᵢ nᵢ` over the facets using it, `αᵢ` the facet's angle
     /// at the vertex (collapsed facets contribute nothing).
     vertex: Vec<DVec3>,
 }
+
+/// [`PseudoNormals::side_edge`] of a side that joins a vertex to itself.
+const SELF_EDGE: u32 = u32::MAX;
 
 /// The interior angle at `a` of triangle `a b c`, in `[0, π]` (0 when a side is empty).
 fn angle_at(a: DVec3, b: DVec3, c: DVec3) -> f64 {
@@ -58,21 +65,15 @@ impl PseudoNormals {
             })
             .collect();
         let halfedges = topology.edge_halfedges();
-        let per_edge: Vec<DVec3> = (0..topology.edge_count())
+        let edge: Vec<DVec3> = (0..topology.edge_count())
             .into_par_iter()
             .with_min_len(CHUNK)
             .map(|e| halfedges.row(e).iter().map(|&h| face[h as usize / 3]).sum())
             .collect();
-        let edge: Vec<[DVec3; 3]> = (0..facets.len())
+        let side_edge: Vec<[u32; 3]> = (0..facets.len())
             .into_par_iter()
             .with_min_len(CHUNK)
-            .map(|f| {
-                std::array::from_fn(|s| {
-                    topology
-                        .halfedge_edge(3 * f + s)
-                        .map_or(face[f], |e| per_edge[e as usize])
-                })
-            })
+            .map(|f| std::array::from_fn(|s| topology.halfedge_edge(3 * f + s).unwrap_or(SELF_EDGE)))
             .collect();
         let incident = mesh.vertex_facets();
         let vertex: Vec<DVec3> = (0..positions.len())
@@ -98,6 +99,7 @@ impl PseudoNormals {
         let normals = Self {
             face,
             edge,
+            side_edge,
             corners: facets.to_vec(),
             vertex,
         };
@@ -115,7 +117,10 @@ impl PseudoNormals {
     pub fn normal(&self, facet: usize, feature: Feature) -> DVec3 {
         match feature {
             Feature::Face => self.face[facet],
-            Feature::Edge(s) => self.edge[facet][s as usize],
+            Feature::Edge(s) => match self.side_edge[facet][s as usize] {
+                SELF_EDGE => self.face[facet],
+                e => self.edge[e as usize],
+            },
             Feature::Vertex(k) => self.vertex[self.corners[facet][k as usize] as usize],
         }
     }
@@ -132,7 +137,7 @@ impl PseudoNormals {
     /// A message naming the first broken invariant.
     pub fn validate(&self) -> Result<(), String> {
         let n = self.face.len();
-        if self.edge.len() != n || self.corners.len() != n {
+        if self.side_edge.len() != n || self.corners.len() != n {
             return Err("per-facet arrays differ in length".into());
         }
         if let Some(f) = self
@@ -152,8 +157,15 @@ impl PseudoNormals {
         if let Some(v) = self.vertex.iter().position(|v| !v.is_finite()) {
             return Err(format!("vertex {v}: normal is not finite"));
         }
-        if let Some(f) = self.edge.iter().position(|e| e.iter().any(|v| !v.is_finite())) {
-            return Err(format!("facet {f}: an edge normal is not finite"));
+        if let Some(e) = self.edge.iter().position(|e| !e.is_finite()) {
+            return Err(format!("edge {e}: its normal is not finite"));
+        }
+        if let Some(f) = self
+            .side_edge
+            .iter()
+            .position(|s| s.iter().any(|&e| e != SELF_EDGE && e as usize >= self.edge.len()))
+        {
+            return Err(format!("facet {f}: an edge index is out of range"));
         }
         Ok(())
     }
