@@ -194,14 +194,21 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         .map_err(explain_surface)?;
     let seconds = timings.spent(Stage::Algorithm).as_secs_f64();
     drop(steps);
-    let after = timings.time(Stage::Measures, || surface.measures().clone());
     let format = if args.ascii {
         StlFormat::Ascii
     } else {
         StlFormat::Binary
     };
     let replacing = crate::file::is_same_file(&args.input, &args.output);
-    timings.time(Stage::Write, || crate::file::save(&surface, &args.output, format))?;
+    // The measures after smoothing are computed while the save waits for
+    // the disk (its sync): their time is inside the write stage's.
+    let (saved, after) = timings.time(Stage::Write, || {
+        rayon::join(
+            || crate::file::save(&surface, &args.output, format),
+            || surface.measures().clone(),
+        )
+    });
+    saved?;
     if replacing {
         crate::file::note_replaced_input(&args.output);
     }
