@@ -11,12 +11,15 @@
 //!   option of the command; see [`docs`].
 //! - `tidy`: the conventions the compiler does not check (`SAFETY:` comments,
 //!   `# Safety` sections, file lengths, no timings in rustdoc); see [`tidy`].
+//! - `whole-process --meshes DIR --python PYTHON`: whole commands timed beside
+//!   trimesh, Open3D and pymeshlab doing the same jobs; see [`whole`].
 
 mod docs;
 mod noise;
 mod plot;
 mod render;
 mod tidy;
+mod whole;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -55,7 +58,11 @@ fn main() -> ExitCode {
         Some("make-doc-images") => make_doc_images(args.iter().any(|a| a == "--check")),
         Some("tidy") => tidy::tidy(&root()),
         Some("docs-check") => docs::docs_check(&root()),
-        _ => Err("usage: cargo xtask check-deps | make-doc-images [--check] | tidy | docs-check".to_string()),
+        Some("whole-process") => whole::whole_process(&root(), &args[1..]),
+        _ => Err(
+            "usage: cargo xtask check-deps | make-doc-images [--check] | tidy | docs-check | whole-process --meshes DIR --python PYTHON [--rounds N] [--level L]"
+                .to_string(),
+        ),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
