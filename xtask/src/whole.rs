@@ -50,11 +50,16 @@ pub(crate) fn whole_process(root: &Path, args: &[String]) -> Result<(), String> 
     };
     let meshes = PathBuf::from(value("--meshes").ok_or("--meshes DIR is required")?);
     let python = PathBuf::from(value("--python").ok_or("--python PYTHON is required")?);
-    let rounds: usize = value("--rounds").map_or(Ok(10), |r| r.parse()).map_err(|e| format!("--rounds: {e}"))?;
+    let rounds: usize = value("--rounds")
+        .map_or(Ok(10), |r| r.parse())
+        .map_err(|e| format!("--rounds: {e}"))?;
     let level = value("--level").unwrap_or_else(|| "8".into());
     let surface = root.join("target/release/surface");
     if !surface.is_file() {
-        return Err(format!("{}: build it first (cargo build --release -p surface-cli)", surface.display()));
+        return Err(format!(
+            "{}: build it first (cargo build --release -p surface-cli)",
+            surface.display()
+        ));
     }
     let scratch = std::env::temp_dir().join(format!("surface-whole-{}", std::process::id()));
     std::fs::create_dir_all(&scratch).map_err(|e| format!("{}: {e}", scratch.display()))?;
@@ -79,7 +84,10 @@ pub(crate) fn whole_process(root: &Path, args: &[String]) -> Result<(), String> 
     let out = scratch.join("out.stl");
     let out_ply = scratch.join("out.ply");
     let o = out.display().to_string();
-    let converted = run(&surface, &["convert", &m, "-o", &ascii.display().to_string(), "--to", "ascii"])?;
+    let converted = run(
+        &surface,
+        &["convert", &m, "-o", &ascii.display().to_string(), "--to", "ascii"],
+    )?;
     if !converted.0 {
         return Err(format!("{}: could not be converted to ASCII", mesh.display()));
     }

@@ -2,7 +2,7 @@
 //! expansions), unsigned and signed distance, and fast winding numbers.
 //!
 //! Inputs: `surface_testkit::bench::query_inputs` (the peers' icospheres at
-//! L = 5 and 8 when `SURFACE_BENCH_MESHES` names their folder).
+//! L = 5, 6 and 8 when `SURFACE_BENCH_MESHES` names their folder).
 
 use std::time::Duration;
 
@@ -72,7 +72,7 @@ fn queries(c: &mut Criterion, inputs: &[Input]) {
 }
 
 fn all(c: &mut Criterion) {
-    let inputs = query_inputs(&[5, 8]);
+    let inputs = query_inputs(&[5, 6, 8]);
     build(c, &inputs);
     queries(c, &inputs);
 }

@@ -262,7 +262,12 @@ mod tests {
             )
         );
         let missing = Path::new("/nonexistent-surface-dir/part.stl");
-        let line = load_surface(missing, DEFAULT, &mut Timings::new("info", crate::timings::Arg { timings: false })).unwrap_err();
+        let line = load_surface(
+            missing,
+            DEFAULT,
+            &mut Timings::new("info", crate::timings::Arg { timings: false }),
+        )
+        .unwrap_err();
         assert_eq!(line.matches(missing.to_str().unwrap()).count(), 1, "{line}");
         assert!(
             line.starts_with("/nonexistent-surface-dir/part.stl: cannot read: "),

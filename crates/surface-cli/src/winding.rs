@@ -47,7 +47,9 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             })
         })
         .map_err(|e| crate::file::line(&args.mesh, &e))?;
-    timings.time(Stage::Write, || crate::points::print_lines(&out, |w, v| writeln!(w, "{v:?}")))?;
+    timings.time(Stage::Write, || {
+        crate::points::print_lines(&out, |w, v| writeln!(w, "{v:?}"))
+    })?;
     let query_seconds = timings.spent(Stage::Algorithm).as_secs_f64();
     timings.note("points", points.len());
     timings.note("facets", surface.facet_count());

@@ -53,19 +53,33 @@ fn every_subcommand_reports_its_stages() {
     assert_eq!(t["facets"], 3674, "{t}");
 
     let t = timings(&surface(&["smooth", bunny, "-o", out_stl, "--timings"]), "smooth");
-    for stage in ["weld_seconds", "setup_seconds", "algorithm_seconds", "write_seconds"] {
+    for stage in [
+        "weld_seconds",
+        "setup_seconds",
+        "algorithm_seconds",
+        "write_seconds",
+    ] {
         assert!(t[stage].as_f64().unwrap() > 0.0, "{stage}: {t}");
     }
 
-    let t = timings(&surface(&["convert", bunny, "-o", out_stl, "--timings"]), "convert");
+    let t = timings(
+        &surface(&["convert", bunny, "-o", out_stl, "--timings"]),
+        "convert",
+    );
     assert_eq!(t["weld_seconds"].as_f64(), Some(0.0), "no welding: {t}");
     assert!(t["write_seconds"].as_f64().unwrap() > 0.0, "{t}");
 
-    let t = timings(&surface(&["curvature", bunny, "-o", out_csv, "--timings"]), "curvature");
+    let t = timings(
+        &surface(&["curvature", bunny, "-o", out_csv, "--timings"]),
+        "curvature",
+    );
     assert!(t["algorithm_seconds"].as_f64().unwrap() > 0.0, "{t}");
 
     for (args, command) in [
-        (&["distance", bunny, "--points", "-", "--signed", "--timings"][..], "distance"),
+        (
+            &["distance", bunny, "--points", "-", "--signed", "--timings"][..],
+            "distance",
+        ),
         (&["winding", bunny, "--points", "-", "--timings"][..], "winding"),
     ] {
         let out = surface_fed(args, b"0 0 0\n1,2,3\n");

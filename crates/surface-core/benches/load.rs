@@ -1,4 +1,6 @@
-//! Loading benchmarks: parse, weld, connectivity, and the three end to end.
+//! The stages of a command around its algorithm: parse, weld,
+//! connectivity, the three end to end, the measures, and writing (encoding
+//! into memory, no disk).
 //!
 //! Inputs: the `icoL_noisy.stl` files of the peers' harness when
 //! `SURFACE_BENCH_MESHES` names their folder (`bench_peers.py --meshes-only`
@@ -11,7 +13,8 @@ use std::time::Duration;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use glam::DVec3;
 use surface_core::{
-    Connectivity, Facet, ReadOptions, StlFormat, VertexPool, WeldOptions, read_stl, write_stl,
+    Connectivity, Facet, ReadOptions, StlFormat, VertexPool, WeldOptions, read_stl, stl::write_pool_to,
+    write_stl,
 };
 
 fn inputs() -> Vec<(String, PathBuf)> {
@@ -64,6 +67,17 @@ fn load(c: &mut Criterion) {
         });
         group.bench_with_input(BenchmarkId::new("connectivity", &name), &pool, |b, p| {
             b.iter(|| Connectivity::new(p));
+        });
+        let mesh = surface_core::Mesh::from_pool(pool.clone());
+        group.bench_with_input(BenchmarkId::new("measures", &name), &mesh, |b, m| {
+            b.iter(|| m.measures());
+        });
+        let mut out = Vec::with_capacity(84 + 50 * stl.facets.len());
+        group.bench_with_input(BenchmarkId::new("write_binary", &name), &pool, |b, p| {
+            b.iter(|| {
+                out.clear();
+                write_pool_to(&mut out, "bench", p, StlFormat::Binary).expect("writes");
+            });
         });
         group.bench_with_input(BenchmarkId::new("read_weld_connect", &name), &path, |b, p| {
             b.iter(|| {

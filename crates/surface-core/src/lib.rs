@@ -70,8 +70,8 @@ pub use sanitize::{SanitizeError, SanitizeOptions, SanitizeReport, Sanitized, sa
 pub use stl::{
     Compression, Normals, ReadOptions, ReadWarning, RecordsWriteOptions, Recovery, Solid, StlError,
     StlErrorKind, StlFile, StlFormat, StlRecord, StlRecords, WriteError, read_stl, read_stl_as,
-    read_stl_bytes, read_stl_bytes_as, read_stl_from, read_stl_records, read_stl_with_compression, write_pool, write_stl,
-    write_stl_records,
+    read_stl_bytes, read_stl_bytes_as, read_stl_from, read_stl_records, read_stl_with_compression,
+    write_pool, write_stl, write_stl_records,
 };
 pub use vertex_map::VertexMap;
 pub use weld::{PoolError, VertexPool, WeldOptions};

@@ -484,9 +484,14 @@ mod tests {
             [2, 3, 4],
             [4, 3, 2],
         ];
-        let positions = (0..6).map(|i| DVec3::new(f64::from(i), f64::from(i * i), 1.0)).collect();
+        let positions = (0..6)
+            .map(|i| DVec3::new(f64::from(i), f64::from(i * i), 1.0))
+            .collect();
         let mesh = Mesh::from_indexed(positions, facets.clone()).unwrap();
-        assert_eq!(duplicate_facet_count_by_edges(&mesh), duplicate_facet_count(&facets));
+        assert_eq!(
+            duplicate_facet_count_by_edges(&mesh),
+            duplicate_facet_count(&facets)
+        );
         assert_eq!(duplicate_facet_count(&facets), 2 + 1 + 2 + 1 + 1);
         assert_eq!(Measures::of_mesh(&mesh), Measures::of(mesh.pool()));
     }

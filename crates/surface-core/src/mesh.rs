@@ -208,7 +208,11 @@ impl Mesh {
             return Err("connectivity is stale".into());
         }
         self.connectivity.validate(&self.pool)?;
-        if self.vertex_facets.get().is_some_and(|c| *c != crate::connectivity::vertex_facets(&self.pool)) {
+        if self
+            .vertex_facets
+            .get()
+            .is_some_and(|c| *c != crate::connectivity::vertex_facets(&self.pool))
+        {
             return Err("vertex facets are stale".into());
         }
         let neighbours = self.vertex_neighbours();

@@ -132,7 +132,12 @@ fn read(input: &Path, options: &ConvertOptions) -> Result<StlRecords, SurfaceErr
     })
 }
 
-fn report(records: StlRecords, output_format: StlFormat, read_time: Duration, write_time: Duration) -> Converted {
+fn report(
+    records: StlRecords,
+    output_format: StlFormat,
+    read_time: Duration,
+    write_time: Duration,
+) -> Converted {
     Converted {
         read_time,
         write_time,

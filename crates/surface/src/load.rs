@@ -7,8 +7,8 @@ use std::time::{Duration, Instant};
 
 use glam::Vec3;
 use surface_core::{
-    Compression, Mesh, PoolError, ReadOptions, ReadWarning, Solid, StlFile, StlFormat, VertexPool, WeldOptions,
-    read_stl_with_compression,
+    Compression, Mesh, PoolError, ReadOptions, ReadWarning, Solid, StlFile, StlFormat, VertexPool,
+    WeldOptions, read_stl_with_compression,
 };
 
 use crate::{Surface, SurfaceError};

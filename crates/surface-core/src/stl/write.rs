@@ -178,7 +178,11 @@ pub(super) fn encode_record(facet: &Facet, i: usize, record: &mut [u8]) -> Resul
 /// The ASCII `facet … endfacet` block of `facet` (number `i`, for the
 /// error), each number in the shortest digits that read back to the same
 /// `f32`.
-pub(super) fn write_ascii_facet(out: &mut (impl Write + ?Sized), facet: &Facet, i: usize) -> Result<(), WriteError> {
+pub(super) fn write_ascii_facet(
+    out: &mut (impl Write + ?Sized),
+    facet: &Facet,
+    i: usize,
+) -> Result<(), WriteError> {
     let [a, b, c] = to_f32(facet).ok_or(WriteError::NotRepresentable { facet: i })?;
     let n = facet.normal_or_zero().as_vec3();
     writeln!(

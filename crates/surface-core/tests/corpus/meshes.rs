@@ -18,7 +18,11 @@ fn every_corpus_mesh_matches_its_catalog_figures() {
         mesh.validate().unwrap();
         let c = mesh.connectivity();
         let m = mesh.measures();
-        assert_eq!(m, surface_core::Measures::of(mesh.pool()), "{name}: fast measures vs the reference");
+        assert_eq!(
+            m,
+            surface_core::Measures::of(mesh.pool()),
+            "{name}: fast measures vs the reference"
+        );
         let format = match stl.format {
             StlFormat::Ascii => "ascii",
             StlFormat::Binary => "binary",
