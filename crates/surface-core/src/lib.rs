@@ -12,8 +12,9 @@
 //!   [`write_stl_records`] writes back unchanged, for lossless conversion.
 //! - [`Mesh`] welds facets into a [`VertexPool`] (f64 positions, facet-corner →
 //!   vertex map) and derives its [`Connectivity`] (edges, boundary and
-//!   non-manifold edges, vertex → facets and vertex → neighbours as [`Csr`]
-//!   arrays, components, orientation, Euler characteristic).
+//!   non-manifold edges, components, orientation, Euler characteristic); the
+//!   vertex → facets and vertex → neighbours [`Csr`] arrays are built on first
+//!   use by [`Mesh::vertex_facets`] and [`Mesh::vertex_neighbours`].
 //! - [`Measures`] gives area, signed volume, centroid, bounding box and the
 //!   collapsed / zero-area / duplicate counts; [`sanitize`] repairs.
 //!
