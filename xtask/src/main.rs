@@ -13,7 +13,10 @@
 //!   `# Safety` sections, file lengths, no timings in rustdoc); see [`tidy`].
 //! - `whole-process --meshes DIR --python PYTHON`: whole commands timed beside
 //!   trimesh, Open3D and pymeshlab doing the same jobs; see [`whole`].
+//! - `bindings [--check]`: writes (or checks) `bindings/c/surface.h`, the C
+//!   header of surface-capi, with cbindgen; see [`bindings`].
 
+mod bindings;
 mod docs;
 mod noise;
 mod plot;
@@ -59,8 +62,9 @@ fn main() -> ExitCode {
         Some("tidy") => tidy::tidy(&root()),
         Some("docs-check") => docs::docs_check(&root()),
         Some("whole-process") => whole::whole_process(&root(), &args[1..]),
+        Some("bindings") => bindings::bindings(&root(), args.iter().any(|a| a == "--check")),
         _ => Err(
-            "usage: cargo xtask check-deps | make-doc-images [--check] | tidy | docs-check | whole-process --meshes DIR --python PYTHON [--rounds N] [--level L]"
+            "usage: cargo xtask check-deps | make-doc-images [--check] | tidy | docs-check | whole-process --meshes DIR --python PYTHON [--rounds N] [--level L] | bindings [--check]"
                 .to_string(),
         ),
     };

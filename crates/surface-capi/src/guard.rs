@@ -18,7 +18,7 @@ use crate::{
     SURFACE_ERROR_PANIC, SURFACE_ERROR_READ, SURFACE_ERROR_WRITE, SURFACE_OK,
 };
 
-/// What every call but [`surface_free`](crate::surface_free) returns:
+/// What every call but `surface_free` returns:
 /// [`SURFACE_OK`] or one of the `SURFACE_ERROR_*` codes. An `int32_t` in C,
 /// an `integer(c_int32_t)` in Fortran.
 pub type SurfaceStatus = i32;

@@ -177,7 +177,7 @@ fn report(r: &SmoothReport) -> SurfaceSmoothReport {
 /// pairs, λ = 0.5, μ = −0.53), a position-only mutation that keeps the
 /// vertex numbering, and fills `*report` when it is not null. Refused
 /// parameters give [`SURFACE_ERROR_BAD_PARAMETERS`] (μ ≥ −λ among them), a
-/// result that blew up [`SURFACE_ERROR_DIVERGED`](crate::SURFACE_ERROR_DIVERGED):
+/// result that blew up `SURFACE_ERROR_DIVERGED`:
 /// the surface is then unchanged.
 ///
 /// # Safety
