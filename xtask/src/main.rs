@@ -1,7 +1,7 @@
 //! Project chores, run as `cargo xtask <command>`.
 //!
 //! - `check-deps`: the dependency direction of ARCHITECTURE.md holds
-//!   (core ← bvh, core ← smooth, {core, bvh, smooth} ← surface ← cli), read
+//!   (core ← bvh, core ← smooth, {core, bvh, smooth} ← surface ← {cli, capi}), read
 //!   from `cargo tree`, normal dependencies only.
 //! - `make-doc-images [--check]`: writes `fixtures/bunny-noisy.stl` and the
 //!   figures of `docs/images/` (noisy bunny, Taubin, explicit, implicit, the
@@ -15,9 +15,13 @@
 //!   trimesh, Open3D and pymeshlab doing the same jobs; see [`whole`].
 //! - `bindings [--check]`: writes (or checks) `bindings/c/surface.h`, the C
 //!   header of surface-capi, with cbindgen; see [`bindings`].
+//! - `fortran`, `c-examples`: the Fortran module's examples (through CMake)
+//!   and the C programs built, run and checked against the facade; see
+//!   [`foreign`].
 
 mod bindings;
 mod docs;
+mod foreign;
 mod noise;
 mod plot;
 mod render;
@@ -41,17 +45,19 @@ const FORBIDDEN: &[(&str, &[&str])] = &[
             "surface-smooth",
             "surface",
             "surface-cli",
+            "surface-capi",
         ],
     ),
     (
         "surface-bvh",
-        &["faer", "surface-smooth", "surface", "surface-cli"],
+        &["faer", "surface-smooth", "surface", "surface-cli", "surface-capi"],
     ),
     (
         "surface-smooth",
-        &["obvhs", "surface-bvh", "surface", "surface-cli"],
+        &["obvhs", "surface-bvh", "surface", "surface-cli", "surface-capi"],
     ),
-    ("surface", &["surface-cli"]),
+    ("surface", &["surface-cli", "surface-capi"]),
+    ("surface-capi", &["surface-cli"]),
 ];
 
 fn main() -> ExitCode {
@@ -62,9 +68,11 @@ fn main() -> ExitCode {
         Some("tidy") => tidy::tidy(&root()),
         Some("docs-check") => docs::docs_check(&root()),
         Some("whole-process") => whole::whole_process(&root(), &args[1..]),
+        Some("fortran") => foreign::fortran(&root()),
+        Some("c-examples") => foreign::c_examples(&root()),
         Some("bindings") => bindings::bindings(&root(), args.iter().any(|a| a == "--check")),
         _ => Err(
-            "usage: cargo xtask check-deps | make-doc-images [--check] | tidy | docs-check | whole-process --meshes DIR --python PYTHON [--rounds N] [--level L] | bindings [--check]"
+            "usage: cargo xtask check-deps | make-doc-images [--check] | tidy | docs-check | whole-process --meshes DIR --python PYTHON [--rounds N] [--level L] | bindings [--check] | fortran | c-examples"
                 .to_string(),
         ),
     };
