@@ -78,7 +78,7 @@ fn load_format(format: i32) -> Result<Option<StlFormat>, Failure> {
 /// `file` is null or NUL-terminated.
 unsafe fn load(file: *const c_char, format: i32) -> Result<Surface, Failure> {
     let format = load_format(format)?;
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     let file = unsafe { path(file) }?;
     Ok(match format {
         None => Surface::load_from_file(file)?,
@@ -93,7 +93,7 @@ unsafe fn load(file: *const c_char, format: i32) -> Result<Surface, Failure> {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn surface_new(out_handle: *mut *mut SurfaceHandle) -> SurfaceStatus {
     without_handle(|| {
-        // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
         let slot = unsafe { out(out_handle, "out_handle") }?;
         *slot = SurfaceHandle::boxed(Surface::from_facets(&[])?);
         Ok(())
@@ -115,10 +115,10 @@ pub unsafe extern "C" fn surface_new_from_file(
     out_handle: *mut *mut SurfaceHandle,
 ) -> SurfaceStatus {
     without_handle(|| {
-        // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
         let slot = unsafe { out(out_handle, "out_handle") }?;
         *slot = std::ptr::null_mut();
-        // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
         *slot = SurfaceHandle::boxed(unsafe { load(file, format) }?);
         Ok(())
     })
@@ -144,12 +144,12 @@ pub unsafe extern "C" fn surface_new_from_arrays(
     out_handle: *mut *mut SurfaceHandle,
 ) -> SurfaceStatus {
     without_handle(|| {
-        // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
         let slot = unsafe { out(out_handle, "out_handle") }?;
         *slot = std::ptr::null_mut();
-        // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
         let positions = unsafe { points(positions, vertex_count, "positions") }?;
-        // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
         let flat = unsafe { slice(facets, triples(facet_count, "facets")?, "facets") }?;
         let facets = flat.chunks_exact(3).map(|f| [f[0], f[1], f[2]]).collect();
         *slot = SurfaceHandle::boxed(Surface::from_indexed(positions.to_vec(), facets)?);
@@ -169,7 +169,7 @@ pub unsafe extern "C" fn surface_load(
     file: *const c_char,
     format: i32,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
             let surface = load(file, format)?;
@@ -191,7 +191,7 @@ pub unsafe extern "C" fn surface_save(
     file: *const c_char,
     format: i32,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
             let format = match load_format(format)? {
@@ -219,7 +219,7 @@ pub unsafe extern "C" fn surface_clone(
     handle: *const SurfaceHandle,
     out_handle: *mut *mut SurfaceHandle,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
             let slot = out(out_handle, "out_handle")?;

@@ -17,7 +17,7 @@ unsafe fn scalar<T>(
     result: *mut T,
     value: impl FnOnce(&Surface) -> Result<T, Failure>,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
             let slot = out(result, "the result pointer")?;
@@ -59,7 +59,7 @@ pub unsafe extern "C" fn surface_facet_count(
     handle: *const SurfaceHandle,
     count: *mut usize,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe { scalar(handle, count, |s| Ok(s.facet_count())) }
 }
 
@@ -72,7 +72,7 @@ pub unsafe extern "C" fn surface_vertex_count(
     handle: *const SurfaceHandle,
     count: *mut usize,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe { scalar(handle, count, |s| Ok(s.vertex_count())) }
 }
 
@@ -83,7 +83,7 @@ pub unsafe extern "C" fn surface_vertex_count(
 /// `handle` is null or live; `volume` is null or writable.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn surface_volume(handle: *const SurfaceHandle, volume: *mut f64) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe { scalar(handle, volume, |s| Ok(s.volume())) }
 }
 
@@ -93,7 +93,7 @@ pub unsafe extern "C" fn surface_volume(handle: *const SurfaceHandle, volume: *m
 /// `handle` is null or live; `area` is null or writable.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn surface_area(handle: *const SurfaceHandle, area: *mut f64) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe { scalar(handle, area, |s| Ok(s.area())) }
 }
 
@@ -104,7 +104,7 @@ pub unsafe extern "C" fn surface_area(handle: *const SurfaceHandle, area: *mut f
 /// `handle` is null or live; `centroid` is null or writable for 3 doubles.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn surface_centroid(handle: *const SurfaceHandle, centroid: *mut f64) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
             let slot = points_mut(centroid, 1, "the centroid")?;
@@ -128,7 +128,7 @@ pub unsafe extern "C" fn surface_bounding_box(
     min: *mut f64,
     max: *mut f64,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
             let low = points_mut(min, 1, "min")?;
@@ -149,7 +149,7 @@ pub unsafe extern "C" fn surface_bounding_box(
 /// `handle` is null or live; `closed` is null or writable.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn surface_is_closed(handle: *const SurfaceHandle, closed: *mut bool) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe { scalar(handle, closed, |s| Ok(s.is_closed())) }
 }
 
@@ -162,7 +162,7 @@ pub unsafe extern "C" fn surface_is_manifold(
     handle: *const SurfaceHandle,
     manifold: *mut bool,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe { scalar(handle, manifold, |s| Ok(s.is_manifold())) }
 }
 
@@ -176,7 +176,7 @@ pub unsafe extern "C" fn surface_is_oriented(
     handle: *const SurfaceHandle,
     oriented: *mut bool,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe { scalar(handle, oriented, |s| Ok(s.is_oriented())) }
 }
 
@@ -192,7 +192,7 @@ pub unsafe extern "C" fn surface_positions(
     positions: *mut f64,
     vertex_count: usize,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
             let s = h.read();
@@ -215,7 +215,7 @@ pub unsafe extern "C" fn surface_facets(
     facets: *mut u32,
     facet_count: usize,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
             let s = h.read();
@@ -241,7 +241,7 @@ pub unsafe extern "C" fn surface_set_positions(
     positions: *const f64,
     vertex_count: usize,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
             let new = points(positions, vertex_count, "positions")?;
@@ -266,7 +266,7 @@ unsafe fn curvature(
     vertex_count: usize,
     compute: fn(&Surface) -> Vec<Option<f64>>,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
             let s = h.read();
@@ -308,7 +308,7 @@ pub unsafe extern "C" fn surface_mean_curvature(
     defined: *mut bool,
     vertex_count: usize,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         curvature(handle, values, defined, vertex_count, |s| {
             s.mean_curvature(&CurvatureOptions::DEFAULT)
@@ -328,7 +328,7 @@ pub unsafe extern "C" fn surface_gaussian_curvature(
     defined: *mut bool,
     vertex_count: usize,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         curvature(handle, values, defined, vertex_count, |s| {
             s.gaussian_curvature(&CurvatureOptions::DEFAULT)

@@ -43,7 +43,7 @@ unsafe fn optional<'a, T>(data: *mut T, n: usize, what: &str) -> Result<Option<&
     if data.is_null() {
         Ok(None)
     } else {
-        // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
         unsafe { slice_mut(data, n, what) }.map(Some)
     }
 }
@@ -60,7 +60,7 @@ unsafe fn one<T>(
     distance: bool,
     value: impl FnOnce(&Surface, DVec3) -> T,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
             let p = point(xyz)?;
@@ -86,7 +86,7 @@ unsafe fn many<T>(
     distance: bool,
     fill: impl FnOnce(&Surface, &[DVec3], &mut [T]) -> Result<(), Failure>,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
             let ps = points(xyz, n, "the points")?;
@@ -109,7 +109,7 @@ pub unsafe extern "C" fn surface_distance(
     xyz: *const f64,
     distance: *mut f64,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         one(handle, xyz, distance, true, |s, p| {
             s.distance(p).expect("checked")
@@ -127,7 +127,7 @@ pub unsafe extern "C" fn surface_signed_distance(
     xyz: *const f64,
     distance: *mut f64,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         one(handle, xyz, distance, true, |s, p| {
             s.signed_distance(p).expect("checked")
@@ -152,7 +152,7 @@ pub unsafe extern "C" fn surface_closest_point(
     facet: *mut usize,
     distance: *mut f64,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe { surface_closest_points(handle, xyz, 1, closest, facet, distance) }
 }
 
@@ -168,7 +168,7 @@ pub unsafe extern "C" fn surface_winding_number(
     xyz: *const f64,
     winding: *mut f64,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe { one(handle, xyz, winding, false, |s, p| s.winding_number(p)) }
 }
 
@@ -183,7 +183,7 @@ pub unsafe extern "C" fn surface_is_inside(
     xyz: *const f64,
     inside: *mut bool,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe { one(handle, xyz, inside, false, |s, p| s.is_inside(p)) }
 }
 
@@ -200,7 +200,7 @@ pub unsafe extern "C" fn surface_distances(
     n: usize,
     distances: *mut f64,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         many(handle, xyz, n, distances, true, |s, ps, out| {
             Ok(s.distances_into(ps, out)?)
@@ -220,7 +220,7 @@ pub unsafe extern "C" fn surface_signed_distances(
     n: usize,
     distances: *mut f64,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         many(handle, xyz, n, distances, true, |s, ps, out| {
             Ok(s.signed_distances_into(ps, &SignOptions::AUTO, out)?)
@@ -246,7 +246,7 @@ pub unsafe extern "C" fn surface_closest_points(
     facets: *mut usize,
     distances: *mut f64,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
             let ps = points(xyz, n, "the points")?;
@@ -283,7 +283,7 @@ pub unsafe extern "C" fn surface_winding_numbers(
     n: usize,
     windings: *mut f64,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         many(handle, xyz, n, windings, false, |s, ps, out| {
             Ok(s.winding_numbers_into(ps, WindingAccuracy::FAST, out)?)
@@ -303,7 +303,7 @@ pub unsafe extern "C" fn surface_contains(
     n: usize,
     inside: *mut bool,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         many(handle, xyz, n, inside, false, |s, ps, out| {
             Ok(s.contains_into(ps, out)?)

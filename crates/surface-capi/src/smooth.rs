@@ -101,7 +101,7 @@ pub unsafe extern "C" fn surface_smooth_params_default(
     params: *mut SurfaceSmoothParams,
 ) -> SurfaceStatus {
     without_handle(|| {
-        // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
         let slot = unsafe { out(params, "params") }?;
         let iterations = match method {
             SURFACE_SMOOTH_EXPLICIT => Explicit::DEFAULT.iterations,
@@ -189,7 +189,7 @@ pub unsafe extern "C" fn surface_smooth(
     params: *const SurfaceSmoothParams,
     report_out: *mut SurfaceSmoothReport,
 ) -> SurfaceStatus {
-    // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+    // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
             let params = params.as_ref().copied().unwrap_or(DEFAULTS);
@@ -216,13 +216,13 @@ mod tests {
             (SURFACE_SMOOTH_TAUBIN, Method::Taubin(Taubin::DEFAULT)),
             (SURFACE_SMOOTH_IMPLICIT, Method::Implicit(Implicit::DEFAULT)),
         ] {
-            // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+            // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
             assert_eq!(unsafe { surface_smooth_params_default(code, &mut p) }, 0);
             let (read, options) = read_params(&p).unwrap();
             assert_eq!(read, method);
             assert_eq!(options, SmoothOptions::NONE);
         }
-        // SAFETY: the handle is live (made here, not yet freed) and each pointer covers the count passed with it.
+        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
         assert_ne!(unsafe { surface_smooth_params_default(7, &mut p) }, 0);
         // SAFETY: null is accepted and refused.
         let null = unsafe { surface_smooth_params_default(1, std::ptr::null_mut()) };
