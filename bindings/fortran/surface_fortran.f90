@@ -322,20 +322,23 @@ contains
     integer(c_int32_t) :: code
     integer(I4P) :: outcome
     code = c_smooth_params_default(SMOOTH_METHOD_TAUBIN, params)
-    if (present(method)) code = c_smooth_params_default(method, params)
-    if (code == SURFACE_OK) then
-      if (present(lambda)) params%lambda = lambda
-      if (present(mu)) params%mu = mu
-      if (present(iterations)) params%iterations = iterations
-      if (present(tau)) params%tau = tau
-      if (present(fixed_boundary)) params%fixed_boundary = logical(fixed_boundary, c_bool)
-      if (present(feature_angle)) then
-        params%lock_features = .true.
-        params%feature_angle = feature_angle
-      end if
-      if (present(preserve_volume)) params%preserve_volume = logical(preserve_volume, c_bool)
-      code = c_smooth(self%handle, params, done)
+    if (present(method)) then
+      ! An unknown method keeps its code, so that the run refuses it with a
+      ! message kept in this object.
+      code = c_smooth_params_default(method, params)
+      if (code /= SURFACE_OK) params%method = method
     end if
+    if (present(lambda)) params%lambda = lambda
+    if (present(mu)) params%mu = mu
+    if (present(iterations)) params%iterations = iterations
+    if (present(tau)) params%tau = tau
+    if (present(fixed_boundary)) params%fixed_boundary = logical(fixed_boundary, c_bool)
+    if (present(feature_angle)) then
+      params%lock_features = .true.
+      params%feature_angle = feature_angle
+    end if
+    if (present(preserve_volume)) params%preserve_volume = logical(preserve_volume, c_bool)
+    code = c_smooth(self%handle, params, done)
     select case (code)
     case (SURFACE_OK)
       outcome = merge(SMOOTH_STATUS_OK, SMOOTH_STATUS_DEGENERATE, done%status == 0)

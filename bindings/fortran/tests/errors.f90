@@ -34,6 +34,8 @@ program errors
               'must be less than -lambda')
   volume_after = surface%get_volume()
   if (volume_after /= volume) call fail('band-pass violation: the surface changed')
+  call surface%smooth(method=7_I4P, status=status)
+  call expect('unknown method', status, SMOOTH_STATUS_BAD_INPUT, surface%last_error(), 'method 7')
   call surface%load_from_file(file_name=trim(scratch)//'/malformed.stl', status=status)
   call expect('failed load keeps the surface', status, SURFACE_ERROR_READ, surface%last_error(), 'line 5')
   volume_after = surface%get_volume()
