@@ -401,15 +401,81 @@ impl<S: Sink> Parser<S> {
 }
 
 /// Reads ASCII STL from bytes that start (after a UTF-8 byte-order mark and
-/// whitespace, both optional) with `solid`.
+/// whitespace, both optional) with `solid`: in parallel chunks when the file
+/// is large (see [`ascii_chunks`](super::ascii_chunks)), with the sequential
+/// reading's result.
 pub(super) fn read<S: Sink>(bytes: &[u8], options: ReadOptions) -> Result<Decoded<S>, StlError> {
+    super::ascii_chunks::read(
+        super::without_bom(bytes),
+        options,
+        super::ascii_chunks::CHUNK_BYTES,
+    )
+}
+
+/// Reads ASCII STL from `body` (the bytes after any byte-order mark), line
+/// by line: the reference the chunked reading is held to.
+pub(super) fn read_sequential<S: Sink>(body: &[u8], options: ReadOptions) -> Result<Decoded<S>, StlError> {
     let mut parser = Parser::<S>::new(options);
     let mut line = 0;
-    for raw in super::without_bom(bytes).split(|&b| b == b'\n') {
+    for raw in body.split(|&b| b == b'\n') {
         line += 1;
         parser.line(line, raw)?;
     }
     Ok(parser.finish(line)?)
+}
+
+/// The parser of one chunk of a file cut at `facet` lines (see
+/// [`ascii_chunks`](super::ascii_chunks)), and what the join needs of it.
+pub(super) struct ChunkParser<S>(Parser<S>);
+
+impl<S: Sink> ChunkParser<S> {
+    /// Parses `chunk`, counting its lines from 1: from the file's start
+    /// when `first`, else from between two facets of an open solid. `None`
+    /// when it met a problem or a warning (the sequential reading then
+    /// decides); else the parser and the number of lines it read.
+    pub(super) fn parse(chunk: &[u8], options: ReadOptions, first: bool) -> Option<(Self, usize)> {
+        let mut parser = Parser::<S>::new(options);
+        if !first {
+            parser.state = State::InSolid;
+        }
+        let mut line = 0;
+        for raw in chunk.split(|&b| b == b'\n') {
+            line += 1;
+            parser.line(line, raw).ok()?;
+        }
+        parser.warnings.is_empty().then_some((Self(parser), line))
+    }
+
+    /// Whether the chunk ended between two facets of an open solid, the
+    /// state the next chunk was parsed from.
+    pub(super) fn between_facets_of_a_solid(&self) -> bool {
+        self.0.state == State::InSolid
+    }
+
+    /// Whether the chunk opened a solid of its own.
+    pub(super) fn opened_a_solid(&self) -> bool {
+        !self.0.solids.is_empty()
+    }
+
+    /// Appends the next chunk, which started where this one ended (between
+    /// facets of this one's open solid) and opened no solid; its
+    /// `endsolid`, if any, closes that solid.
+    pub(super) fn join(&mut self, next: Self) {
+        let next = next.0;
+        self.0.facets.append(next.facets);
+        self.0.facet_index += next.facet_index;
+        if next.state == State::Outside {
+            self.0.close_solid();
+        }
+        self.0.state = next.state;
+    }
+
+    /// What the sequential reading ends with, when it ends without a
+    /// problem or a warning.
+    pub(super) fn finish_joined(self, last_line: usize) -> Option<Decoded<S>> {
+        let decoded = self.0.finish(last_line).ok()?;
+        decoded.warnings.is_empty().then_some(decoded)
+    }
 }
 
 #[cfg(test)]

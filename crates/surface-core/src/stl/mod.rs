@@ -57,6 +57,7 @@
 //! ([`StlErrorKind::NonFinite`]); the lenient reading drops those facets instead.
 
 mod ascii;
+mod ascii_chunks;
 mod binary;
 mod detect;
 mod input;
@@ -296,13 +297,15 @@ pub struct StlFile {
 
 /// Where a decoder puts each facet it keeps: the corners alone (for
 /// [`StlFile`]) or whole records (for [`StlRecords`]).
-pub(crate) trait Sink {
+pub(crate) trait Sink: Send {
     /// Whether the stored normal and attribute are wanted; when not, the
     /// decoders do not even decode them and pass zeros.
     const KEEPS_RECORDS: bool;
     fn with_capacity(n: usize) -> Self;
     fn push(&mut self, corners: [Vec3; 3], normal: [f32; 3], attribute: u16);
     fn len(&self) -> usize;
+    /// Appends `other`'s facets after these.
+    fn append(&mut self, other: Self);
 }
 
 impl Sink for Vec<[Vec3; 3]> {
@@ -315,6 +318,9 @@ impl Sink for Vec<[Vec3; 3]> {
     }
     fn len(&self) -> usize {
         Vec::len(self)
+    }
+    fn append(&mut self, mut other: Self) {
+        Vec::append(self, &mut other);
     }
 }
 

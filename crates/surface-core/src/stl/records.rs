@@ -89,6 +89,9 @@ impl Sink for Vec<StlRecord> {
     fn len(&self) -> usize {
         Vec::len(self)
     }
+    fn append(&mut self, mut other: Self) {
+        Vec::append(self, &mut other);
+    }
 }
 
 /// What an STL file stores (see the module docs): its records, its header,
