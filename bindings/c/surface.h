@@ -107,19 +107,20 @@ typedef struct SurfaceSmoothParams {
    */
   double feature_angle;
   /**
-   * Pin the vertices of boundary edges.
+   * Pin the vertices of boundary edges (any value but 0 is true: a
+   * byte, not a `bool`, so that every compiler's `true` is read alike).
    */
-  bool fixed_boundary;
+  uint8_t fixed_boundary;
   /**
    * Pin the vertices of edges sharper than `feature_angle` (and of
-   * non-manifold edges).
+   * non-manifold edges); any value but 0 is true.
    */
-  bool lock_features;
+  uint8_t lock_features;
   /**
    * Rescale about the centroid afterwards to the volume before (closed,
-   * oriented surfaces only).
+   * oriented surfaces only); any value but 0 is true.
    */
-  bool preserve_volume;
+  uint8_t preserve_volume;
 } SurfaceSmoothParams;
 
 /**
@@ -293,7 +294,8 @@ SurfaceStatus surface_save(const struct SurfaceHandle *handle, const char *file,
 
 /**
  * Makes a new handle at `*out_handle` holding a copy of the surface, with
- * the same vertex numbering, facets and name.
+ * the same vertex numbering, facets and name; on failure `*out_handle` is
+ * set to null.
  *
  * # Safety
  * `handle` is null or live; `out_handle` is null or writable.
@@ -313,9 +315,10 @@ void surface_free(struct SurfaceHandle *handle);
  * `buffer` (`capacity` bytes, truncated at a character boundary to fit) and
  * its whole length in bytes, without the NUL, into `*length`. With a
  * handle, the message is the handle's latest failed call's; with a null
- * handle, the calling thread's latest failed call that had no handle (a
- * null handle, or a failed [`surface_new_from_file`]). Empty when there was
- * none. `buffer` may be null when `capacity` is 0, and `length` may be null.
+ * handle, the calling thread's latest failed call that had no handle: a
+ * call given a null handle, or a failed [`surface_new`],
+ * [`surface_new_from_file`], [`surface_new_from_arrays`] or
+ * `surface_smooth_params_default`. Empty when there was none. `buffer` may be null when `capacity` is 0, and `length` may be null.
  *
  * # Safety
  * `handle` is null or live; `buffer` is null or writable for `capacity`
@@ -565,7 +568,8 @@ SurfaceStatus surface_signed_distances(const struct SurfaceHandle *handle,
  * # Safety
  * `handle` is null or live; `xyz` null or readable for `3n` doubles;
  * `closest` null or writable for `3n` doubles; `facets` and `distances`
- * null or writable for `n` values each; no output aliases another.
+ * null or writable for `n` values each. An output may overlap the points
+ * (`closest == xyz` projects them in place).
  */
 SurfaceStatus surface_closest_points(const struct SurfaceHandle *handle,
                                      const double *xyz,
@@ -622,7 +626,7 @@ SurfaceStatus surface_smooth_params_default(int32_t method, struct SurfaceSmooth
  */
 SurfaceStatus surface_smooth(struct SurfaceHandle *handle,
                              const struct SurfaceSmoothParams *params,
-                             struct SurfaceSmoothReport *report_out);
+                             struct SurfaceSmoothReport *report);
 
 #ifdef __cplusplus
 }  // extern "C"

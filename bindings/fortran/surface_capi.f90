@@ -2,7 +2,7 @@
 !> Fortran interfaces, for the module surface_fortran built on it. Programs
 !> use surface_fortran; this module is its plumbing.
 module surface_capi
-  use, intrinsic :: iso_c_binding, only: c_bool, c_char, c_double, c_int32_t, c_int64_t, c_ptr, c_size_t
+  use, intrinsic :: iso_c_binding, only: c_bool, c_char, c_double, c_int8_t, c_int32_t, c_int64_t, c_ptr, c_size_t
   implicit none
   public
 
@@ -17,9 +17,10 @@ module surface_capi
     real(c_double) :: mu
     real(c_double) :: tau
     real(c_double) :: feature_angle
-    logical(c_bool) :: fixed_boundary
-    logical(c_bool) :: lock_features
-    logical(c_bool) :: preserve_volume
+    ! Bytes, 0 false and anything else true: every compiler's .true. reads alike.
+    integer(c_int8_t) :: fixed_boundary
+    integer(c_int8_t) :: lock_features
+    integer(c_int8_t) :: preserve_volume
   end type c_smooth_params
 
   !> What a smoothing run did (SurfaceSmoothReport of the C ABI): status is

@@ -23,7 +23,8 @@
 !> 1-based here (the C ABI's are 0-based). Objects are deep-copied by
 !> assignment and freed by finalisation (or by s%destroy()).
 module surface_fortran
-  use, intrinsic :: iso_c_binding, only: c_bool, c_char, c_int32_t, c_null_char, c_null_ptr, c_ptr, c_size_t, &
+  use, intrinsic :: iso_c_binding, only: c_bool, c_char, c_int8_t, c_int32_t, c_null_char, c_null_ptr, c_ptr, &
+                                         c_size_t, &
                                          c_associated
   use surface_capi
   use, intrinsic :: iso_fortran_env, only: int32, real64, error_unit
@@ -332,13 +333,14 @@ contains
     if (present(mu)) params%mu = mu
     if (present(iterations)) params%iterations = iterations
     if (present(tau)) params%tau = tau
-    if (present(fixed_boundary)) params%fixed_boundary = logical(fixed_boundary, c_bool)
+    if (present(fixed_boundary)) params%fixed_boundary = merge(1_c_int8_t, 0_c_int8_t, fixed_boundary)
     if (present(feature_angle)) then
-      params%lock_features = .true.
+      params%lock_features = 1_c_int8_t
       params%feature_angle = feature_angle
     end if
-    if (present(preserve_volume)) params%preserve_volume = logical(preserve_volume, c_bool)
+    if (present(preserve_volume)) params%preserve_volume = merge(1_c_int8_t, 0_c_int8_t, preserve_volume)
     code = c_smooth(self%handle, params, done)
+    if (present(report)) report = surface_smooth_report(0, 0, 0, 0, 0, 1._R8P, .false._c_bool)
     select case (code)
     case (SURFACE_OK)
       outcome = merge(SMOOTH_STATUS_OK, SMOOTH_STATUS_DEGENERATE, done%status == 0)
@@ -447,8 +449,9 @@ contains
     logical, allocatable :: inside(:)
     logical(c_bool), allocatable :: flags(:)
     integer(c_int32_t) :: code
-    allocate(flags(size(points, 2)))
+    allocate(flags(size(points, 2)), inside(size(points, 2)))
     flags = .false.
+    inside = .false.
     if (.not. three_rows(size(points, 1), status, 'points')) return
     code = c_contains(self%handle, points, size(points, 2, c_size_t), flags)
     call settle(self, code, status, 'is_inside')
@@ -581,6 +584,8 @@ contains
     code = c_last_error(self%handle, probe, 0_c_size_t, length)
     allocate(buffer(length + 1))
     code = c_last_error(self%handle, buffer, size(buffer, kind=c_size_t), length)
+    ! Another thread may have kept a longer message in between: what fitted.
+    length = min(length, size(buffer, kind=c_size_t) - 1)
     allocate(character(len=length) :: message)
     do i = 1, int(length)
       message(i:i) = buffer(i)
@@ -594,14 +599,14 @@ contains
   end function is_loaded
 
   !> Frees the surface; the object can be loaded again.
-  subroutine destroy(self)
+  impure elemental subroutine destroy(self)
     class(surface_stl_object), intent(inout) :: self
     if (c_associated(self%handle)) call c_free(self%handle)
     self%handle = c_null_ptr
   end subroutine destroy
 
   !> `lhs = rhs` copies the surface (same numbering, facets and name).
-  subroutine assign_surface(lhs, rhs)
+  impure elemental subroutine assign_surface(lhs, rhs)
     class(surface_stl_object), intent(inout) :: lhs
     type(surface_stl_object), intent(in) :: rhs
     type(c_ptr) :: copy
@@ -618,7 +623,7 @@ contains
     lhs%handle = copy
   end subroutine assign_surface
 
-  subroutine finalize(self)
+  impure elemental subroutine finalize(self)
     type(surface_stl_object), intent(inout) :: self
     call self%destroy()
   end subroutine finalize

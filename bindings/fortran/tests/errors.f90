@@ -6,7 +6,8 @@
 program errors
   use surface_fortran
   implicit none
-  type(surface_stl_object) :: surface, empty
+  type(surface_stl_object) :: surface, empty, several(2), copies(2)
+  logical, allocatable :: inside(:)
   character(len=4096) :: good, scratch
   integer(I4P) :: status, failures, unit
   real(R8P) :: volume, volume_after
@@ -46,6 +47,20 @@ program errors
               'null pointer')
   volume = empty%distance([0._R8P, 0._R8P, 0._R8P], status=status)
   call expect('no surface, distance', status, SURFACE_ERROR_NULL_POINTER, empty%last_error(), 'null pointer')
+
+  ! Points need 3 rows: refused with a status, the result still allocated.
+  inside = surface%is_inside(reshape([0._R8P, 0._R8P, 1._R8P, 1._R8P], [2, 2]), status=status)
+  if (status /= SURFACE_ERROR_INVALID_ARGUMENT .or. size(inside) /= 2) call fail('points with 2 rows')
+
+  ! Arrays of objects copy each surface and free each one.
+  call several(1)%load_from_file(file_name=good)
+  volume = several(1)%get_volume()
+  copies = several
+  call several(1)%destroy()
+  volume_after = copies(1)%get_volume(status=status)
+  if (status /= SURFACE_OK .or. volume_after /= volume) call fail('array assignment: the copy is not its own')
+  if (copies(2)%is_loaded()) call fail('array assignment: an empty object became loaded')
+  write(*, '(a)') 'ok   arrays of objects are copied element by element'
 
   write(*, '(i0, a)') failures, ' failure(s)'
   if (failures /= 0) error stop 1

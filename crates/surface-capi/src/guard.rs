@@ -160,13 +160,60 @@ pub(crate) fn without_handle(body: impl FnOnce() -> Result<(), Failure>) -> Surf
     }
 }
 
-/// The place `out` points at, refused when null.
-///
-/// # Safety
-/// `out` is null or valid for writes of a `T` for `'a`.
-pub(crate) unsafe fn out<'a, T>(out: *mut T, what: &str) -> Result<&'a mut T, Failure> {
-    // SAFETY: the caller passes null or a writable `T`.
-    unsafe { out.as_mut() }.ok_or_else(|| Failure::null(what))
+/// A caller's output: `len` values of `T` at `ptr`, written only by
+/// [`Out::write`], a plain copy. No reference to the caller's memory is ever
+/// made, so it may be uninitialised, and every call computes its results
+/// into memory of its own, reading its inputs to the end, before it writes:
+/// an output may overlap an input (a projection in place, say).
+pub(crate) struct Out<T> {
+    ptr: *mut T,
+    len: usize,
+}
+
+impl<T: Copy> Out<T> {
+    /// The output at `ptr`, refused when null (for `len > 0`) or larger than
+    /// memory can be.
+    pub(crate) fn new(ptr: *mut T, len: usize, what: &str) -> Result<Self, Failure> {
+        fits::<T>(len, what)?;
+        if ptr.is_null() && len > 0 {
+            return Err(Failure::null(what));
+        }
+        Ok(Self { ptr, len })
+    }
+
+    /// As [`Out::new`], but `None` for a null `ptr`: an output the caller
+    /// does not want.
+    pub(crate) fn optional(ptr: *mut T, len: usize, what: &str) -> Result<Option<Self>, Failure> {
+        if ptr.is_null() {
+            Ok(None)
+        } else {
+            Self::new(ptr, len, what).map(Some)
+        }
+    }
+
+    /// Copies `values` (exactly `len` of them) to the output.
+    ///
+    /// # Safety
+    /// The `ptr` given to [`Out::new`] is valid for writes of `len` values of
+    /// `T`: the calling `extern "C"` function's `# Safety` contract.
+    pub(crate) unsafe fn write(&self, values: &[T]) {
+        assert_eq!(values.len(), self.len, "one value per output slot");
+        if self.len > 0 {
+            // SAFETY: `ptr` is writable for `len` values by this function's
+            // contract, and `values` is memory of this library's own, so the
+            // two do not overlap.
+            unsafe { std::ptr::copy_nonoverlapping(values.as_ptr(), self.ptr, self.len) };
+        }
+    }
+}
+
+/// Fails unless `len` values of `T` fit in the address space (at most
+/// `isize::MAX` bytes, what a slice may span).
+fn fits<T>(len: usize, what: &str) -> Result<(), Failure> {
+    match len.checked_mul(size_of::<T>()) {
+        Some(bytes) if bytes <= isize::MAX as usize => Ok(()),
+        _ => Err(Failure::invalid(format!("{len} {what} do not fit in memory"))),
+    }
 }
 
 /// The UTF-8 path behind the NUL-terminated `path`.
@@ -187,32 +234,19 @@ pub(crate) unsafe fn path<'a>(path: *const c_char) -> Result<&'a str, Failure> {
 /// The `len` values at `data`; null is accepted for an empty array.
 ///
 /// # Safety
-/// `data` is null or valid for reads of `len` values of `T` for `'a`.
+/// `data` is null or valid for reads of `len` values of `T` for `'a`, and
+/// not written while the slice is in use.
 pub(crate) unsafe fn slice<'a, T>(data: *const T, len: usize, what: &str) -> Result<&'a [T], Failure> {
     if len == 0 {
         return Ok(&[]);
     }
+    fits::<T>(len, what)?;
     if data.is_null() {
         return Err(Failure::null(what));
     }
-    // SAFETY: non-null, and `len` readable values by the caller's contract.
+    // SAFETY: non-null, at most `isize::MAX` bytes (checked above), and `len`
+    // readable values by the caller's contract.
     Ok(unsafe { std::slice::from_raw_parts(data, len) })
-}
-
-/// The `len` places at `data`; null is accepted for an empty array.
-///
-/// # Safety
-/// `data` is null or valid for writes of `len` values of `T` for `'a`, and
-/// aliases no other argument.
-pub(crate) unsafe fn slice_mut<'a, T>(data: *mut T, len: usize, what: &str) -> Result<&'a mut [T], Failure> {
-    if len == 0 {
-        return Ok(&mut []);
-    }
-    if data.is_null() {
-        return Err(Failure::null(what));
-    }
-    // SAFETY: non-null, and `len` writable values by the caller's contract.
-    Ok(unsafe { std::slice::from_raw_parts_mut(data, len) })
 }
 
 /// `3 · n`, refused when it overflows.
@@ -228,23 +262,13 @@ const _: () = assert!(size_of::<DVec3>() == 3 * size_of::<f64>() && align_of::<D
 /// The `n` points stored as `3n` doubles at `xyz`.
 ///
 /// # Safety
-/// `xyz` is null or valid for reads of `3n` doubles for `'a`.
+/// `xyz` is null or valid for reads of `3n` doubles for `'a`, and not
+/// written while the slice is in use.
 pub(crate) unsafe fn points<'a>(xyz: *const f64, n: usize, what: &str) -> Result<&'a [DVec3], Failure> {
     triples(n, what)?;
     // SAFETY: `3n` readable doubles by the caller's contract; the assertion
     // above makes them `n` `DVec3`s of the same alignment.
     unsafe { slice(xyz.cast::<DVec3>(), n, what) }
-}
-
-/// The `n` places for points stored as `3n` doubles at `xyz`.
-///
-/// # Safety
-/// `xyz` is null or valid for writes of `3n` doubles for `'a`, aliasing no
-/// other argument.
-pub(crate) unsafe fn points_mut<'a>(xyz: *mut f64, n: usize, what: &str) -> Result<&'a mut [DVec3], Failure> {
-    triples(n, what)?;
-    // SAFETY: `surface_status_name` returns a static NUL-terminated string.
-    unsafe { slice_mut(xyz.cast::<DVec3>(), n, what) }
 }
 
 /// The point stored as three doubles at `xyz`.

@@ -8,7 +8,7 @@ use surface::Surface;
 use surface::core::StlFormat;
 
 use crate::guard::{
-    Failure, SurfaceStatus, on_handle, out, path, points, slice, thread_error, triples, without_handle,
+    Failure, Out, SurfaceStatus, on_handle, path, points, slice, thread_error, triples, without_handle,
 };
 use crate::{SURFACE_ERROR_NULL_POINTER, SURFACE_OK};
 
@@ -93,9 +93,10 @@ unsafe fn load(file: *const c_char, format: i32) -> Result<Surface, Failure> {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn surface_new(out_handle: *mut *mut SurfaceHandle) -> SurfaceStatus {
     without_handle(|| {
-        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
-        let slot = unsafe { out(out_handle, "out_handle") }?;
-        *slot = SurfaceHandle::boxed(Surface::from_facets(&[])?);
+        let slot = Out::new(out_handle, 1, "out_handle")?;
+        let handle = SurfaceHandle::boxed(Surface::from_facets(&[])?);
+        // SAFETY: `out_handle` is writable by this function's `# Safety` section.
+        unsafe { slot.write(&[handle]) };
         Ok(())
     })
 }
@@ -115,11 +116,13 @@ pub unsafe extern "C" fn surface_new_from_file(
     out_handle: *mut *mut SurfaceHandle,
 ) -> SurfaceStatus {
     without_handle(|| {
-        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
-        let slot = unsafe { out(out_handle, "out_handle") }?;
-        *slot = std::ptr::null_mut();
-        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
-        *slot = SurfaceHandle::boxed(unsafe { load(file, format) }?);
+        let slot = Out::new(out_handle, 1, "out_handle")?;
+        // SAFETY: `out_handle` is writable by this function's `# Safety` section.
+        unsafe { slot.write(&[std::ptr::null_mut()]) };
+        // SAFETY: `file` is null or NUL-terminated by this function's `# Safety` section.
+        let handle = SurfaceHandle::boxed(unsafe { load(file, format) }?);
+        // SAFETY: as for the first write.
+        unsafe { slot.write(&[handle]) };
         Ok(())
     })
 }
@@ -144,15 +147,19 @@ pub unsafe extern "C" fn surface_new_from_arrays(
     out_handle: *mut *mut SurfaceHandle,
 ) -> SurfaceStatus {
     without_handle(|| {
-        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
-        let slot = unsafe { out(out_handle, "out_handle") }?;
-        *slot = std::ptr::null_mut();
-        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
-        let positions = unsafe { points(positions, vertex_count, "positions") }?;
-        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
+        let slot = Out::new(out_handle, 1, "out_handle")?;
+        // SAFETY: `out_handle` is writable by this function's `# Safety` section.
+        unsafe { slot.write(&[std::ptr::null_mut()]) };
+        // SAFETY: `positions` holds `3 · vertex_count` readable doubles by this
+        // function's `# Safety` section.
+        let positions = unsafe { points(positions, vertex_count, "positions") }?.to_vec();
+        // SAFETY: `facets` holds `3 · facet_count` readable values by this
+        // function's `# Safety` section.
         let flat = unsafe { slice(facets, triples(facet_count, "facets")?, "facets") }?;
         let facets = flat.chunks_exact(3).map(|f| [f[0], f[1], f[2]]).collect();
-        *slot = SurfaceHandle::boxed(Surface::from_indexed(positions.to_vec(), facets)?);
+        let handle = SurfaceHandle::boxed(Surface::from_indexed(positions, facets)?);
+        // SAFETY: as for the first write.
+        unsafe { slot.write(&[handle]) };
         Ok(())
     })
 }
@@ -210,7 +217,8 @@ pub unsafe extern "C" fn surface_save(
 }
 
 /// Makes a new handle at `*out_handle` holding a copy of the surface, with
-/// the same vertex numbering, facets and name.
+/// the same vertex numbering, facets and name; on failure `*out_handle` is
+/// set to null.
 ///
 /// # Safety
 /// `handle` is null or live; `out_handle` is null or writable.
@@ -222,11 +230,12 @@ pub unsafe extern "C" fn surface_clone(
     // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
-            let slot = out(out_handle, "out_handle")?;
+            let slot = Out::new(out_handle, 1, "out_handle")?;
+            slot.write(&[std::ptr::null_mut()]);
             let surface = h.read();
             let mut copy = Surface::from_indexed(surface.positions().to_vec(), surface.facets().to_vec())?;
             copy.set_name(surface.name());
-            *slot = SurfaceHandle::boxed(copy);
+            slot.write(&[SurfaceHandle::boxed(copy)]);
             Ok(())
         })
     }
@@ -248,9 +257,10 @@ pub unsafe extern "C" fn surface_free(handle: *mut SurfaceHandle) {
 /// `buffer` (`capacity` bytes, truncated at a character boundary to fit) and
 /// its whole length in bytes, without the NUL, into `*length`. With a
 /// handle, the message is the handle's latest failed call's; with a null
-/// handle, the calling thread's latest failed call that had no handle (a
-/// null handle, or a failed [`surface_new_from_file`]). Empty when there was
-/// none. `buffer` may be null when `capacity` is 0, and `length` may be null.
+/// handle, the calling thread's latest failed call that had no handle: a
+/// call given a null handle, or a failed [`surface_new`],
+/// [`surface_new_from_file`], [`surface_new_from_arrays`] or
+/// `surface_smooth_params_default`. Empty when there was none. `buffer` may be null when `capacity` is 0, and `length` may be null.
 ///
 /// # Safety
 /// `handle` is null or live; `buffer` is null or writable for `capacity`

@@ -12,6 +12,12 @@
 //! handle's last failure, or, for a null handle, the calling thread's last
 //! failure of a call that had no handle to keep it in.
 //!
+//! Outputs are written by plain copies once every input has been read, so
+//! an output may be uninitialised memory and may overlap the inputs
+//! (`surface_closest_points` can project points in place). Flags passed in
+//! are bytes (0 false, anything else true), so that every compiler's `true`
+//! reads alike; flags passed out are C `bool`s (1 or 0).
+//!
 //! The guarantees are those of the facade: a failed call changes nothing, a
 //! position-only mutation ([`surface_smooth`], [`surface_set_positions`])
 //! keeps the vertex numbering, a save is atomic. On top of them: no panic

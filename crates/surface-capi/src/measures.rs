@@ -5,14 +5,15 @@ use surface::Surface;
 use surface::smooth::CurvatureOptions;
 
 use crate::SURFACE_ERROR_EMPTY;
-use crate::guard::{Failure, SurfaceStatus, on_handle, out, points, points_mut, slice_mut, triples};
+use crate::guard::{Failure, Out, SurfaceStatus, on_handle, points, triples};
 use crate::handle::SurfaceHandle;
+use surface::glam::DVec3;
 
 /// Runs `value` on the surface and writes its result to `*result`.
 ///
 /// # Safety
 /// `handle` is null or live; `result` is null or writable.
-unsafe fn scalar<T>(
+unsafe fn scalar<T: Copy>(
     handle: *const SurfaceHandle,
     result: *mut T,
     value: impl FnOnce(&Surface) -> Result<T, Failure>,
@@ -20,8 +21,9 @@ unsafe fn scalar<T>(
     // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
-            let slot = out(result, "the result pointer")?;
-            *slot = value(&h.read())?;
+            let slot = Out::new(result, 1, "the result pointer")?;
+            let v = value(&h.read())?;
+            slot.write(&[v]);
             Ok(())
         })
     }
@@ -107,10 +109,10 @@ pub unsafe extern "C" fn surface_centroid(handle: *const SurfaceHandle, centroid
     // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
-            let slot = points_mut(centroid, 1, "the centroid")?;
+            let slot = Out::new(centroid, 3, "the centroid")?;
             let s = h.read();
             not_empty(&s, "centroid")?;
-            slot[0] = s.centroid();
+            slot.write(&s.centroid().to_array());
             Ok(())
         })
     }
@@ -131,13 +133,13 @@ pub unsafe extern "C" fn surface_bounding_box(
     // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
-            let low = points_mut(min, 1, "min")?;
-            let high = points_mut(max, 1, "max")?;
+            let low = Out::new(min, 3, "min")?;
+            let high = Out::new(max, 3, "max")?;
             let s = h.read();
             not_empty(&s, "bounding box")?;
             let b = s.bounding_box().expect("a surface with facets has a box");
-            low[0] = b.min;
-            high[0] = b.max;
+            low.write(&b.min.to_array());
+            high.write(&b.max.to_array());
             Ok(())
         })
     }
@@ -195,9 +197,10 @@ pub unsafe extern "C" fn surface_positions(
     // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
+            let out = Out::new(positions.cast::<DVec3>(), vertex_count, "positions")?;
             let s = h.read();
             count_matches(vertex_count, s.vertex_count(), "vertices")?;
-            points_mut(positions, vertex_count, "positions")?.copy_from_slice(s.positions());
+            out.write(s.positions());
             Ok(())
         })
     }
@@ -218,10 +221,10 @@ pub unsafe extern "C" fn surface_facets(
     // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
+            let out = Out::new(facets, triples(facet_count, "facets")?, "facets")?;
             let s = h.read();
             count_matches(facet_count, s.facet_count(), "facets")?;
-            let out = slice_mut(facets, triples(facet_count, "facets")?, "facets")?;
-            out.copy_from_slice(s.facets().as_flattened());
+            out.write(s.facets().as_flattened());
             Ok(())
         })
     }
@@ -269,22 +272,16 @@ unsafe fn curvature(
     // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
+            let out = Out::new(values, vertex_count, "values")?;
+            let flags = Out::optional(defined, vertex_count, "defined")?;
             let s = h.read();
             count_matches(vertex_count, s.vertex_count(), "vertices")?;
-            let out = slice_mut(values, vertex_count, "values")?;
-            let flags = if defined.is_null() {
-                None
-            } else {
-                Some(slice_mut(defined, vertex_count, "defined")?)
-            };
             let computed = compute(&s);
-            for (o, c) in out.iter_mut().zip(&computed) {
-                *o = c.unwrap_or(f64::NAN);
-            }
+            let v: Vec<f64> = computed.iter().map(|c| c.unwrap_or(f64::NAN)).collect();
+            out.write(&v);
             if let Some(flags) = flags {
-                for (f, c) in flags.iter_mut().zip(&computed) {
-                    *f = c.is_some();
-                }
+                let f: Vec<bool> = computed.iter().map(Option::is_some).collect();
+                flags.write(&f);
             }
             Ok(())
         })

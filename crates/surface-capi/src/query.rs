@@ -14,7 +14,7 @@ use surface::bvh::{SignOptions, WindingAccuracy};
 use surface::glam::DVec3;
 
 use crate::SURFACE_ERROR_EMPTY;
-use crate::guard::{Failure, SurfaceStatus, on_handle, out, point, points, points_mut, slice_mut};
+use crate::guard::{Failure, Out, SurfaceStatus, on_handle, point, points};
 use crate::handle::SurfaceHandle;
 
 /// Fails unless every point is finite (and, for distances, the surface has
@@ -34,26 +34,12 @@ fn check(s: &Surface, points: &[DVec3], distance: bool) -> Result<(), Failure> {
     }
 }
 
-/// The `n` places at `data`, or `None` when `data` is null (an output the
-/// caller does not want).
-///
-/// # Safety
-/// `data` is null or writable for `n` values, aliasing nothing else.
-unsafe fn optional<'a, T>(data: *mut T, n: usize, what: &str) -> Result<Option<&'a mut [T]>, Failure> {
-    if data.is_null() {
-        Ok(None)
-    } else {
-        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
-        unsafe { slice_mut(data, n, what) }.map(Some)
-    }
-}
-
 /// Runs `value` for the point at `xyz` and writes its result to `*result`.
 ///
 /// # Safety
 /// `handle` is null or live; `xyz` null or readable for 3 doubles; `result`
 /// null or writable.
-unsafe fn one<T>(
+unsafe fn one<T: Copy>(
     handle: *const SurfaceHandle,
     xyz: *const f64,
     result: *mut T,
@@ -64,21 +50,22 @@ unsafe fn one<T>(
     unsafe {
         on_handle(handle, |h| {
             let p = point(xyz)?;
-            let slot = out(result, "the result pointer")?;
+            let slot = Out::new(result, 1, "the result pointer")?;
             let s = h.read();
             check(&s, &[p], distance)?;
-            *slot = value(&s, p);
+            slot.write(&[value(&s, p)]);
             Ok(())
         })
     }
 }
 
-/// Runs `fill` for the `n` points at `xyz` into the `n` values at `results`.
+/// Runs `fill` for the `n` points at `xyz` and writes its `n` values to
+/// `results` (which may overlap the points: they are read to the end first).
 ///
 /// # Safety
 /// `handle` is null or live; `xyz` null or readable for `3n` doubles;
-/// `results` null or writable for `n` values, aliasing nothing else.
-unsafe fn many<T>(
+/// `results` null or writable for `n` values.
+unsafe fn many<T: Copy + Default>(
     handle: *const SurfaceHandle,
     xyz: *const f64,
     n: usize,
@@ -90,10 +77,13 @@ unsafe fn many<T>(
     unsafe {
         on_handle(handle, |h| {
             let ps = points(xyz, n, "the points")?;
-            let out = slice_mut(results, n, "the results")?;
+            let out = Out::new(results, n, "the results")?;
             let s = h.read();
             check(&s, ps, distance)?;
-            fill(&s, ps, out)
+            let mut values = vec![T::default(); n];
+            fill(&s, ps, &mut values)?;
+            out.write(&values);
+            Ok(())
         })
     }
 }
@@ -236,7 +226,8 @@ pub unsafe extern "C" fn surface_signed_distances(
 /// # Safety
 /// `handle` is null or live; `xyz` null or readable for `3n` doubles;
 /// `closest` null or writable for `3n` doubles; `facets` and `distances`
-/// null or writable for `n` values each; no output aliases another.
+/// null or writable for `n` values each. An output may overlap the points
+/// (`closest == xyz` projects them in place).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn surface_closest_points(
     handle: *const SurfaceHandle,
@@ -250,21 +241,22 @@ pub unsafe extern "C" fn surface_closest_points(
     unsafe {
         on_handle(handle, |h| {
             let ps = points(xyz, n, "the points")?;
-            let out = points_mut(closest, n, "the closest points")?;
-            let mut facets = optional(facets, n, "the facets")?;
-            let mut distances = optional(distances, n, "the distances")?;
+            let out = Out::new(closest.cast::<DVec3>(), n, "the closest points")?;
+            let facets = Out::optional(facets, n, "the facets")?;
+            let distances = Out::optional(distances, n, "the distances")?;
             let s = h.read();
             check(&s, ps, true)?;
-            let found = s.closest_points(ps);
-            let found = found.iter().map(|c| c.as_ref().expect("checked"));
-            for (i, c) in found.enumerate() {
-                out[i] = c.point;
-                if let Some(f) = facets.as_mut() {
-                    f[i] = c.facet;
-                }
-                if let Some(d) = distances.as_mut() {
-                    d[i] = c.distance;
-                }
+            let found: Vec<_> = s
+                .closest_points(ps)
+                .into_iter()
+                .map(|c| c.expect("checked"))
+                .collect();
+            out.write(&found.iter().map(|c| c.point).collect::<Vec<_>>());
+            if let Some(f) = facets {
+                f.write(&found.iter().map(|c| c.facet).collect::<Vec<_>>());
+            }
+            if let Some(d) = distances {
+                d.write(&found.iter().map(|c| c.distance).collect::<Vec<_>>());
             }
             Ok(())
         })

@@ -3,7 +3,7 @@
 use surface::smooth::{Boundary, Explicit, Implicit, Method, SmoothOptions, SmoothReport, Status, Taubin};
 
 use crate::SURFACE_ERROR_BAD_PARAMETERS;
-use crate::guard::{Failure, SurfaceStatus, on_handle, out, without_handle};
+use crate::guard::{Failure, Out, SurfaceStatus, on_handle, without_handle};
 use crate::handle::SurfaceHandle;
 
 /// Uniform-Laplacian explicit steps (`lambda`, `iterations` steps).
@@ -41,14 +41,15 @@ pub struct SurfaceSmoothParams {
     /// The dihedral angle in degrees, in `[0, 180]`, beyond which an edge's
     /// vertices are pinned; read only when `lock_features` is true.
     pub feature_angle: f64,
-    /// Pin the vertices of boundary edges.
-    pub fixed_boundary: bool,
+    /// Pin the vertices of boundary edges (any value but 0 is true: a
+    /// byte, not a `bool`, so that every compiler's `true` is read alike).
+    pub fixed_boundary: u8,
     /// Pin the vertices of edges sharper than `feature_angle` (and of
-    /// non-manifold edges).
-    pub lock_features: bool,
+    /// non-manifold edges); any value but 0 is true.
+    pub lock_features: u8,
     /// Rescale about the centroid afterwards to the volume before (closed,
-    /// oriented surfaces only).
-    pub preserve_volume: bool,
+    /// oriented surfaces only); any value but 0 is true.
+    pub preserve_volume: u8,
 }
 
 /// What a smoothing run did.
@@ -84,9 +85,9 @@ const DEFAULTS: SurfaceSmoothParams = SurfaceSmoothParams {
     mu: Taubin::DEFAULT.mu,
     tau: Implicit::DEFAULT.tau,
     feature_angle: 40.0,
-    fixed_boundary: false,
-    lock_features: false,
-    preserve_volume: false,
+    fixed_boundary: 0,
+    lock_features: 0,
+    preserve_volume: 0,
 };
 
 /// Fills `*params` with the defaults of `method`: 5 Taubin pairs with
@@ -101,15 +102,14 @@ pub unsafe extern "C" fn surface_smooth_params_default(
     params: *mut SurfaceSmoothParams,
 ) -> SurfaceStatus {
     without_handle(|| {
-        // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
-        let slot = unsafe { out(params, "params") }?;
+        let slot = Out::new(params, 1, "params")?;
         let iterations = match method {
             SURFACE_SMOOTH_EXPLICIT => Explicit::DEFAULT.iterations,
             SURFACE_SMOOTH_TAUBIN => Taubin::DEFAULT.iterations,
             SURFACE_SMOOTH_IMPLICIT => Implicit::DEFAULT.iterations,
             _ => return Err(unknown_method(method)),
         };
-        *slot = SurfaceSmoothParams {
+        let defaults = SurfaceSmoothParams {
             method,
             iterations: iterations as i32,
             lambda: if method == SURFACE_SMOOTH_EXPLICIT {
@@ -119,6 +119,8 @@ pub unsafe extern "C" fn surface_smooth_params_default(
             },
             ..DEFAULTS
         };
+        // SAFETY: `params` is writable by this function's `# Safety` section.
+        unsafe { slot.write(&[defaults]) };
         Ok(())
     })
 }
@@ -143,17 +145,17 @@ fn read_params(params: &SurfaceSmoothParams) -> Result<(Method, SmoothOptions), 
         SURFACE_SMOOTH_IMPLICIT => Method::Implicit(Implicit::new(params.tau, iterations)),
         other => return Err(unknown_method(other)),
     };
-    let mut options = SmoothOptions::NONE.with_preserve_volume(params.preserve_volume);
-    if params.fixed_boundary {
+    let mut options = SmoothOptions::NONE.with_preserve_volume(params.preserve_volume != 0);
+    if params.fixed_boundary != 0 {
         options = options.with_boundary(Boundary::Fixed);
     }
-    if params.lock_features {
+    if params.lock_features != 0 {
         options = options.with_feature_angle(params.feature_angle);
     }
     Ok((method, options))
 }
 
-fn report(r: &SmoothReport) -> SurfaceSmoothReport {
+fn report_of(r: &SmoothReport) -> SurfaceSmoothReport {
     let status = match r.status {
         Status::Ok => SURFACE_SMOOTH_OK,
         Status::Collapsed { .. } => SURFACE_SMOOTH_COLLAPSED,
@@ -187,16 +189,19 @@ fn report(r: &SmoothReport) -> SurfaceSmoothReport {
 pub unsafe extern "C" fn surface_smooth(
     handle: *mut SurfaceHandle,
     params: *const SurfaceSmoothParams,
-    report_out: *mut SurfaceSmoothReport,
+    report: *mut SurfaceSmoothReport,
 ) -> SurfaceStatus {
     // SAFETY: the pointers meet this function's `# Safety` section, the contract of the helpers it passes them to.
     unsafe {
         on_handle(handle, |h| {
+            let report = Out::optional(report, 1, "report")?;
+            // Every bit pattern is a valid `SurfaceSmoothParams` (integers,
+            // floats and bytes), so any readable one may be read.
             let params = params.as_ref().copied().unwrap_or(DEFAULTS);
             let (method, options) = read_params(&params)?;
             let done = h.write().smooth(&method, &options)?;
-            if let Some(slot) = report_out.as_mut() {
-                *slot = report(&done);
+            if let Some(slot) = report {
+                slot.write(&[report_of(&done)]);
             }
             Ok(())
         })

@@ -124,9 +124,9 @@ fn smoothing_is_the_facades_bit_for_bit_and_keeps_the_numbering() {
         mu: 0.0,
         tau: 0.0,
         feature_angle: 0.0,
-        fixed_boundary: false,
-        lock_features: false,
-        preserve_volume: false,
+        fixed_boundary: 0,
+        lock_features: 0,
+        preserve_volume: 0,
     };
     for method in [
         SURFACE_SMOOTH_TAUBIN,
@@ -139,8 +139,8 @@ fn smoothing_is_the_facades_bit_for_bit_and_keeps_the_numbering() {
             unsafe { surface_smooth_params_default(method, &mut params) },
             SURFACE_OK
         );
-        params.lock_features = true;
-        params.preserve_volume = true;
+        params.lock_features = 1;
+        params.preserve_volume = 1;
         let mut report = std::mem::MaybeUninit::<SurfaceSmoothReport>::uninit();
         // SAFETY: live handle, readable params, writable report.
         let status = unsafe { surface_smooth(h, &params, report.as_mut_ptr()) };
@@ -364,6 +364,56 @@ fn one_point_and_array_queries_are_the_facades() {
     assert_eq!(status, SURFACE_ERROR_INVALID_ARGUMENT);
     assert!(message(h).contains("query point 7"));
     assert!(out.iter().all(|&o| o == -1.0));
+    // SAFETY: the handle was made in this test and is freed once, never used after.
+    unsafe { surface_free(h) };
+}
+
+#[test]
+fn outputs_may_overlap_the_points_and_may_be_uninitialised() {
+    let (s, h) = bunny();
+    let points = probes(&s, 300);
+    let n = points.len();
+    let expected: Vec<f64> = flat(
+        &points
+            .iter()
+            .map(|&p| s.closest_point(p).unwrap().point)
+            .collect::<Vec<_>>(),
+    );
+    let mut xyz = flat(&points);
+    // SAFETY: the handle is live (made here, not yet freed) and `xyz` holds 3n
+    // doubles, read before the closest points are written over them.
+    let (input, output) = (xyz.as_ptr(), xyz.as_mut_ptr());
+    // SAFETY: as the comment above says: one buffer, read whole before it is written.
+    let status = unsafe { surface_closest_points(h, input, n, output, null_mut(), null_mut()) };
+    assert_eq!(status, SURFACE_OK);
+    assert_eq!(xyz, expected);
+    // Distances written over the first n doubles of the points they came from.
+    let mut xyz = flat(&points);
+    let want = s.distances(&points).unwrap();
+    // SAFETY: as above; the n results fit in the 3n doubles.
+    let status = unsafe { surface_distances(h, xyz.as_ptr(), n, xyz.as_mut_ptr()) };
+    assert_eq!(status, SURFACE_OK);
+    assert_eq!(&xyz[..n], &want[..]);
+    // An output buffer never initialised.
+    let mut raw: Vec<std::mem::MaybeUninit<f64>> = Vec::with_capacity(n);
+    let xyz = flat(&points);
+    // SAFETY: `raw` has room for n doubles, written by the call before `set_len`.
+    unsafe {
+        assert_eq!(
+            surface_winding_numbers(h, xyz.as_ptr(), n, raw.as_mut_ptr().cast()),
+            SURFACE_OK
+        );
+        raw.set_len(n);
+    }
+    // SAFETY: every slot was written by the call.
+    let got: Vec<f64> = raw.into_iter().map(|w| unsafe { w.assume_init() }).collect();
+    assert_eq!(got, s.winding_numbers(&points, WindingAccuracy::FAST));
+    // A count whose bytes pass the address space is refused, not read.
+    let mut d = 0.0;
+    // SAFETY: the ABI refuses the count before it makes any slice.
+    let status = unsafe { surface_distances(h, xyz.as_ptr(), usize::MAX / 3, &mut d) };
+    assert_eq!(status, SURFACE_ERROR_INVALID_ARGUMENT);
+    assert!(message(h).contains("do not fit in memory"), "{}", message(h));
     // SAFETY: the handle was made in this test and is freed once, never used after.
     unsafe { surface_free(h) };
 }
