@@ -80,6 +80,10 @@ fn is_kw(token: &[u8], keyword: &str) -> bool {
 
 /// Words that start a grammar element (numbers such as `nan` or `inf` are not among them).
 fn is_keyword(token: &[u8]) -> bool {
+    // Every keyword starts with a letter; a number seldom does (`nan`, `inf`).
+    if !token.first().is_some_and(u8::is_ascii_alphabetic) {
+        return false;
+    }
     const WORDS: [&str; 10] = [
         "solid", "endsolid", "end", "facet", "normal", "outer", "loop", "vertex", "endloop", "endfacet",
     ];
@@ -89,6 +93,41 @@ fn is_keyword(token: &[u8]) -> bool {
 /// The `f32` nearest to the decimal `token` (see the module docs: one rounding).
 fn parse_number(token: &[u8]) -> Option<f32> {
     std::str::from_utf8(token).ok()?.parse::<f32>().ok()
+}
+
+/// One line's bytes, with the same line as text when the whole input is
+/// valid UTF-8 (checked once for all of it), so that a number is parsed
+/// without a UTF-8 check of its own.
+#[derive(Clone, Copy)]
+struct Line<'a> {
+    raw: &'a [u8],
+    text: Option<&'a str>,
+}
+
+impl Line<'_> {
+    /// [`parse_number`] of `token`, a piece of this line.
+    fn number(&self, token: &[u8]) -> Option<f32> {
+        if let Some(text) = self.text {
+            let start = token.as_ptr() as usize - self.raw.as_ptr() as usize;
+            if let Some(t) = text.get(start..start + token.len()) {
+                return t.parse::<f32>().ok();
+            }
+        }
+        parse_number(token)
+    }
+}
+
+/// The lines of `body` (split at `\n`), each with its text when `body` is
+/// UTF-8.
+fn lines(body: &[u8]) -> impl Iterator<Item = Line<'_>> {
+    let text = std::str::from_utf8(body).ok();
+    body.split(|&b| b == b'\n').map(move |raw| Line {
+        raw,
+        text: text.and_then(|t| {
+            let start = raw.as_ptr() as usize - body.as_ptr() as usize;
+            t.get(start..start + raw.len())
+        }),
+    })
 }
 
 impl<S: Sink> Parser<S> {
@@ -176,7 +215,8 @@ impl<S: Sink> Parser<S> {
 
     /// Reads one line. Keywords may follow each other on a line (some writers
     /// put a whole facet on one); each takes its arguments from the same line.
-    fn line(&mut self, line: usize, raw: &[u8]) -> Result<(), StlErrorKind> {
+    fn line(&mut self, line: usize, text: Line<'_>) -> Result<(), StlErrorKind> {
+        let raw = text.raw;
         let mut tokens = raw
             .split(u8::is_ascii_whitespace)
             .filter(|t| !t.is_empty())
@@ -204,7 +244,7 @@ impl<S: Sink> Parser<S> {
                 }
                 count += 1;
             }
-            self.keyword(line, first, &args[..count.min(4)], count)?;
+            self.keyword(line, text, first, &args[..count.min(4)], count)?;
         }
         Ok(())
     }
@@ -241,6 +281,7 @@ impl<S: Sink> Parser<S> {
     fn keyword(
         &mut self,
         line: usize,
+        text: Line<'_>,
         first: &[u8],
         args: &[&[u8]],
         count: usize,
@@ -255,7 +296,7 @@ impl<S: Sink> Parser<S> {
                     return self.problem(line, "'normal' outside 'facet'".into());
                 }
                 if S::KEEPS_RECORDS {
-                    self.read_normal(line, args, count);
+                    self.read_normal(line, text, args, count);
                 }
                 return Ok(());
             }
@@ -294,7 +335,7 @@ impl<S: Sink> Parser<S> {
             }
             let mut xyz = [0f32; 3];
             for (x, t) in xyz.iter_mut().zip(args) {
-                match parse_number(t) {
+                match text.number(t) {
                     Some(v) => *x = v,
                     None => return self.problem(line, format!("bad number '{}'", shown(t))),
                 }
@@ -341,8 +382,8 @@ impl<S: Sink> Parser<S> {
 
     /// The three numbers after `normal`; anything else stores a zero normal
     /// and warns, the corners being what a facet is read for.
-    fn read_normal(&mut self, line: usize, args: &[&[u8]], count: usize) {
-        let parsed: Option<Vec<f32>> = args.iter().map(|t| parse_number(t)).collect();
+    fn read_normal(&mut self, line: usize, text: Line<'_>, args: &[&[u8]], count: usize) {
+        let parsed: Option<Vec<f32>> = args.iter().map(|t| text.number(t)).collect();
         match parsed {
             Some(n) if count == 3 => self.normal = [n[0], n[1], n[2]],
             _ => self.warnings.push(ReadWarning::UnreadableNormal {
@@ -417,9 +458,9 @@ pub(super) fn read<S: Sink>(bytes: &[u8], options: ReadOptions) -> Result<Decode
 pub(super) fn read_sequential<S: Sink>(body: &[u8], options: ReadOptions) -> Result<Decoded<S>, StlError> {
     let mut parser = Parser::<S>::new(options);
     let mut line = 0;
-    for raw in body.split(|&b| b == b'\n') {
+    for text in lines(body) {
         line += 1;
-        parser.line(line, raw)?;
+        parser.line(line, text)?;
     }
     Ok(parser.finish(line)?)
 }
@@ -439,9 +480,9 @@ impl<S: Sink> ChunkParser<S> {
             parser.state = State::InSolid;
         }
         let mut line = 0;
-        for raw in chunk.split(|&b| b == b'\n') {
+        for text in lines(chunk) {
             line += 1;
-            parser.line(line, raw).ok()?;
+            parser.line(line, text).ok()?;
         }
         parser.warnings.is_empty().then_some((Self(parser), line))
     }
