@@ -22,8 +22,9 @@ pub struct VertexMap {
     /// Per old vertex: its new index, or `None` when it was removed. Every
     /// new index is below `new_count`.
     new_of_old: Vec<Option<u32>>,
-    /// The number of vertices after the change. Every new vertex is the
-    /// image of at least one old vertex.
+    /// The number of vertices after the change. A new vertex that is the
+    /// image of no old vertex was created by the change (a remeshing's edge
+    /// splits); [`VertexMap::created`] lists those.
     new_count: usize,
 }
 
@@ -40,8 +41,7 @@ impl VertexMap {
     /// A map from each old vertex's new index.
     ///
     /// # Errors
-    /// A message when an index is not below `new_count` or a new vertex is
-    /// the image of no old vertex.
+    /// A message when an index is not below `new_count`.
     pub fn from_new_indices(new_of_old: Vec<Option<u32>>, new_count: usize) -> Result<Self, String> {
         let map = Self {
             new_of_old,
@@ -110,24 +110,56 @@ impl VertexMap {
                 .all(|(i, v)| *v == Some(i as u32))
     }
 
+    /// The new vertices that are the image of no old vertex (created by the
+    /// change), in increasing order.
+    #[must_use]
+    pub fn created(&self) -> Vec<usize> {
+        let mut hit = vec![false; self.new_count];
+        for new in self.new_of_old.iter().flatten() {
+            hit[*new as usize] = true;
+        }
+        (0..self.new_count).filter(|&v| !hit[v]).collect()
+    }
+
     /// Per-vertex data carried across the change: each new vertex takes the
     /// value of the lowest-numbered old vertex that went to it. `None` when
-    /// `data` does not have one value per old vertex.
+    /// `data` does not have one value per old vertex, or when the change
+    /// created vertices (see [`VertexMap::carry_or`]).
     #[must_use]
     pub fn carry<T: Clone>(&self, data: &[T]) -> Option<Vec<T>> {
         if data.len() != self.new_of_old.len() {
             return None;
         }
-        let mut source = vec![u32::MAX; self.new_count];
+        self.sources()
+            .iter()
+            .map(|&old| old.and_then(|old| data.get(old).cloned()))
+            .collect()
+    }
+
+    /// [`VertexMap::carry`], giving `created` to each vertex the change
+    /// created. `None` when `data` does not have one value per old vertex.
+    #[must_use]
+    pub fn carry_or<T: Clone>(&self, data: &[T], created: T) -> Option<Vec<T>> {
+        if data.len() != self.new_of_old.len() {
+            return None;
+        }
+        let carried = self
+            .sources()
+            .iter()
+            .map(|&old| old.map_or_else(|| created.clone(), |old| data[old].clone()))
+            .collect();
+        Some(carried)
+    }
+
+    /// Per new vertex, the lowest-numbered old vertex that went to it.
+    fn sources(&self) -> Vec<Option<usize>> {
+        let mut source = vec![None; self.new_count];
         for (old, new) in self.new_of_old.iter().enumerate().rev() {
             if let Some(new) = new {
-                source[*new as usize] = old as u32;
+                source[*new as usize] = Some(old);
             }
         }
         source
-            .iter()
-            .map(|&old| data.get(old as usize).cloned())
-            .collect()
     }
 
     /// Checks the invariants documented on the fields.
@@ -135,18 +167,13 @@ impl VertexMap {
     /// # Errors
     /// A message naming the first broken invariant.
     pub fn validate(&self) -> Result<(), String> {
-        let mut hit = vec![false; self.new_count];
         for (old, new) in self.new_of_old.iter().enumerate() {
-            if let Some(new) = *new {
-                let slot = hit
-                    .get_mut(new as usize)
-                    .ok_or_else(|| format!("old vertex {old} maps to {new}, beyond {}", self.new_count))?;
-                *slot = true;
+            if let Some(new) = *new
+                && new as usize >= self.new_count
+            {
+                return Err(format!("old vertex {old} maps to {new}, beyond {}", self.new_count));
             }
         }
-        match hit.iter().position(|h| !h) {
-            Some(new) => Err(format!("new vertex {new} is the image of no old vertex")),
-            None => Ok(()),
-        }
+        Ok(())
     }
 }

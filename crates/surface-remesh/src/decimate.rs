@@ -1,0 +1,391 @@
+//! Quadric decimation: Garland & Heckbert, "Surface simplification using
+//! quadric error metrics" (SIGGRAPH 1997), on an [`EditMesh`].
+//!
+//! Each vertex carries the area-weighted quadric of its facets' planes;
+//! boundary and feature edges add, for each facet along them, a heavily
+//! weighted plane through the edge perpendicular to the facet, so that
+//! outlines and creases stay where they were. Every edge's collapse is
+//! priced at the point that minimises the summed quadric (or, when that
+//! point is ill-defined, the best of the two endpoints and the midpoint),
+//! and collapses are taken cheapest first from a binary heap with lazy
+//! updates: an entry whose endpoints changed since it was priced is
+//! skipped when it comes up. A collapse is refused when it breaks the link
+//! condition, folds or spoils a facet ([`EditLimits`]), or leaves a feature
+//! polyline; ties go to the lower half-edge index, so the run is
+//! deterministic.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use glam::DVec3;
+use surface_bvh::Bvh;
+use surface_core::{Mesh, VertexMap};
+
+use crate::edit::{EditMesh, prev};
+use crate::ops::EditLimits;
+use crate::quadric::Quadric;
+use crate::quality::{Quality, hausdorff};
+use crate::{FeatureOptions, RemeshError};
+
+/// When a decimation stops.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum DecimateTarget {
+    /// At this many facets or fewer.
+    Facets(usize),
+    /// At this share of the input's facets (in (0, 1]).
+    Ratio(f64),
+    /// Before the first collapse whose root-mean-square distance to the
+    /// planes of the facets it replaces would exceed this share of the
+    /// input's bounding-box diagonal.
+    MaxError(f64),
+}
+
+/// How to decimate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DecimateOptions {
+    /// When to stop.
+    pub target: DecimateTarget,
+    /// Which edges are features (the boundary always is): kept as
+    /// polylines, their branch points locked.
+    pub features: FeatureOptions,
+    /// The geometric limits of every collapse.
+    pub limits: EditLimits,
+}
+
+impl DecimateOptions {
+    /// Down to `target`, keeping the boundary; no features by angle
+    /// (quadrics keep sharp creases by themselves).
+    #[must_use]
+    pub fn to(target: DecimateTarget) -> Self {
+        Self {
+            target,
+            features: FeatureOptions::BOUNDARY_ONLY,
+            limits: EditLimits::DEFAULT,
+        }
+    }
+
+    /// The options' checks.
+    fn validate(&self) -> Result<(), RemeshError> {
+        self.features.validate()?;
+        let bad = |option, requirement| Err(RemeshError::BadOption { option, requirement });
+        match self.target {
+            DecimateTarget::Ratio(r) if !(r > 0.0 && r <= 1.0) => bad("ratio", "in (0, 1]"),
+            DecimateTarget::MaxError(e) if !(e.is_finite() && e >= 0.0) => bad("maximum error", "finite and ≥ 0"),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// Why a decimation stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Stop {
+    /// The facet target was reached.
+    Target,
+    /// The next collapse would have exceeded the error bound.
+    MaxError,
+    /// No collapse that keeps the mesh valid is left.
+    NoValidCollapse,
+}
+
+/// What a decimation did, and how good its result is.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct DecimateReport {
+    /// Facets before.
+    pub facets_before: usize,
+    /// Facets after.
+    pub facets_after: usize,
+    /// The facet count asked for (the input's for an error bound).
+    pub target_facets: usize,
+    /// Edge collapses performed.
+    pub collapses: usize,
+    /// Why it stopped.
+    pub stop: Stop,
+    /// The largest collapse error taken (root-mean-square plane distance),
+    /// as a share of the input's bounding-box diagonal.
+    pub max_collapse_error: f64,
+    /// Edge lengths and angles of the result.
+    pub quality: Quality,
+    /// The two-sided Hausdorff distance between input and result (vertices
+    /// of each to the other's surface).
+    pub hausdorff: f64,
+    /// `hausdorff` divided by the input's bounding-box diagonal.
+    pub hausdorff_relative: f64,
+}
+
+/// A decimated mesh, the map of its vertices, and the report.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct Decimated {
+    /// The result.
+    pub mesh: Mesh,
+    /// Where each input vertex went (`None` for those collapsed away); the
+    /// kept vertices moved to their collapses' positions.
+    pub map: VertexMap,
+    /// What was done.
+    pub report: DecimateReport,
+}
+
+/// The weight of a boundary or feature constraint plane, per squared unit
+/// of edge length.
+const CONSTRAINT_WEIGHT: f64 = 100.0;
+
+/// A priced collapse in the heap.
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    /// Mean squared plane distance of the collapse.
+    cost: f64,
+    /// The half-edge to collapse (its tail is removed).
+    h: u32,
+    /// Where the kept vertex goes.
+    p: DVec3,
+    /// The versions of the tail and head when priced.
+    stamps: [u32; 2],
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for Entry {}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Entry {
+    /// Reversed, so the heap's top is the cheapest (then the lowest index).
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.cost.total_cmp(&self.cost).then(o.h.cmp(&self.h))
+    }
+}
+
+/// The state of one decimation run.
+struct Run<'a> {
+    /// The mesh under edit.
+    edit: EditMesh,
+    /// Per vertex, its quadric (relative to `centre`).
+    quadrics: Vec<Quadric>,
+    /// Per vertex, a value no other vertex has had, renewed whenever it
+    /// moves or its quadric changes.
+    stamps: Vec<u32>,
+    /// The next stamp to hand out.
+    next_stamp: u32,
+    /// Coordinates are taken relative to this point in the quadrics.
+    centre: DVec3,
+    /// The limits of every collapse.
+    limits: &'a EditLimits,
+}
+
+impl Run<'_> {
+    /// The best collapse of the edge of `h`, in whichever direction the
+    /// features allow (the lower-numbered vertex kept when both do).
+    fn price(&self, h: u32) -> Option<Entry> {
+        let e = &self.edit;
+        // A collapse removes its half-edge's tail; a boundary edge has one
+        // half-edge, so one direction only.
+        let mut allowed = [Some(h), e.twin(h)].into_iter().flatten().filter(|&g| removable_along(e, g));
+        let g = match (allowed.next(), allowed.next()) {
+            (Some(a), Some(b)) => {
+                if e.tail(a) > e.tail(b) { a } else { b }
+            }
+            (Some(a), None) => a,
+            _ => return None,
+        };
+        let (u, v) = (e.tail(g), e.head(g));
+        let q = self.quadrics[u as usize] + self.quadrics[v as usize];
+        let (pu, pv) = (e.position(u) - self.centre, e.position(v) - self.centre);
+        // Candidates, cheapest first: the quadric's minimum (when it is
+        // defined and near the edge), the kept endpoint, the removed one's
+        // place, the midpoint; the first that folds no facet wins.
+        let mut candidates = [None; 4];
+        let pinned = e.is_locked(v) || e.is_feature_vertex(v) && !e.is_feature_vertex(u);
+        if pinned {
+            candidates[0] = Some(pv);
+        } else {
+            let mid = 0.5 * (pu + pv);
+            let near = |x: DVec3| x.distance(mid) <= pu.distance(pv);
+            candidates = [q.minimum().filter(|&x| near(x)), Some(pv), Some(pu), Some(mid)];
+            candidates[1..].sort_by(|a, b| {
+                let value = |x: &Option<DVec3>| x.map_or(f64::INFINITY, |x| q.value(x));
+                value(a).total_cmp(&value(b))
+            });
+        }
+        let p = candidates
+            .into_iter()
+            .flatten()
+            .find(|&x| e.collapse_is_geometrically_ok(g, x + self.centre, self.limits))?;
+        let cost = q.value(p) / q.area.max(f64::MIN_POSITIVE);
+        Some(Entry {
+            cost,
+            h: g,
+            p: p + self.centre,
+            stamps: [self.stamps[u as usize], self.stamps[v as usize]],
+        })
+    }
+}
+
+/// Whether the tail of `h` may go by collapsing `h`, as far as features and
+/// the boundary say (see `isotropic.rs`: the same rule).
+fn removable_along(edit: &EditMesh, h: u32) -> bool {
+    let u = edit.tail(h);
+    if edit.is_locked(u) {
+        return false;
+    }
+    if edit.is_feature_vertex(u) && !edit.is_feature(h) {
+        return false;
+    }
+    !(edit.is_boundary_vertex(u) && !edit.is_boundary_edge(h))
+}
+
+/// The quadric of every vertex of `edit`: its facets' planes weighted by
+/// area, plus the constraint planes of its feature edges.
+fn vertex_quadrics(edit: &EditMesh, centre: DVec3) -> Vec<Quadric> {
+    let mut q = vec![Quadric::default(); edit.positions.len()];
+    for f in 0..edit.facet_alive.len() as u32 {
+        if !edit.is_facet_alive(f) {
+            continue;
+        }
+        let [a, b, c] = edit.facet_vertices(f);
+        let (pa, pb, pc) = (edit.position(a) - centre, edit.position(b) - centre, edit.position(c) - centre);
+        let cross = (pb - pa).cross(pc - pa);
+        let area = 0.5 * cross.length();
+        let n = cross.normalize_or_zero();
+        if n == DVec3::ZERO {
+            continue;
+        }
+        let plane = Quadric::plane(n, pa, area, area);
+        for v in [a, b, c] {
+            q[v as usize] += plane;
+        }
+        for h in 3 * f..3 * f + 3 {
+            if !edit.is_feature(h) {
+                continue;
+            }
+            let (u, v) = (edit.tail(h), edit.head(h));
+            let (pu, pv) = (edit.position(u) - centre, edit.position(v) - centre);
+            let m = (pv - pu).cross(n).normalize_or_zero();
+            if m != DVec3::ZERO {
+                let w = CONSTRAINT_WEIGHT * (pv - pu).length_squared();
+                let constraint = Quadric::plane(m, pu, w, 0.0);
+                q[u as usize] += constraint;
+                q[v as usize] += constraint;
+            }
+        }
+    }
+    q
+}
+
+/// Decimates `mesh` (see the module docs); `progress` is told the facets
+/// removed so far and the number to remove.
+///
+/// # Errors
+/// [`RemeshError`] for bad options or a non-manifold or misoriented input
+/// (naming the edge or vertex).
+pub fn decimate(
+    mesh: &Mesh,
+    options: &DecimateOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Decimated, RemeshError> {
+    options.validate()?;
+    if mesh.facets().is_empty() {
+        return Err(RemeshError::Empty);
+    }
+    let measures = mesh.measures();
+    let diagonal = measures.bounding_box.map_or(0.0, |b| b.diagonal());
+    let centre = measures.bounding_box.map_or(DVec3::ZERO, |b| b.center());
+    let mut edit = EditMesh::from_mesh(mesh)?;
+    edit.mark_feature_edges(&options.features)?;
+    edit.lock_corners(false);
+    let before = mesh.facets().len();
+    let (target_facets, max_error) = match options.target {
+        DecimateTarget::Facets(n) => (n, f64::INFINITY),
+        DecimateTarget::Ratio(r) => ((r * before as f64).round() as usize, f64::INFINITY),
+        DecimateTarget::MaxError(e) => (0, e * diagonal),
+    };
+    let max_cost = max_error * max_error;
+    let mut run = Run {
+        quadrics: vertex_quadrics(&edit, centre),
+        stamps: (0..edit.positions.len() as u32).collect(),
+        next_stamp: edit.positions.len() as u32,
+        centre,
+        limits: &options.limits,
+        edit,
+    };
+    let mut heap: BinaryHeap<Entry> = run.edit.edges().filter_map(|h| run.price(h)).collect();
+    let (mut collapses, mut worst) = (0usize, 0.0f64);
+    let to_remove = before.saturating_sub(target_facets);
+    let mut stop = Stop::NoValidCollapse;
+    let mut reported = 0;
+    let mut around: Vec<u32> = Vec::new();
+    while let Some(entry) = heap.pop() {
+        if run.edit.facet_count() <= target_facets {
+            stop = Stop::Target;
+            break;
+        }
+        let h = entry.h;
+        if !run.edit.is_halfedge_alive(h) {
+            continue;
+        }
+        let (u, v) = (run.edit.tail(h), run.edit.head(h));
+        if entry.stamps != [run.stamps[u as usize], run.stamps[v as usize]] {
+            continue;
+        }
+        if entry.cost > max_cost {
+            stop = Stop::MaxError;
+            break;
+        }
+        if !removable_along(&run.edit, h)
+            || !run.edit.collapse_is_topologically_ok(h)
+            || !run.edit.collapse_is_geometrically_ok(h, entry.p, run.limits)
+        {
+            continue;
+        }
+        run.edit.collapse(h, entry.p);
+        collapses += 1;
+        worst = worst.max(entry.cost);
+        let merged = run.quadrics[u as usize] + run.quadrics[v as usize];
+        run.quadrics[v as usize] = merged;
+        run.stamps[v as usize] = run.next_stamp;
+        run.next_stamp += 1;
+        around.clear();
+        around.extend(run.edit.outgoing(v));
+        for &g in &around {
+            // Each edge at v, once: the outgoing half-edge, and the incoming
+            // boundary one.
+            for e in [g, prev(g)] {
+                if e == g || run.edit.is_boundary_edge(e) {
+                    if let Some(entry) = run.price(e) {
+                        heap.push(entry);
+                    }
+                }
+            }
+        }
+        let removed = before - run.edit.facet_count();
+        if removed >= reported + 1024 || removed >= to_remove {
+            reported = removed;
+            progress(removed.min(to_remove), to_remove);
+        }
+    }
+    if run.edit.facet_count() <= target_facets {
+        stop = Stop::Target;
+    }
+    let (out, map) = run.edit.to_mesh()?;
+    let tree = Bvh::new(mesh).map_err(|e| RemeshError::Tree(e.to_string()))?;
+    let h = hausdorff(mesh, &tree, &out)?;
+    let report = DecimateReport {
+        facets_before: before,
+        facets_after: out.facets().len(),
+        target_facets: if max_error.is_finite() { before } else { target_facets },
+        collapses,
+        stop,
+        max_collapse_error: if diagonal > 0.0 { worst.sqrt() / diagonal } else { 0.0 },
+        quality: Quality::of(&out, None),
+        hausdorff: h,
+        hausdorff_relative: if diagonal > 0.0 { h / diagonal } else { 0.0 },
+    };
+    Ok(Decimated { mesh: out, map, report })
+}

@@ -1,0 +1,342 @@
+//! Isotropic remeshing: Botsch & Kobbelt, "A remeshing approach to
+//! multiresolution modeling" (SGP 2004).
+//!
+//! Each of a fixed number of iterations splits the edges longer than 4/3 of
+//! the target length at their midpoints, collapses those shorter than 4/5
+//! of it (when no edge of the result is long), flips edges toward valence 6
+//! (4 on the boundary), and relaxes the vertices tangentially, projecting
+//! them back onto the input through its AABB tree. Feature polylines are
+//! split and collapsed only along themselves, and their corners never move
+//! (see `features.rs`). Every pass visits a snapshot of the edges, so every
+//! loop is bounded.
+
+use surface_bvh::Bvh;
+use surface_core::{Mesh, VertexMap};
+
+use crate::edit::EditMesh;
+use crate::ops::EditLimits;
+use crate::quality::{Quality, hausdorff};
+use crate::relax::relax;
+use crate::sizing::{AdaptiveSize, Sizing};
+use crate::{FeatureOptions, RemeshError};
+
+/// The target edge length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum EdgeLength {
+    /// A length in the mesh's units.
+    Absolute(f64),
+    /// A multiple of the input's mean edge length.
+    Relative(f64),
+}
+
+/// How to remesh.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RemeshOptions {
+    /// The target edge length.
+    pub edge_length: EdgeLength,
+    /// Which edges are kept as feature polylines.
+    pub features: FeatureOptions,
+    /// The number of split–collapse–flip–relax iterations.
+    pub iterations: usize,
+    /// Tangential relaxation steps per iteration.
+    pub relaxation_steps: usize,
+    /// A size from curvature instead of one length everywhere.
+    pub adaptive: Option<AdaptiveSize>,
+    /// The geometric limits of every edit.
+    pub limits: EditLimits,
+    /// The most facets the result may have; a target that would make more
+    /// is refused before any work.
+    pub max_facets: usize,
+}
+
+impl RemeshOptions {
+    /// The input's mean edge length everywhere, features sharper than 30°
+    /// and the boundary kept, 10 iterations of 3 relaxation steps.
+    pub const MEAN_EDGE: Self = Self {
+        edge_length: EdgeLength::Relative(1.0),
+        features: FeatureOptions::SHARP_30,
+        iterations: 10,
+        relaxation_steps: 3,
+        adaptive: None,
+        limits: EditLimits::DEFAULT,
+        max_facets: 50_000_000,
+    };
+
+    /// [`RemeshOptions::MEAN_EDGE`] at another target length.
+    #[must_use]
+    pub fn with_edge_length(edge_length: EdgeLength) -> Self {
+        Self {
+            edge_length,
+            ..Self::MEAN_EDGE
+        }
+    }
+
+    /// The options' own checks (the length's range needs the mesh).
+    fn validate(&self) -> Result<(), RemeshError> {
+        self.features.validate()?;
+        let bad = |option, requirement| Err(RemeshError::BadOption { option, requirement });
+        match self.edge_length {
+            EdgeLength::Absolute(l) | EdgeLength::Relative(l) if !(l.is_finite() && l > 0.0) => {
+                return bad("edge length", "finite and positive");
+            }
+            _ => {}
+        }
+        if self.iterations > 1000 || self.relaxation_steps > 1000 {
+            return bad("iterations and relaxation steps", "at most 1000");
+        }
+        if let Some(a) = &self.adaptive {
+            a.validate()?;
+        }
+        if !(self.limits.max_normal_turn > 0.0 && self.limits.max_normal_turn <= std::f64::consts::PI) {
+            return bad("maximum normal turn", "in (0, π] radians");
+        }
+        if !(0.0..1.0).contains(&self.limits.min_quality) {
+            return bad("minimum quality", "in [0, 1)");
+        }
+        Ok(())
+    }
+}
+
+/// What a remeshing did, and how good its result is.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct RemeshReport {
+    /// Facets before.
+    pub facets_before: usize,
+    /// Facets after.
+    pub facets_after: usize,
+    /// The target edge length, in the mesh's units.
+    pub target_length: f64,
+    /// Feature edges of the input (boundary and marked ones included).
+    pub feature_edges: usize,
+    /// Locked vertices (feature corners) of the input.
+    pub corners: usize,
+    /// Edge splits, collapses and flips performed, over all iterations.
+    pub splits: usize,
+    /// See `splits`.
+    pub collapses: usize,
+    /// See `splits`.
+    pub flips: usize,
+    /// Edge lengths and angles of the result, with the share of edges in
+    /// [0.8, 1.33] × the target.
+    pub quality: Quality,
+    /// The two-sided Hausdorff distance between input and result, measured
+    /// from the vertices of each to the other's surface.
+    pub hausdorff: f64,
+    /// `hausdorff` divided by the input's bounding-box diagonal.
+    pub hausdorff_relative: f64,
+}
+
+/// A remeshed mesh, the map of its vertices, and the report.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct Remeshed {
+    /// The result.
+    pub mesh: Mesh,
+    /// Where each input vertex went: kept corners and surviving vertices
+    /// map to their new index (moved, except corners), collapsed ones to
+    /// `None`; split vertices are [`VertexMap::created`].
+    pub map: VertexMap,
+    /// What was done, and the result's quality.
+    pub report: RemeshReport,
+}
+
+/// Counts of the edits of one run.
+#[derive(Clone, Copy, Debug, Default)]
+struct Counts {
+    /// Edge splits.
+    splits: usize,
+    /// Edge collapses.
+    collapses: usize,
+    /// Edge flips.
+    flips: usize,
+}
+
+/// Remeshes `mesh` toward edges of one length (or of the adaptive size),
+/// keeping its feature polylines; `progress` is told each finished
+/// iteration and the total.
+///
+/// # Errors
+/// [`RemeshError`] for bad options, a non-manifold or misoriented input
+/// (naming the edge or vertex), or a target that would make more than
+/// `max_facets` facets.
+pub fn remesh(
+    mesh: &Mesh,
+    options: &RemeshOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Remeshed, RemeshError> {
+    options.validate()?;
+    if mesh.facets().is_empty() {
+        return Err(RemeshError::Empty);
+    }
+    let mut edit = EditMesh::from_mesh(mesh)?;
+    let feature_edges = edit.mark_features(&options.features)?;
+    let corners = (0..edit.positions.len() as u32).filter(|&v| edit.is_locked(v)).count();
+    let mean = crate::quality::mean_edge_length(&edit);
+    let target = match options.edge_length {
+        EdgeLength::Absolute(l) => l,
+        EdgeLength::Relative(r) => r * mean,
+    };
+    let area: f64 = mesh.measures().area;
+    let expected = area / (3f64.sqrt() / 4.0 * target * target);
+    let smallest = options.adaptive.as_ref().map_or(1.0, |a| a.min_factor);
+    let expected_worst = expected / (smallest * smallest);
+    if !(expected_worst <= options.max_facets as f64) {
+        return Err(RemeshError::TooFine {
+            length: target * smallest,
+            expected: expected_worst,
+            limit: options.max_facets,
+        });
+    }
+    let tree = Bvh::new(mesh).map_err(|e| RemeshError::Tree(e.to_string()))?;
+    let mut sizing = Sizing::new(&edit, target, options.adaptive.as_ref());
+    let mut counts = Counts::default();
+    for iteration in 0..options.iterations {
+        counts.splits += split_long_edges(&mut edit, &mut sizing);
+        dbg_stats("split", &edit);
+        counts.collapses += collapse_short_edges(&mut edit, &sizing, &options.limits);
+        dbg_stats("collapse", &edit);
+        counts.flips += equalize_valences(&mut edit, &options.limits);
+        dbg_stats("flip", &edit);
+        relax(&mut edit, &mut sizing, mesh, &tree, options.relaxation_steps, &options.limits);
+        dbg_stats("relax", &edit);
+        debug_assert_eq!(edit.validate(), Ok(()));
+        progress(iteration + 1, options.iterations);
+    }
+    let (out, map) = edit.to_mesh()?;
+    let quality = Quality::of(&out, Some(target));
+    let h = hausdorff(mesh, &tree, &out)?;
+    let diagonal = mesh.measures().bounding_box.map_or(0.0, |b| b.diagonal());
+    let report = RemeshReport {
+        facets_before: mesh.facets().len(),
+        facets_after: out.facets().len(),
+        target_length: target,
+        feature_edges,
+        corners,
+        splits: counts.splits,
+        collapses: counts.collapses,
+        flips: counts.flips,
+        quality,
+        hausdorff: h,
+        hausdorff_relative: if diagonal > 0.0 { h / diagonal } else { 0.0 },
+    };
+    Ok(Remeshed { mesh: out, map, report })
+}
+
+/// Every edge as its two vertices: a snapshot that stays meaningful while
+/// edits reuse half-edge slots (an edit may move an edge to another slot).
+fn edge_pairs(edit: &EditMesh) -> Vec<[u32; 2]> {
+    edit.edges().map(|h| [edit.tail(h), edit.head(h)]).collect()
+}
+
+/// The most passes of splitting in one iteration: each pass halves every
+/// long edge, so 2⁴⁰ times the target is the longest edge it can bring
+/// down; longer ones stay long (and the facet limit bounds the work).
+const MAX_SPLIT_PASSES: usize = 40;
+
+/// Splits every edge longer than 4/3 of its target at its midpoint, again
+/// and again until none is (at most [`MAX_SPLIT_PASSES`] passes).
+fn split_long_edges(edit: &mut EditMesh, sizing: &mut Sizing) -> usize {
+    let mut splits = 0;
+    for _ in 0..MAX_SPLIT_PASSES {
+        let edges = edge_pairs(edit);
+        let before = splits;
+        for [a, b] in edges {
+            let Some(h) = edit.find_halfedge(a, b) else { continue };
+            let limit = 4.0 / 3.0 * sizing.edge_target(a, b);
+            if edit.edge_length(h) > limit {
+                let mid = 0.5 * (edit.position(a) + edit.position(b));
+                let m = edit.split(h, mid);
+                sizing.push_midpoint(m, a, b);
+                splits += 1;
+            }
+        }
+        if splits == before {
+            break;
+        }
+    }
+    splits
+}
+
+/// Whether the tail of `h` may be removed by collapsing `h`, as far as
+/// features and the boundary say: an unlocked tail, and along the edge's
+/// own polyline when the tail lies on one.
+fn collapse_respects_features(edit: &EditMesh, h: u32) -> bool {
+    let u = edit.tail(h);
+    if edit.is_locked(u) {
+        return false;
+    }
+    if edit.is_feature_vertex(u) && !edit.is_feature(h) {
+        return false;
+    }
+    !(edit.is_boundary_vertex(u) && !edit.is_boundary_edge(h))
+}
+
+/// Collapses the edges shorter than 4/5 of their target, where every edge
+/// of the result stays below 4/3 of its target; one pass over the edges.
+fn collapse_short_edges(edit: &mut EditMesh, sizing: &Sizing, limits: &EditLimits) -> usize {
+    let mut collapses = 0;
+    for [a, b] in edge_pairs(edit) {
+        let Some(h) = edit.find_halfedge(a, b) else { continue };
+        if edit.edge_length(h) >= 4.0 / 5.0 * sizing.edge_target(a, b) {
+            continue;
+        }
+        let reverse = edit.twin(h).unwrap_or(h);
+        let candidates = if reverse == h { [Some(h), None] } else { [Some(h), Some(reverse)] };
+        for g in candidates.into_iter().flatten() {
+            let (u, v) = (edit.tail(g), edit.head(g));
+            if !collapse_respects_features(edit, g) || !edit.collapse_is_topologically_ok(g) {
+                continue;
+            }
+            let p = edit.position(v);
+            let short = edit
+                .neighbours(u)
+                .all(|w| w == v || p.distance(edit.position(w)) <= 4.0 / 3.0 * sizing.edge_target(v, w));
+            if short && edit.collapse_is_geometrically_ok(g, p, limits) {
+                edit.collapse(g, p);
+                collapses += 1;
+                break;
+            }
+        }
+    }
+    collapses
+}
+
+/// The valence a vertex should have: 6 inside, 4 on the boundary.
+fn target_valence(edit: &EditMesh, v: u32) -> i64 {
+    if edit.is_boundary_vertex(v) { 4 } else { 6 }
+}
+
+/// Flips the non-feature interior edges whose flip brings the four
+/// vertices' valences nearer their targets; one pass over the edges.
+fn equalize_valences(edit: &mut EditMesh, limits: &EditLimits) -> usize {
+    let mut flips = 0;
+    for [a, b] in edge_pairs(edit) {
+        let Some(h) = edit.find_halfedge(a, b) else { continue };
+        if edit.is_feature(h) {
+            continue;
+        }
+        let Some(t) = edit.twin(h) else { continue };
+        let (a, b) = (edit.tail(h), edit.head(h));
+        let (c, d) = (edit.tail(crate::edit::prev(h)), edit.tail(crate::edit::prev(t)));
+        let deviation = |v: u32, change: i64| {
+            let d = edit.valence(v) as i64 + change - target_valence(edit, v);
+            d * d
+        };
+        let before = deviation(a, 0) + deviation(b, 0) + deviation(c, 0) + deviation(d, 0);
+        let after = deviation(a, -1) + deviation(b, -1) + deviation(c, 1) + deviation(d, 1);
+        if after < before && edit.flip_is_topologically_ok(h) && edit.flip_is_geometrically_ok(h, limits) {
+            edit.flip(h);
+            flips += 1;
+        }
+    }
+    flips
+}
+
+fn dbg_stats(what: &str, edit: &EditMesh) {
+    if std::env::var_os("REMESH_DEBUG").is_none() { return; }
+    let (mut mn, mut mx, mut n) = (f64::INFINITY, 0.0f64, 0);
+    for h in edit.edges() { let l = edit.edge_length(h); mn = mn.min(l); mx = mx.max(l); n += 1; }
+    eprintln!("{what}: facets {} edges {n} min {mn:.4} max {mx:.4}", edit.facet_count());
+}
