@@ -18,15 +18,21 @@ pub struct FeatureOptions {
     /// Edges whose two facets' normals differ by more than this angle, in
     /// degrees, are features; `None` detects none by angle.
     pub angle_degrees: Option<f64>,
+    /// Vertices where the surface comes to a point (tips, spikes, the
+    /// apex of a cone), with an angle defect `|2π − Σ angles|` above this
+    /// angle in degrees, are corners; `None` for none.
+    pub cone_degrees: Option<f64>,
     /// Edges the caller marks as features, as vertex pairs of the input (in
     /// either order).
     pub marked: Vec<[u32; 2]>,
 }
 
 impl FeatureOptions {
-    /// Edges sharper than 30°, and the boundary.
-    pub const SHARP_30: Self = Self {
-        angle_degrees: Some(30.0),
+    /// Edges whose facets meet at more than 45°, tips with an angle defect
+    /// above 45°, and the boundary.
+    pub const SHARP_45: Self = Self {
+        angle_degrees: Some(45.0),
+        cone_degrees: Some(45.0),
         marked: Vec::new(),
     };
 
@@ -34,6 +40,7 @@ impl FeatureOptions {
     /// marked edges only.
     pub const BOUNDARY_ONLY: Self = Self {
         angle_degrees: None,
+        cone_degrees: None,
         marked: Vec::new(),
     };
 
@@ -45,6 +52,14 @@ impl FeatureOptions {
             return Err(crate::RemeshError::BadOption {
                 option: "feature angle",
                 requirement: "between 0 and 180 degrees",
+            });
+        }
+        if let Some(a) = self.cone_degrees
+            && !(a.is_finite() && a >= 0.0)
+        {
+            return Err(crate::RemeshError::BadOption {
+                option: "cone angle",
+                requirement: "finite and ≥ 0 degrees",
             });
         }
         Ok(())
@@ -66,7 +81,31 @@ impl EditMesh {
     pub fn mark_features(&mut self, options: &FeatureOptions) -> Result<usize, crate::RemeshError> {
         let count = self.mark_feature_edges(options)?;
         self.lock_corners(true);
+        if let Some(cone) = options.cone_degrees {
+            self.lock_cones(cone.to_radians());
+        }
         Ok(count)
+    }
+
+    /// Locks the interior vertices whose angle defect exceeds `limit`
+    /// radians.
+    pub(crate) fn lock_cones(&mut self, limit: f64) {
+        for v in 0..self.positions.len() as u32 {
+            if !self.is_vertex_alive(v) || self.is_boundary_vertex(v) {
+                continue;
+            }
+            let p = self.position(v);
+            let total: f64 = self
+                .outgoing(v)
+                .map(|h| {
+                    let (b, c) = (self.position(self.head(h)), self.position(self.tail(crate::edit::prev(h))));
+                    (b - p).angle_between(c - p)
+                })
+                .sum();
+            if (std::f64::consts::TAU - total).abs() > limit {
+                self.set_locked(v, true);
+            }
+        }
     }
 
     /// Marks the feature edges `options` asks for, locking nothing; returns

@@ -15,7 +15,7 @@ use surface_core::{Mesh, VertexMap};
 
 use crate::edit::EditMesh;
 use crate::ops::EditLimits;
-use crate::quality::{Quality, hausdorff};
+use crate::quality::{Quality, hausdorff, smallest_angle_degrees};
 use crate::relax::relax;
 use crate::sizing::{AdaptiveSize, Sizing};
 use crate::{FeatureOptions, RemeshError};
@@ -51,15 +51,17 @@ pub struct RemeshOptions {
 }
 
 impl RemeshOptions {
-    /// The input's mean edge length everywhere, features sharper than 30°
-    /// and the boundary kept, 10 iterations of 3 relaxation steps.
+    /// The input's mean edge length everywhere; features sharper than 45°,
+    /// tips and the boundary kept ([`FeatureOptions::SHARP_45`]); 10
+    /// iterations of 3 relaxation steps; no operation moving the surface by
+    /// more than 0.2% of the box diagonal ([`EditLimits::REMESH`]).
     pub const MEAN_EDGE: Self = Self {
         edge_length: EdgeLength::Relative(1.0),
-        features: FeatureOptions::SHARP_30,
+        features: FeatureOptions::SHARP_45,
         iterations: 10,
         relaxation_steps: 3,
         adaptive: None,
-        limits: EditLimits::DEFAULT,
+        limits: EditLimits::REMESH,
         max_facets: 50_000_000,
     };
 
@@ -190,24 +192,32 @@ pub fn remesh(
         });
     }
     let tree = Bvh::new(mesh).map_err(|e| RemeshError::Tree(e.to_string()))?;
+    let diagonal = mesh.measures().bounding_box.map_or(0.0, |b| b.diagonal());
+    // The deviation in the mesh's units from here on.
+    let limits = EditLimits {
+        max_deviation: options.limits.max_deviation * diagonal,
+        ..options.limits
+    };
     let mut sizing = Sizing::new(&edit, target, options.adaptive.as_ref());
     let mut counts = Counts::default();
     for iteration in 0..options.iterations {
         counts.splits += split_long_edges(&mut edit, &mut sizing);
         dbg_stats("split", &edit);
-        counts.collapses += collapse_short_edges(&mut edit, &sizing, &options.limits);
+        counts.collapses += collapse_short_edges(&mut edit, &sizing, &limits);
         dbg_stats("collapse", &edit);
-        counts.flips += equalize_valences(&mut edit, &options.limits);
+        counts.flips += equalize_valences(&mut edit, &limits);
         dbg_stats("flip", &edit);
-        relax(&mut edit, &mut sizing, mesh, &tree, options.relaxation_steps, &options.limits);
+        relax(&mut edit, &mut sizing, mesh, &tree, options.relaxation_steps, &limits);
         dbg_stats("relax", &edit);
         debug_assert_eq!(edit.validate(), Ok(()));
         progress(iteration + 1, options.iterations);
     }
+    if std::env::var_os("NO_CAPS").is_none() {
+        counts.flips += improve_angles(&mut edit, &limits);
+    }
     let (out, map) = edit.to_mesh()?;
     let quality = Quality::of(&out, Some(target));
     let h = hausdorff(mesh, &tree, &out)?;
-    let diagonal = mesh.measures().bounding_box.map_or(0.0, |b| b.diagonal());
     let report = RemeshReport {
         facets_before: mesh.facets().len(),
         facets_after: out.facets().len(),
@@ -286,14 +296,28 @@ fn collapse_short_edges(edit: &mut EditMesh, sizing: &Sizing, limits: &EditLimit
         let candidates = if reverse == h { [Some(h), None] } else { [Some(h), Some(reverse)] };
         for g in candidates.into_iter().flatten() {
             let (u, v) = (edit.tail(g), edit.head(g));
-            if !collapse_respects_features(edit, g) || !edit.collapse_is_topologically_ok(g) {
+            if !collapse_respects_features(edit, g) { dbg_count(0); continue; }
+            if !edit.collapse_is_topologically_ok(g) {
+                dbg_count(1);
                 continue;
             }
-            let p = edit.position(v);
-            let short = edit
-                .neighbours(u)
-                .all(|w| w == v || p.distance(edit.position(w)) <= 4.0 / 3.0 * sizing.edge_target(v, w));
-            if short && edit.collapse_is_geometrically_ok(g, p, limits) {
+            // At the midpoint (as vcglib's remesher does: the new edges are
+            // shorter, so more collapses pass), unless the kept vertex is
+            // bound to a feature.
+            let bound = edit.is_locked(v) || edit.is_feature_vertex(v) && !edit.is_feature(g);
+            let p = if bound { edit.position(v) } else { 0.5 * (edit.position(u) + edit.position(v)) };
+            let short = edit.neighbours(u).chain(edit.neighbours(v)).all(|w| {
+                w == v || w == u || p.distance(edit.position(w)) <= 4.0 / 3.0 * sizing.edge_target(v, w)
+            });
+            let deviation = || {
+                edit.collapse_deviation(g, p, edit.position(u))
+                    .max(edit.collapse_deviation(g, p, edit.position(v)))
+            };
+            if !short { dbg_count(2); } else if !edit.collapse_is_geometrically_ok(g, p, limits) { dbg_count(3); } else if deviation() > limits.max_deviation { dbg_count(4); }
+            if short
+                && edit.collapse_is_geometrically_ok(g, p, limits)
+                && deviation() <= limits.max_deviation
+            {
                 edit.collapse(g, p);
                 collapses += 1;
                 break;
@@ -301,6 +325,41 @@ fn collapse_short_edges(edit: &mut EditMesh, sizing: &Sizing, limits: &EditLimit
         }
     }
     collapses
+}
+
+/// Flips the non-feature interior edges whose flip raises the smaller of
+/// the two facets' smallest angles (a local Delaunay criterion; PMP's
+/// remesher ends the same way, removing caps); a few passes, each over a
+/// snapshot of the edges.
+fn improve_angles(edit: &mut EditMesh, limits: &EditLimits) -> usize {
+    let mut flips = 0;
+    for _ in 0..3 {
+        let before = flips;
+        for [a, b] in edge_pairs(edit) {
+            let Some(h) = edit.find_halfedge(a, b) else { continue };
+            let Some(t) = edit.twin(h) else { continue };
+            if edit.is_feature(h) {
+                continue;
+            }
+            let (pa, pb) = (edit.position(a), edit.position(b));
+            let (c, d) = (edit.tail(crate::edit::prev(h)), edit.tail(crate::edit::prev(t)));
+            let (pc, pd) = (edit.position(c), edit.position(d));
+            let now = smallest_angle_degrees(pa, pb, pc).min(smallest_angle_degrees(pb, pa, pd));
+            let flipped = smallest_angle_degrees(pc, pa, pd).min(smallest_angle_degrees(pd, pb, pc));
+            if flipped > now + 1e-9
+                && edit.flip_is_topologically_ok(h)
+                && edit.flip_is_geometrically_ok(h, limits)
+                && edit.flip_deviation(h) <= limits.max_deviation
+            {
+                edit.flip(h);
+                flips += 1;
+            }
+        }
+        if flips == before {
+            break;
+        }
+    }
+    flips
 }
 
 /// The valence a vertex should have: 6 inside, 4 on the boundary.
@@ -326,7 +385,11 @@ fn equalize_valences(edit: &mut EditMesh, limits: &EditLimits) -> usize {
         };
         let before = deviation(a, 0) + deviation(b, 0) + deviation(c, 0) + deviation(d, 0);
         let after = deviation(a, -1) + deviation(b, -1) + deviation(c, 1) + deviation(d, 1);
-        if after < before && edit.flip_is_topologically_ok(h) && edit.flip_is_geometrically_ok(h, limits) {
+        if after < before
+            && edit.flip_is_topologically_ok(h)
+            && edit.flip_is_geometrically_ok(h, limits)
+            && edit.flip_deviation(h) <= limits.max_deviation
+        {
             edit.flip(h);
             flips += 1;
         }
@@ -340,3 +403,8 @@ fn dbg_stats(what: &str, edit: &EditMesh) {
     for h in edit.edges() { let l = edit.edge_length(h); mn = mn.min(l); mx = mx.max(l); n += 1; }
     eprintln!("{what}: facets {} edges {n} min {mn:.4} max {mx:.4}", edit.facet_count());
 }
+
+static COUNTS: [std::sync::atomic::AtomicUsize; 5] = [const { std::sync::atomic::AtomicUsize::new(0) }; 5];
+fn dbg_count(i: usize) { COUNTS[i].fetch_add(1, std::sync::atomic::Ordering::Relaxed); }
+/// debug
+pub fn dbg_counts() -> [usize; 5] { COUNTS.each_ref().map(|c| c.load(std::sync::atomic::Ordering::Relaxed)) }

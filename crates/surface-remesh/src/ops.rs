@@ -8,6 +8,7 @@
 //! checked on the facets the operation changes, nowhere else.
 
 use glam::DVec3;
+use surface_bvh::closest_point_on_triangle;
 
 use crate::edit::{EditMesh, NONE, next, prev};
 
@@ -29,6 +30,12 @@ pub struct EditLimits {
     /// A changed facet's [`triangle_quality`] must be at least this, or at
     /// least that of the worst facet it replaces.
     pub min_quality: f64,
+    /// The farthest an operation may move the surface, as a share of the
+    /// bounding-box diagonal: the points it takes off the surface (a
+    /// collapsed vertex, a flipped edge's midpoint, a relaxed vertex's old
+    /// place) must lie this near the facets that replace them. Infinite
+    /// for no check.
+    pub max_deviation: f64,
 }
 
 impl EditLimits {
@@ -38,6 +45,15 @@ impl EditLimits {
     pub const DEFAULT: Self = Self {
         max_normal_turn: std::f64::consts::FRAC_PI_3,
         min_quality: 0.05,
+        max_deviation: f64::INFINITY,
+    };
+
+    /// [`EditLimits::DEFAULT`], and the surface moves by at most 0.2% of
+    /// the bounding-box diagonal per operation (what a remeshing uses, so
+    /// that tips and ridges survive).
+    pub const REMESH: Self = Self {
+        max_deviation: 2e-3,
+        ..Self::DEFAULT
     };
 }
 
@@ -152,6 +168,45 @@ impl EditMesh {
         }
         // A closed tetrahedron has nothing left to collapse.
         !(self.valence(u) <= 3 && self.valence(v) <= 3 && t != NONE)
+    }
+
+    /// The distance from `point` to the nearest facet around `u` or `v`
+    /// once the edge of `h` (tail `u`, head `v`) has collapsed to `p`.
+    #[must_use]
+    pub fn collapse_deviation(&self, h: u32, p: DVec3, point: DVec3) -> f64 {
+        let (u, v) = (self.tail(h), self.head(h));
+        let mut best = f64::INFINITY;
+        for (w, other) in [(u, v), (v, u)] {
+            self.for_each_moved_facet(w, other, |mesh, g| {
+                let (b, c) = (mesh.position(mesh.head(g)), mesh.position(mesh.tail(prev(g))));
+                best = best.min(closest_point_on_triangle(point, [p, b, c]).squared_distance);
+            });
+        }
+        best.sqrt()
+    }
+
+    /// The distance from `point` to the nearest facet around `v` once `v`
+    /// has moved to `p`.
+    #[must_use]
+    pub fn move_deviation(&self, v: u32, p: DVec3, point: DVec3) -> f64 {
+        let mut best = f64::INFINITY;
+        for g in self.outgoing(v) {
+            let (b, c) = (self.position(self.head(g)), self.position(self.tail(prev(g))));
+            best = best.min(closest_point_on_triangle(point, [p, b, c]).squared_distance);
+        }
+        best.sqrt()
+    }
+
+    /// The distance from the midpoint of the edge of `h` to the two facets
+    /// that a flip of it would make.
+    #[must_use]
+    pub fn flip_deviation(&self, h: u32) -> f64 {
+        let t = self.twin[h as usize];
+        let (a, b) = (self.position(self.tail(h)), self.position(self.head(h)));
+        let (c, d) = (self.position(self.tail(prev(h))), self.position(self.tail(prev(t))));
+        let m = 0.5 * (a + b);
+        let first = closest_point_on_triangle(m, [c, a, d]).squared_distance;
+        first.min(closest_point_on_triangle(m, [d, b, c]).squared_distance).sqrt()
     }
 
     /// Whether moving `u` to `p` after collapsing `h` (tail `u`, head `v`)

@@ -1,8 +1,8 @@
 //! Tangential relaxation with projection onto the input (the smoothing step
 //! of Botsch & Kobbelt 2004).
 //!
-//! Each step moves every free vertex toward the centroid of its neighbours,
-//! within its tangent plane, and then to the closest point of the input
+//! Each step moves every free vertex toward the area-weighted centroid of
+//! its facets (as PMP's remesher does), within its tangent plane, and then to the closest point of the input
 //! surface (surface-bvh's exact closest point). A vertex inside a feature
 //! polyline moves to the midpoint of its two polyline neighbours, which
 //! stays on the straight piece of input polyline they lie on; corners stay.
@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use surface_bvh::Bvh;
 use surface_core::Mesh;
 
-use crate::edit::EditMesh;
+use crate::edit::{EditMesh, prev};
 use crate::ops::EditLimits;
 use crate::sizing::Sizing;
 
@@ -77,15 +77,18 @@ fn target(edit: &EditMesh, tree: &Bvh, v: u32) -> Target {
             _ => Target::Stay,
         };
     }
-    let (mut sum, mut count) = (DVec3::ZERO, 0usize);
-    for w in edit.neighbours(v) {
-        sum += edit.position(w);
-        count += 1;
+    // The area-weighted centroid of the facets around v.
+    let (mut sum, mut weight) = (DVec3::ZERO, 0.0);
+    for h in edit.outgoing(v) {
+        let (b, c) = (edit.position(edit.head(h)), edit.position(edit.tail(prev(h))));
+        let area = (b - p).cross(c - p).length();
+        sum += area * (p + b + c) / 3.0;
+        weight += area;
     }
-    if count == 0 {
+    if !(weight > 0.0) {
         return Target::Stay;
     }
-    let d = sum / count as f64 - p;
+    let d = sum / weight - p;
     let n = edit.vertex_normal(v);
     let q = p + d - n * d.dot(n);
     match tree.closest_point(q) {
@@ -94,7 +97,10 @@ fn target(edit: &EditMesh, tree: &Bvh, v: u32) -> Target {
     }
 }
 
-/// Whether moving `v` to `q` keeps every facet around it acceptable.
+/// Whether moving `v` to `q` keeps every facet around it acceptable, and
+/// its old place near the facets around it (`limits.max_deviation` is in
+/// the mesh's units here).
 fn move_is_ok(edit: &EditMesh, v: u32, q: DVec3, limits: &EditLimits) -> bool {
     edit.outgoing(v).all(|h| edit.facet_survives_move(h, v, q, limits))
+        && (std::env::var_os("NO_RELAX_DEV").is_some() || limits.max_deviation.is_infinite() || edit.move_deviation(v, q, edit.position(v)) <= limits.max_deviation)
 }

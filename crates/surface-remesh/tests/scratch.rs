@@ -45,3 +45,28 @@ fn decimate_bunny_check() {
     for (i, p) in d.mesh.positions().iter().enumerate() { let dd = tree.closest_point(*p).unwrap().distance; if dd > worst.0 { worst = (dd, i); } }
     eprintln!("worst out vertex {:?} at {:?}", worst, d.mesh.positions()[worst.1]);
 }
+#[test]
+fn worst_input_vertex() {
+    let stl = surface_core::read_stl("../../fixtures/bunny.stl", surface_core::ReadOptions::STRICT).unwrap();
+    let mesh = Mesh::from_stl(&stl, &surface_core::WeldOptions::EXACT).unwrap();
+    let mut o = RemeshOptions::MEAN_EDGE;
+    o.features.angle_degrees = None;
+    o.features.cone_degrees = Some(30.0);
+    o.limits.max_deviation = 0.004;
+    let r = remesh(&mesh, &o, &mut |_, _| {}).unwrap();
+    let out_tree = surface_bvh::Bvh::new(&r.mesh).unwrap();
+    let e = EditMesh::from_mesh(&mesh).unwrap();
+    let mut d: Vec<(f64, usize)> = mesh.positions().iter().enumerate().map(|(i, p)| (out_tree.closest_point(*p).unwrap().distance, i)).collect();
+    d.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let in_tree = surface_bvh::Bvh::new(&mesh).unwrap();
+    let worst_out = r.mesh.positions().iter().map(|p| in_tree.closest_point(*p).unwrap().distance).fold(0.0, f64::max);
+    eprintln!("vertex worst output->input {worst_out:.4} ({:.4} of diag)", worst_out / 15.76);
+    for &(dist, i) in &d[..8] {
+        let v = i as u32; let p = e.position(v);
+        let mut ang = 0.0; for h in e.outgoing(v) { let b = e.position(e.head(h)); let c = e.position(e.tail(e.outgoing(v).find(|_| true).map(|_| h).unwrap())); let _ = c; let _ = b; }
+        for h in e.outgoing(v) { let b = e.position(e.head(h)) - p; let nxt = e.neighbours(v).collect::<Vec<_>>(); let _ = nxt; let _ = b; }
+        let nb: Vec<u32> = e.neighbours(v).collect();
+        for k in 0..nb.len() { let a = e.position(nb[k]) - p; let b = e.position(nb[(k + 1) % nb.len()]) - p; ang += a.angle_between(b); }
+        eprintln!("vertex {i} dist {dist:.4} ({:.4} of diag) defect {:.1} deg valence {}", dist / 15.76, (std::f64::consts::TAU - ang).to_degrees(), nb.len());
+    }
+}
