@@ -11,6 +11,8 @@ fn main() {
     let mut o = RemeshOptions::MEAN_EDGE;
     o.features.angle_degrees = angle;
     o.relaxation_steps = steps;
+    if std::env::var_os("NO_GRADE").is_some() { o.grading = None; }
+    if let Some(g) = std::env::var("GRADE").ok().and_then(|g| g.parse().ok()) { o.grading = Some(g); }
     o.features.cone_degrees = args.get(6).and_then(|a| a.parse().ok()).or(Some(45.0));
     if let Some(d) = args.get(5).and_then(|a| a.parse::<f64>().ok()) { o.limits.max_deviation = d; }
     let t = std::time::Instant::now();
@@ -20,9 +22,11 @@ fn main() {
         }
         Err(e) => println!("remesh error {e}"),
     }
-    eprintln!("refusals features/topo/long/geo/dev {:?}", dbg_counts());
     let t = std::time::Instant::now();
-    match decimate(&mesh, &DecimateOptions::to(DecimateTarget::Ratio(0.1)), &mut |_, _| {}) {
+    let mut dopt = DecimateOptions::to(DecimateTarget::Ratio(0.1));
+    if let Some(q) = std::env::var("QFLOOR").ok().and_then(|g| g.parse().ok()) { dopt.limits.min_quality = q; }
+    if let Some(q) = std::env::var("TURN").ok().and_then(|g| g.parse::<f64>().ok()) { dopt.limits.max_normal_turn = q.to_radians(); }
+    match decimate(&mesh, &dopt, &mut |_, _| {}) {
         Ok(d) => println!("decimate {:?} facets {} H {:.5} ge30 {:.3} stop {:?}", t.elapsed(), d.report.facets_after, d.report.hausdorff_relative, d.report.quality.min_angle_at_least_30, d.report.stop),
         Err(e) => println!("decimate error {e}"),
     }

@@ -1,10 +1,12 @@
 //! Quadric decimation: Garland & Heckbert, "Surface simplification using
 //! quadric error metrics" (SIGGRAPH 1997), on an [`EditMesh`].
 //!
-//! Each vertex carries the area-weighted quadric of its facets' planes;
-//! boundary and feature edges add, for each facet along them, a heavily
-//! weighted plane through the edge perpendicular to the facet, so that
-//! outlines and creases stay where they were. Every edge's collapse is
+//! Each vertex carries the quadric of its facets' planes, one weight per
+//! plane as in the paper (measured on the corpus, area weights gave larger
+//! Hausdorff distances on scans); boundary and feature edges add, for each
+//! facet along them, a heavily weighted plane through the edge
+//! perpendicular to the facet, so that outlines and creases stay where
+//! they were. Every edge's collapse is
 //! priced at the point that minimises the summed quadric (or, when that
 //! point is ill-defined, the best of the two endpoints and the midpoint),
 //! and collapses are taken cheapest first from a binary heap with lazy
@@ -46,21 +48,26 @@ pub enum DecimateTarget {
 pub struct DecimateOptions {
     /// When to stop.
     pub target: DecimateTarget,
-    /// Which edges are features (the boundary always is): kept as
-    /// polylines, their branch points locked.
+    /// Which edges are features (the boundary always is): they add
+    /// constraint planes to their vertices' quadrics. Cone vertices are
+    /// locked.
     pub features: FeatureOptions,
     /// The geometric limits of every collapse.
     pub limits: EditLimits,
 }
 
 impl DecimateOptions {
-    /// Down to `target`, keeping the boundary; no features by angle
-    /// (quadrics keep sharp creases by themselves).
+    /// Down to `target`, keeping the boundary and creases sharper than 70°
+    /// by constraint planes.
     #[must_use]
     pub fn to(target: DecimateTarget) -> Self {
         Self {
             target,
-            features: FeatureOptions::BOUNDARY_ONLY,
+            features: FeatureOptions {
+                angle_degrees: Some(70.0),
+                cone_degrees: None,
+                marked: Vec::new(),
+            },
             limits: EditLimits::DEFAULT,
         }
     }
@@ -128,9 +135,10 @@ pub struct Decimated {
     pub report: DecimateReport,
 }
 
-/// The weight of a boundary or feature constraint plane, per squared unit
-/// of edge length.
-const CONSTRAINT_WEIGHT: f64 = 100.0;
+/// The weight of a boundary or feature constraint plane, against 1 for a
+/// facet's plane (measured on the corpus: 50 keeps the creases of CAD parts
+/// without stiffening scans).
+const CONSTRAINT_WEIGHT: f64 = 50.0;
 
 /// A priced collapse in the heap.
 #[derive(Clone, Copy, Debug)]
@@ -202,7 +210,7 @@ impl Run<'_> {
         // defined and near the edge), the kept endpoint, the removed one's
         // place, the midpoint; the first that folds no facet wins.
         let mut candidates = [None; 4];
-        let pinned = e.is_locked(v) || e.is_feature_vertex(v) && !e.is_feature_vertex(u);
+        let pinned = e.is_locked(v);
         if pinned {
             candidates[0] = Some(pv);
         } else {
@@ -228,14 +236,12 @@ impl Run<'_> {
     }
 }
 
-/// Whether the tail of `h` may go by collapsing `h`, as far as features and
-/// the boundary say (see `isotropic.rs`: the same rule).
+/// Whether the tail of `h` may go by collapsing `h`: an unlocked vertex,
+/// and along the boundary when it is on it (so the boundary stays one
+/// curve). Features are kept by their quadrics alone.
 fn removable_along(edit: &EditMesh, h: u32) -> bool {
     let u = edit.tail(h);
     if edit.is_locked(u) {
-        return false;
-    }
-    if edit.is_feature_vertex(u) && !edit.is_feature(h) {
         return false;
     }
     !(edit.is_boundary_vertex(u) && !edit.is_boundary_edge(h))
@@ -251,13 +257,11 @@ fn vertex_quadrics(edit: &EditMesh, centre: DVec3) -> Vec<Quadric> {
         }
         let [a, b, c] = edit.facet_vertices(f);
         let (pa, pb, pc) = (edit.position(a) - centre, edit.position(b) - centre, edit.position(c) - centre);
-        let cross = (pb - pa).cross(pc - pa);
-        let area = 0.5 * cross.length();
-        let n = cross.normalize_or_zero();
+        let n = (pb - pa).cross(pc - pa).normalize_or_zero();
         if n == DVec3::ZERO {
             continue;
         }
-        let plane = Quadric::plane(n, pa, area, area);
+        let plane = Quadric::plane(n, pa, 1.0, 1.0);
         for v in [a, b, c] {
             q[v as usize] += plane;
         }
@@ -269,7 +273,7 @@ fn vertex_quadrics(edit: &EditMesh, centre: DVec3) -> Vec<Quadric> {
             let (pu, pv) = (edit.position(u) - centre, edit.position(v) - centre);
             let m = (pv - pu).cross(n).normalize_or_zero();
             if m != DVec3::ZERO {
-                let w = CONSTRAINT_WEIGHT * (pv - pu).length_squared();
+                let w = CONSTRAINT_WEIGHT;
                 let constraint = Quadric::plane(m, pu, w, 0.0);
                 q[u as usize] += constraint;
                 q[v as usize] += constraint;
@@ -299,7 +303,9 @@ pub fn decimate(
     let centre = measures.bounding_box.map_or(DVec3::ZERO, |b| b.center());
     let mut edit = EditMesh::from_mesh(mesh)?;
     edit.mark_feature_edges(&options.features)?;
-    edit.lock_corners(false);
+    if let Some(cone) = options.features.cone_degrees {
+        edit.lock_cones(cone.to_radians());
+    }
     let before = mesh.facets().len();
     let (target_facets, max_error) = match options.target {
         DecimateTarget::Facets(n) => (n, f64::INFINITY),

@@ -43,6 +43,12 @@ pub struct RemeshOptions {
     pub relaxation_steps: usize,
     /// A size from curvature instead of one length everywhere.
     pub adaptive: Option<AdaptiveSize>,
+    /// Near a feature edge that must stay (both ends are corners) and is
+    /// shorter than the target, the size is that edge's length, growing
+    /// with the distance from it at this rate (0.5: by half the distance),
+    /// so that the facets along it keep their angles; `None` for one size
+    /// everywhere.
+    pub grading: Option<f64>,
     /// The geometric limits of every edit.
     pub limits: EditLimits,
     /// The most facets the result may have; a target that would make more
@@ -61,6 +67,7 @@ impl RemeshOptions {
         iterations: 10,
         relaxation_steps: 3,
         adaptive: None,
+        grading: None,
         limits: EditLimits::REMESH,
         max_facets: 50_000_000,
     };
@@ -86,6 +93,11 @@ impl RemeshOptions {
         }
         if self.iterations > 1000 || self.relaxation_steps > 1000 {
             return bad("iterations and relaxation steps", "at most 1000");
+        }
+        if let Some(g) = self.grading
+            && !(g.is_finite() && g > 0.0)
+        {
+            return bad("grading", "finite and positive");
         }
         if let Some(a) = &self.adaptive {
             a.validate()?;
@@ -198,23 +210,17 @@ pub fn remesh(
         max_deviation: options.limits.max_deviation * diagonal,
         ..options.limits
     };
-    let mut sizing = Sizing::new(&edit, target, options.adaptive.as_ref());
+    let mut sizing = Sizing::new(&edit, target, options.adaptive.as_ref(), options.grading);
     let mut counts = Counts::default();
     for iteration in 0..options.iterations {
         counts.splits += split_long_edges(&mut edit, &mut sizing);
-        dbg_stats("split", &edit);
         counts.collapses += collapse_short_edges(&mut edit, &sizing, &limits);
-        dbg_stats("collapse", &edit);
         counts.flips += equalize_valences(&mut edit, &limits);
-        dbg_stats("flip", &edit);
         relax(&mut edit, &mut sizing, mesh, &tree, options.relaxation_steps, &limits);
-        dbg_stats("relax", &edit);
         debug_assert_eq!(edit.validate(), Ok(()));
         progress(iteration + 1, options.iterations);
     }
-    if std::env::var_os("NO_CAPS").is_none() {
-        counts.flips += improve_angles(&mut edit, &limits);
-    }
+    counts.flips += improve_angles(&mut edit, &limits);
     let (out, map) = edit.to_mesh()?;
     let quality = Quality::of(&out, Some(target));
     let h = hausdorff(mesh, &tree, &out)?;
@@ -296,9 +302,7 @@ fn collapse_short_edges(edit: &mut EditMesh, sizing: &Sizing, limits: &EditLimit
         let candidates = if reverse == h { [Some(h), None] } else { [Some(h), Some(reverse)] };
         for g in candidates.into_iter().flatten() {
             let (u, v) = (edit.tail(g), edit.head(g));
-            if !collapse_respects_features(edit, g) { dbg_count(0); continue; }
-            if !edit.collapse_is_topologically_ok(g) {
-                dbg_count(1);
+            if !collapse_respects_features(edit, g) || !edit.collapse_is_topologically_ok(g) {
                 continue;
             }
             // At the midpoint (as vcglib's remesher does: the new edges are
@@ -313,7 +317,6 @@ fn collapse_short_edges(edit: &mut EditMesh, sizing: &Sizing, limits: &EditLimit
                 edit.collapse_deviation(g, p, edit.position(u))
                     .max(edit.collapse_deviation(g, p, edit.position(v)))
             };
-            if !short { dbg_count(2); } else if !edit.collapse_is_geometrically_ok(g, p, limits) { dbg_count(3); } else if deviation() > limits.max_deviation { dbg_count(4); }
             if short
                 && edit.collapse_is_geometrically_ok(g, p, limits)
                 && deviation() <= limits.max_deviation
@@ -396,15 +399,3 @@ fn equalize_valences(edit: &mut EditMesh, limits: &EditLimits) -> usize {
     }
     flips
 }
-
-fn dbg_stats(what: &str, edit: &EditMesh) {
-    if std::env::var_os("REMESH_DEBUG").is_none() { return; }
-    let (mut mn, mut mx, mut n) = (f64::INFINITY, 0.0f64, 0);
-    for h in edit.edges() { let l = edit.edge_length(h); mn = mn.min(l); mx = mx.max(l); n += 1; }
-    eprintln!("{what}: facets {} edges {n} min {mn:.4} max {mx:.4}", edit.facet_count());
-}
-
-static COUNTS: [std::sync::atomic::AtomicUsize; 5] = [const { std::sync::atomic::AtomicUsize::new(0) }; 5];
-fn dbg_count(i: usize) { COUNTS[i].fetch_add(1, std::sync::atomic::Ordering::Relaxed); }
-/// debug
-pub fn dbg_counts() -> [usize; 5] { COUNTS.each_ref().map(|c| c.load(std::sync::atomic::Ordering::Relaxed)) }

@@ -56,7 +56,7 @@ pub use decimate::{DecimateOptions, DecimateReport, DecimateTarget, Decimated, d
 pub use edit::{EditMesh, Outgoing};
 pub use error::RemeshError;
 pub use features::FeatureOptions;
-pub use isotropic::{dbg_counts, EdgeLength, RemeshOptions, RemeshReport, Remeshed, remesh};
+pub use isotropic::{EdgeLength, RemeshOptions, RemeshReport, Remeshed, remesh};
 pub use ops::{EditLimits, triangle_quality};
 pub use quality::{Quality, hausdorff, smallest_angle_degrees};
 pub use sizing::AdaptiveSize;

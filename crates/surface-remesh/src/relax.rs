@@ -102,5 +102,5 @@ fn target(edit: &EditMesh, tree: &Bvh, v: u32) -> Target {
 /// the mesh's units here).
 fn move_is_ok(edit: &EditMesh, v: u32, q: DVec3, limits: &EditLimits) -> bool {
     edit.outgoing(v).all(|h| edit.facet_survives_move(h, v, q, limits))
-        && (std::env::var_os("NO_RELAX_DEV").is_some() || limits.max_deviation.is_infinite() || edit.move_deviation(v, q, edit.position(v)) <= limits.max_deviation)
+        && (limits.max_deviation.is_infinite() || edit.move_deviation(v, q, edit.position(v)) <= limits.max_deviation)
 }

@@ -10,6 +10,9 @@
 //! curvature and the angle defect, averaged once over each vertex's
 //! neighbours; feature vertices take their non-feature neighbours' value.
 
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
 use glam::DVec3;
 use surface_core::Mesh;
 
@@ -72,22 +75,30 @@ pub(crate) struct Sizing {
 }
 
 impl Sizing {
-    /// The sizing of `edit` (still the input) for `target`.
-    pub(crate) fn new(edit: &EditMesh, target: f64, adaptive: Option<&AdaptiveSize>) -> Self {
-        let Some(a) = adaptive else {
+    /// The sizing of `edit` (still the input, its corners locked) for
+    /// `target`, graded away from short fixed feature edges by `grading`
+    /// when given.
+    pub(crate) fn new(edit: &EditMesh, target: f64, adaptive: Option<&AdaptiveSize>, grading: Option<f64>) -> Self {
+        let n = edit.positions.len();
+        let mut size = match adaptive {
+            Some(a) => {
+                let tolerance = a.tolerance_factor * target;
+                let (lo, hi) = (a.min_factor * target, a.max_factor * target);
+                max_curvature(edit)
+                    .iter()
+                    .map(|&k| if k > 0.0 { (8.0 * tolerance / k).sqrt().clamp(lo, hi) } else { hi })
+                    .collect()
+            }
+            None => vec![target; n],
+        };
+        let forced = grading.is_some_and(|g| grade_from_fixed_edges(edit, &mut size, g));
+        if adaptive.is_none() && !forced {
             return Self {
                 uniform: Some(target),
                 size: Vec::new(),
                 input_size: Vec::new(),
             };
-        };
-        let kappa = max_curvature(edit);
-        let tolerance = a.tolerance_factor * target;
-        let (lo, hi) = (a.min_factor * target, a.max_factor * target);
-        let size: Vec<f64> = kappa
-            .iter()
-            .map(|&k| if k > 0.0 { (8.0 * tolerance / k).sqrt().clamp(lo, hi) } else { hi })
-            .collect();
+        }
         Self {
             uniform: None,
             input_size: size.clone(),
@@ -122,6 +133,61 @@ impl Sizing {
         let w = barycentric(point, p[a as usize], p[b as usize], p[c as usize]);
         let s = &self.input_size;
         self.size[v as usize] = w[0] * s[a as usize] + w[1] * s[b as usize] + w[2] * s[c as usize];
+    }
+}
+
+/// Lowers `size` near the feature edges that cannot change (both ends
+/// locked) and are shorter than the size there: such an edge forces its
+/// length on the facets along it, so the size grows from it by `grading`
+/// times the distance (a multi-source Dijkstra over the edges), and the
+/// facets between a short fixed edge and the target size keep their
+/// angles. Returns whether any size was lowered.
+fn grade_from_fixed_edges(edit: &EditMesh, size: &mut [f64], grading: f64) -> bool {
+    let mut heap = BinaryHeap::new();
+    for h in edit.edges() {
+        let (a, b) = (edit.tail(h), edit.head(h));
+        if edit.is_feature(h) && edit.is_locked(a) && edit.is_locked(b) {
+            let l = edit.edge_length(h);
+            for v in [a, b] {
+                if l < size[v as usize] {
+                    size[v as usize] = l;
+                    heap.push(Reverse((Key(l), v)));
+                }
+            }
+        }
+    }
+    let lowered = !heap.is_empty();
+    while let Some(Reverse((Key(s), v))) = heap.pop() {
+        if s > size[v as usize] {
+            continue;
+        }
+        let p = edit.position(v);
+        for w in edit.neighbours(v) {
+            let candidate = s + grading * p.distance(edit.position(w));
+            if candidate < size[w as usize] {
+                size[w as usize] = candidate;
+                heap.push(Reverse((Key(candidate), w)));
+            }
+        }
+    }
+    lowered
+}
+
+/// An `f64` ordered by `total_cmp`, for the heap.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Key(f64);
+
+impl Eq for Key {}
+
+impl PartialOrd for Key {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+impl Ord for Key {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&o.0)
     }
 }
 
