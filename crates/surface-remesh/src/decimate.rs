@@ -17,13 +17,13 @@
 //! deterministic.
 
 use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 
 use glam::DVec3;
 use surface_bvh::Bvh;
 use surface_core::{Mesh, VertexMap};
 
 use crate::edit::{EditMesh, prev};
+use crate::heap::QuadHeap;
 use crate::ops::EditLimits;
 use crate::quadric::Quadric;
 use crate::quality::{Quality, hausdorff};
@@ -140,18 +140,22 @@ pub struct Decimated {
 /// without stiffening scans).
 const CONSTRAINT_WEIGHT: f64 = 50.0;
 
-/// A priced collapse in the heap.
+/// A priced collapse in the heap: 16 bytes, since heap operations are much
+/// of a run's time (the position is priced again when the entry comes up).
 #[derive(Clone, Copy, Debug)]
 struct Entry {
     /// Mean squared plane distance of the collapse.
     cost: f64,
     /// The half-edge to collapse (its tail is removed).
     h: u32,
-    /// Where the kept vertex goes.
-    p: DVec3,
-    /// The versions of the tail and head when priced.
-    stamps: [u32; 2],
+    /// The run's clock when priced (the low 31 bits: the entry is stale once
+    /// either end has changed since), and in the top bit whether the price
+    /// is of a position checked against fold-overs.
+    priced_at: u32,
 }
+
+/// The bit of [`Entry::priced_at`] that marks a checked price.
+const CHECKED: u32 = 1 << 31;
 
 impl PartialEq for Entry {
     fn eq(&self, o: &Self) -> bool {
@@ -177,11 +181,10 @@ struct Run<'a> {
     edit: EditMesh,
     /// Per vertex, its quadric (relative to `centre`).
     quadrics: Vec<Quadric>,
-    /// Per vertex, a value no other vertex has had, renewed whenever it
-    /// moves or its quadric changes.
-    stamps: Vec<u32>,
-    /// The next stamp to hand out.
-    next_stamp: u32,
+    /// Per vertex, the clock when it last moved or its quadric changed.
+    changed_at: Vec<u32>,
+    /// Advanced by every collapse.
+    clock: u32,
     /// Coordinates are taken relative to this point in the quadrics.
     centre: DVec3,
     /// The limits of every collapse.
@@ -190,8 +193,9 @@ struct Run<'a> {
 
 impl Run<'_> {
     /// The best collapse of the edge of `h`, in whichever direction the
-    /// features allow (the lower-numbered vertex kept when both do).
-    fn price(&self, h: u32) -> Option<Entry> {
+    /// features allow (the lower-numbered vertex kept when both do); with
+    /// `checked`, the best whose position folds no facet.
+    fn price(&self, h: u32, checked: bool) -> Option<(Entry, DVec3)> {
         let e = &self.edit;
         // A collapse removes its half-edge's tail; a boundary edge has one
         // half-edge, so one direction only.
@@ -222,17 +226,23 @@ impl Run<'_> {
                 value(a).total_cmp(&value(b))
             });
         }
-        let p = candidates
-            .into_iter()
-            .flatten()
-            .find(|&x| e.collapse_is_geometrically_ok(g, x + self.centre, self.limits))?;
+        // Unchecked, the cheapest candidate; the check is made when the entry
+        // comes up, and a refused one is priced again, checked.
+        let p = if checked {
+            candidates
+                .into_iter()
+                .flatten()
+                .find(|&x| e.collapse_is_geometrically_ok(g, x + self.centre, self.limits))?
+        } else {
+            candidates.into_iter().flatten().next()?
+        };
         let cost = q.value(p) / q.area.max(f64::MIN_POSITIVE);
-        Some(Entry {
+        let entry = Entry {
             cost,
             h: g,
-            p: p + self.centre,
-            stamps: [self.stamps[u as usize], self.stamps[v as usize]],
-        })
+            priced_at: self.clock | if checked { CHECKED } else { 0 },
+        };
+        Some((entry, p + self.centre))
     }
 }
 
@@ -315,13 +325,14 @@ pub fn decimate(
     let max_cost = max_error * max_error;
     let mut run = Run {
         quadrics: vertex_quadrics(&edit, centre),
-        stamps: (0..edit.positions.len() as u32).collect(),
-        next_stamp: edit.positions.len() as u32,
+        changed_at: vec![0; edit.positions.len()],
+        clock: 1,
+        // (The clock stays below the checked bit: one tick per collapse.)
         centre,
         limits: &options.limits,
         edit,
     };
-    let mut heap: BinaryHeap<Entry> = run.edit.edges().filter_map(|h| run.price(h)).collect();
+    let mut heap = QuadHeap::from_vec(run.edit.edges().filter_map(|h| run.price(h, false)).map(|(e, _)| e).collect());
     let (mut collapses, mut worst) = (0usize, 0.0f64);
     let to_remove = before.saturating_sub(target_facets);
     let mut stop = Stop::NoValidCollapse;
@@ -337,26 +348,33 @@ pub fn decimate(
             continue;
         }
         let (u, v) = (run.edit.tail(h), run.edit.head(h));
-        if entry.stamps != [run.stamps[u as usize], run.stamps[v as usize]] {
+        if run.changed_at[u as usize].max(run.changed_at[v as usize]) >= entry.priced_at & !CHECKED {
             continue;
         }
         if entry.cost > max_cost {
             stop = Stop::MaxError;
             break;
         }
-        if !removable_along(&run.edit, h)
-            || !run.edit.collapse_is_topologically_ok(h)
-            || !run.edit.collapse_is_geometrically_ok(h, entry.p, run.limits)
-        {
+        if !removable_along(&run.edit, h) || !run.edit.collapse_is_topologically_ok(h) {
             continue;
         }
-        run.edit.collapse(h, entry.p);
+        // The same state, so the same price and position as when it went in.
+        let checked = entry.priced_at & CHECKED != 0;
+        let Some((_, p)) = run.price(h, checked) else { continue };
+        if !checked && !run.edit.collapse_is_geometrically_ok(h, p, run.limits) {
+            // Priced again among the positions that pass, and back in line.
+            if let Some((again, _)) = run.price(h, true) {
+                heap.push(again);
+            }
+            continue;
+        }
+        run.edit.collapse(h, p);
         collapses += 1;
         worst = worst.max(entry.cost);
         let merged = run.quadrics[u as usize] + run.quadrics[v as usize];
         run.quadrics[v as usize] = merged;
-        run.stamps[v as usize] = run.next_stamp;
-        run.next_stamp += 1;
+        run.changed_at[v as usize] = run.clock;
+        run.clock += 1;
         around.clear();
         around.extend(run.edit.outgoing(v));
         for &g in &around {
@@ -364,7 +382,7 @@ pub fn decimate(
             // boundary one.
             for e in [g, prev(g)] {
                 if e == g || run.edit.is_boundary_edge(e) {
-                    if let Some(entry) = run.price(e) {
+                    if let Some((entry, _)) = run.price(e, false) {
                         heap.push(entry);
                     }
                 }

@@ -45,6 +45,7 @@ mod decimate;
 mod edit;
 mod error;
 mod features;
+mod heap;
 mod isotropic;
 mod ops;
 mod quadric;

@@ -215,15 +215,16 @@ impl EditMesh {
     #[must_use]
     pub fn collapse_is_geometrically_ok(&self, h: u32, p: DVec3, limits: &EditLimits) -> bool {
         let (u, v) = (self.tail(h), self.head(h));
+        let cos = limits.max_normal_turn.cos();
         let mut ok = true;
         self.for_each_moved_facet(u, v, |mesh, g| {
-            ok &= mesh.facet_survives_move(g, u, p, limits);
+            ok = ok && mesh.facet_survives_move(g, u, p, cos, limits.min_quality);
         });
         if !ok {
             return false;
         }
         self.for_each_moved_facet(v, u, |mesh, g| {
-            ok &= mesh.facet_survives_move(g, v, p, limits);
+            ok = ok && mesh.facet_survives_move(g, v, p, cos, limits.min_quality);
         });
         ok
     }
@@ -239,8 +240,10 @@ impl EditMesh {
     }
 
     /// Whether the facet of corner `g` (at vertex `w`) stays acceptable when
-    /// `w` moves to `p`.
-    pub(crate) fn facet_survives_move(&self, g: u32, w: u32, p: DVec3, limits: &EditLimits) -> bool {
+    /// `w` moves to `p`: its normal turns by less than the angle whose
+    /// cosine is `cos`, and its quality stays above `min_quality` (or does
+    /// not drop).
+    pub(crate) fn facet_survives_move(&self, g: u32, w: u32, p: DVec3, cos: f64, min_quality: f64) -> bool {
         debug_assert_eq!(self.tail(g), w);
         let (b, c) = (self.position(self.head(g)), self.position(self.tail(prev(g))));
         let a = self.position(w);
@@ -250,11 +253,11 @@ impl EditMesh {
         if na == DVec3::ZERO {
             return false;
         }
-        if nb != DVec3::ZERO && nb.dot(na) < limits.max_normal_turn.cos() {
+        if nb != DVec3::ZERO && nb.dot(na) < cos {
             return false;
         }
         let q = triangle_quality(p, b, c);
-        q >= limits.min_quality || q >= triangle_quality(a, b, c)
+        q >= min_quality || q >= triangle_quality(a, b, c)
     }
 
     /// Collapses the edge of `h`: its tail is removed, its head moves to

@@ -101,6 +101,7 @@ fn target(edit: &EditMesh, tree: &Bvh, v: u32) -> Target {
 /// its old place near the facets around it (`limits.max_deviation` is in
 /// the mesh's units here).
 fn move_is_ok(edit: &EditMesh, v: u32, q: DVec3, limits: &EditLimits) -> bool {
-    edit.outgoing(v).all(|h| edit.facet_survives_move(h, v, q, limits))
+    let cos = limits.max_normal_turn.cos();
+    edit.outgoing(v).all(|h| edit.facet_survives_move(h, v, q, cos, limits.min_quality))
         && (limits.max_deviation.is_infinite() || edit.move_deviation(v, q, edit.position(v)) <= limits.max_deviation)
 }
