@@ -489,6 +489,12 @@ impl EditMesh {
                 }
             }
         }
+        let mut on_boundary = vec![false; n];
+        for g in 0..corners as u32 {
+            if self.is_halfedge_alive(g) && self.twin[g as usize] == NONE {
+                on_boundary[self.tail(g) as usize] = true;
+            }
+        }
         let mut live_vertices = 0;
         for v in 0..n as u32 {
             let h = self.vertex_out[v as usize];
@@ -502,9 +508,7 @@ impl EditMesh {
             if !self.is_halfedge_alive(h) || self.tail(h) != v {
                 return Err(format!("vertex {v}'s outgoing half-edge {h} is dead or leaves another vertex"));
             }
-            let boundary_out = (0..corners as u32)
-                .filter(|&g| self.is_halfedge_alive(g) && self.tail(g) == v && self.twin[g as usize] == NONE);
-            if self.twin[h as usize] != NONE && boundary_out.take(1).count() > 0 {
+            if self.twin[h as usize] != NONE && on_boundary[v as usize] {
                 return Err(format!("vertex {v} is on the boundary but its outgoing half-edge {h} has a twin"));
             }
             if self.fan_size(v) != degree[v as usize] {

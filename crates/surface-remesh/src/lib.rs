@@ -46,6 +46,7 @@ mod edit;
 mod error;
 mod features;
 mod heap;
+mod intersect;
 mod isotropic;
 mod ops;
 mod quadric;
@@ -57,6 +58,7 @@ pub use decimate::{DecimateOptions, DecimateReport, DecimateTarget, Decimated, d
 pub use edit::{EditMesh, Outgoing};
 pub use error::RemeshError;
 pub use features::FeatureOptions;
+pub use intersect::{crossing_facets, crossing_facets_with};
 pub use isotropic::{EdgeLength, RemeshOptions, RemeshReport, Remeshed, remesh};
 pub use ops::{EditLimits, triangle_quality};
 pub use quality::{Quality, hausdorff, smallest_angle_degrees};
