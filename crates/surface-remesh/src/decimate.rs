@@ -54,6 +54,10 @@ pub struct DecimateOptions {
     pub features: FeatureOptions,
     /// The geometric limits of every collapse.
     pub limits: EditLimits,
+    /// When the input has no crossing facets, make sure the result has none
+    /// either: where a run leaves some, the input vertices behind them are
+    /// locked and the decimation runs again (at most 4 runs in all).
+    pub prevent_crossings: bool,
 }
 
 impl DecimateOptions {
@@ -69,6 +73,7 @@ impl DecimateOptions {
                 marked: Vec::new(),
             },
             limits: EditLimits::DEFAULT,
+            prevent_crossings: true,
         }
     }
 
@@ -120,6 +125,13 @@ pub struct DecimateReport {
     pub hausdorff: f64,
     /// `hausdorff` divided by the input's bounding-box diagonal.
     pub hausdorff_relative: f64,
+    /// Pairs of facets of the result that cross, counted when
+    /// `prevent_crossings` is on and the input had none (`Some(0)` unless
+    /// every run left some); `None` when not counted.
+    pub crossings: Option<usize>,
+    /// How many decimations ran (more than one when the first left
+    /// crossings).
+    pub attempts: usize,
 }
 
 /// A decimated mesh, the map of its vertices, and the report.
@@ -308,6 +320,60 @@ pub fn decimate(
     if mesh.facets().is_empty() {
         return Err(RemeshError::Empty);
     }
+    let tree = Bvh::new(mesh).map_err(|e| RemeshError::Tree(e.to_string()))?;
+    let guard = options.prevent_crossings && crate::crossing_facets_with(mesh, &tree).is_empty();
+    let mut locked = vec![false; mesh.positions().len()];
+    let mut attempts = 0;
+    let (out, map, mut report) = loop {
+        attempts += 1;
+        let (out, map, report) = run(mesh, options, &locked, progress)?;
+        let crossings = if guard { crate::crossing_facets(&out)? } else { Vec::new() };
+        if crossings.is_empty() || attempts == MAX_ATTEMPTS {
+            let crossings = guard.then_some(crossings.len());
+            break (out, map, DecimateReport { crossings, ..report });
+        }
+        // Lock the input vertices behind the crossing facets, and their
+        // neighbours, and decimate again from the input.
+        let mut old_of_new = vec![u32::MAX; out.positions().len()];
+        for (old, new) in map.iter().enumerate() {
+            if let Some(new) = new {
+                old_of_new[new] = old as u32;
+            }
+        }
+        let neighbours = mesh.vertex_neighbours();
+        for pair in crossings {
+            for f in pair {
+                for v in out.facets()[f as usize] {
+                    let old = old_of_new[v as usize];
+                    if old != u32::MAX {
+                        locked[old as usize] = true;
+                        for &w in neighbours.row(old as usize) {
+                            locked[w as usize] = true;
+                        }
+                    }
+                }
+            }
+        }
+    };
+    let h = hausdorff(mesh, &tree, &out)?;
+    let diagonal = mesh.measures().bounding_box.map_or(0.0, |b| b.diagonal());
+    report.attempts = attempts;
+    report.hausdorff = h;
+    report.hausdorff_relative = if diagonal > 0.0 { h / diagonal } else { 0.0 };
+    Ok(Decimated { mesh: out, map, report })
+}
+
+/// The most decimations [`decimate`] runs to avoid crossings.
+const MAX_ATTEMPTS: usize = 4;
+
+/// One decimation of `mesh` with the input vertices marked in `locked`
+/// kept; the report's Hausdorff distance is left for the caller.
+fn run(
+    mesh: &Mesh,
+    options: &DecimateOptions,
+    locked: &[bool],
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<(Mesh, VertexMap, DecimateReport), RemeshError> {
     let measures = mesh.measures();
     let diagonal = measures.bounding_box.map_or(0.0, |b| b.diagonal());
     let centre = measures.bounding_box.map_or(DVec3::ZERO, |b| b.center());
@@ -315,6 +381,11 @@ pub fn decimate(
     edit.mark_feature_edges(&options.features)?;
     if let Some(cone) = options.features.cone_degrees {
         edit.lock_cones(cone.to_radians());
+    }
+    for (v, &l) in locked.iter().enumerate() {
+        if l {
+            edit.set_locked(v as u32, true);
+        }
     }
     let before = mesh.facets().len();
     let (target_facets, max_error) = match options.target {
@@ -398,8 +469,6 @@ pub fn decimate(
         stop = Stop::Target;
     }
     let (out, map) = run.edit.to_mesh()?;
-    let tree = Bvh::new(mesh).map_err(|e| RemeshError::Tree(e.to_string()))?;
-    let h = hausdorff(mesh, &tree, &out)?;
     let report = DecimateReport {
         facets_before: before,
         facets_after: out.facets().len(),
@@ -408,8 +477,10 @@ pub fn decimate(
         stop,
         max_collapse_error: if diagonal > 0.0 { worst.sqrt() / diagonal } else { 0.0 },
         quality: Quality::of(&out, None),
-        hausdorff: h,
-        hausdorff_relative: if diagonal > 0.0 { h / diagonal } else { 0.0 },
+        hausdorff: 0.0,
+        hausdorff_relative: 0.0,
+        crossings: None,
+        attempts: 1,
     };
-    Ok(Decimated { mesh: out, map, report })
+    Ok((out, map, report))
 }

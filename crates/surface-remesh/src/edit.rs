@@ -197,6 +197,15 @@ impl EditMesh {
     /// [`RemeshError::Mesh`] when a position is not finite (an edit placed
     /// a vertex badly).
     pub fn to_mesh(&self) -> Result<(Mesh, VertexMap), RemeshError> {
+        self.to_mesh_with_features().map(|(mesh, map, _)| (mesh, map))
+    }
+
+    /// [`EditMesh::to_mesh`], and the feature edges as vertex pairs of the
+    /// compacted mesh (lower index first, sorted).
+    ///
+    /// # Errors
+    /// As [`EditMesh::to_mesh`].
+    pub fn to_mesh_with_features(&self) -> Result<(Mesh, VertexMap, Vec<[u32; 2]>), RemeshError> {
         let inputs = self.origin.iter().filter(|&&o| o != NONE).count();
         let input_count = self.origin.iter().filter(|&&o| o != NONE).map(|&o| o as usize + 1).max();
         let input_count = input_count.unwrap_or(0).max(inputs);
@@ -226,10 +235,19 @@ impl EditMesh {
                 new_of_old[o as usize] = Some(new_index[v]);
             }
         }
+        let mut features: Vec<[u32; 2]> = self
+            .edges()
+            .filter(|&h| self.feature[h as usize])
+            .map(|h| {
+                let (a, b) = (new_index[self.tail(h) as usize], new_index[self.head(h) as usize]);
+                [a.min(b), a.max(b)]
+            })
+            .collect();
+        features.sort_unstable();
         let count = positions.len();
         let mesh = Mesh::from_indexed(positions, facets).map_err(RemeshError::Mesh)?;
         let map = VertexMap::from_new_indices(new_of_old, count).map_err(RemeshError::Internal)?;
-        Ok((mesh, map))
+        Ok((mesh, map, features))
     }
 
     /// The number of live facets.

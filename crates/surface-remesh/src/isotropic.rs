@@ -54,6 +54,10 @@ pub struct RemeshOptions {
     /// The most facets the result may have; a target that would make more
     /// is refused before any work.
     pub max_facets: usize,
+    /// When the input has no crossing facets, check after every iteration
+    /// that the result has none either, undoing the iteration and stopping
+    /// when it has.
+    pub prevent_crossings: bool,
 }
 
 impl RemeshOptions {
@@ -70,6 +74,7 @@ impl RemeshOptions {
         grading: None,
         limits: EditLimits::REMESH,
         max_facets: 50_000_000,
+        prevent_crossings: true,
     };
 
     /// [`RemeshOptions::MEAN_EDGE`] at another target length.
@@ -132,6 +137,11 @@ pub struct RemeshReport {
     pub collapses: usize,
     /// See `splits`.
     pub flips: usize,
+    /// Iterations completed (fewer than asked when one was undone).
+    pub iterations: usize,
+    /// Whether an iteration (or the final angle pass) was undone because it
+    /// made facets cross where the input had none; the run stopped there.
+    pub undone_for_crossings: bool,
     /// Edge lengths and angles of the result, with the share of edges in
     /// [0.8, 1.33] × the target.
     pub quality: Quality,
@@ -152,6 +162,9 @@ pub struct Remeshed {
     /// map to their new index (moved, except corners), collapsed ones to
     /// `None`; split vertices are [`VertexMap::created`].
     pub map: VertexMap,
+    /// The result's feature edges (boundary, sharp and marked edges kept
+    /// as polylines), as vertex pairs, lower index first, sorted.
+    pub features: Vec<[u32; 2]>,
     /// What was done, and the result's quality.
     pub report: RemeshReport,
 }
@@ -212,16 +225,36 @@ pub fn remesh(
     };
     let mut sizing = Sizing::new(&edit, target, options.adaptive.as_ref(), options.grading);
     let mut counts = Counts::default();
-    for iteration in 0..options.iterations {
-        counts.splits += split_long_edges(&mut edit, &mut sizing);
-        counts.collapses += collapse_short_edges(&mut edit, &sizing, &limits);
-        counts.flips += equalize_valences(&mut edit, &limits);
-        relax(&mut edit, &mut sizing, mesh, &tree, options.relaxation_steps, &limits);
+    // Each iteration (and the final pass) is undone when it makes facets
+    // cross where the input had none, and the run stops there.
+    let guard = options.prevent_crossings && crate::crossing_facets_with(mesh, &tree).is_empty();
+    let mut iterations = 0;
+    let mut undone = false;
+    for iteration in 0..=options.iterations {
+        let snapshot = guard.then(|| (edit.clone(), sizing.clone(), counts));
+        if iteration < options.iterations {
+            counts.splits += split_long_edges(&mut edit, &mut sizing);
+            counts.collapses += collapse_short_edges(&mut edit, &sizing, &limits);
+            counts.flips += equalize_valences(&mut edit, &limits);
+            relax(&mut edit, &mut sizing, mesh, &tree, options.relaxation_steps, &limits);
+        } else {
+            counts.flips += improve_angles(&mut edit, &limits);
+        }
         debug_assert_eq!(edit.validate(), Ok(()));
-        progress(iteration + 1, options.iterations);
+        if let Some((e, s, c)) = snapshot
+            && !crate::crossing_facets(&edit.to_mesh()?.0)?.is_empty()
+        {
+            (edit, counts) = (e, c);
+            drop(s);
+            undone = true;
+            break;
+        }
+        if iteration < options.iterations {
+            iterations += 1;
+            progress(iterations, options.iterations);
+        }
     }
-    counts.flips += improve_angles(&mut edit, &limits);
-    let (out, map) = edit.to_mesh()?;
+    let (out, map, features) = edit.to_mesh_with_features()?;
     let quality = Quality::of(&out, Some(target));
     let h = hausdorff(mesh, &tree, &out)?;
     let report = RemeshReport {
@@ -233,11 +266,18 @@ pub fn remesh(
         splits: counts.splits,
         collapses: counts.collapses,
         flips: counts.flips,
+        iterations,
+        undone_for_crossings: undone,
         quality,
         hausdorff: h,
         hausdorff_relative: if diagonal > 0.0 { h / diagonal } else { 0.0 },
     };
-    Ok(Remeshed { mesh: out, map, report })
+    Ok(Remeshed {
+        mesh: out,
+        map,
+        features,
+        report,
+    })
 }
 
 /// Every edge as its two vertices: a snapshot that stays meaningful while

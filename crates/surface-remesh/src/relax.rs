@@ -6,6 +6,8 @@
 //! surface (surface-bvh's exact closest point). A vertex inside a feature
 //! polyline moves to the midpoint of its two polyline neighbours, which
 //! stays on the straight piece of input polyline they lie on; corners stay.
+//! A vertex whose closest input point lies on a facet facing away from it
+//! (across a wall thinner than the edges) does not move.
 //! Targets are computed for all vertices at once (in parallel, so the
 //! result does not depend on the thread count); moves are then applied in
 //! vertex order, each only if no facet around the vertex folds.
@@ -42,7 +44,7 @@ pub(crate) fn relax(
     for _ in 0..steps {
         let targets: Vec<Target> = (0..edit.positions.len() as u32)
             .into_par_iter()
-            .map(|v| target(edit, tree, v))
+            .map(|v| target(edit, input, tree, v))
             .collect();
         for (v, t) in targets.into_iter().enumerate() {
             let v = v as u32;
@@ -65,7 +67,7 @@ pub(crate) fn relax(
 }
 
 /// Where vertex `v` should go (see the module docs).
-fn target(edit: &EditMesh, tree: &Bvh, v: u32) -> Target {
+fn target(edit: &EditMesh, input: &Mesh, tree: &Bvh, v: u32) -> Target {
     if !edit.is_vertex_alive(v) || edit.is_locked(v) {
         return Target::Stay;
     }
@@ -91,10 +93,18 @@ fn target(edit: &EditMesh, tree: &Bvh, v: u32) -> Target {
     let d = sum / weight - p;
     let n = edit.vertex_normal(v);
     let q = p + d - n * d.dot(n);
+    // Onto the input, unless the closest point is on a facet facing away
+    // (the other side of a wall thinner than the edges): the vertex stays.
     match tree.closest_point(q) {
-        Some(c) => Target::Surface(c.point, c.facet),
-        None => Target::Stay,
+        Some(c) if facing(input, c.facet, n) => Target::Surface(c.point, c.facet),
+        _ => Target::Stay,
     }
+}
+
+/// Whether facet `f` of `input` faces the same way as `n` (within 90°).
+fn facing(input: &Mesh, f: usize, n: DVec3) -> bool {
+    let [a, b, c] = input.facets()[f].map(|v| input.positions()[v as usize]);
+    (b - a).cross(c - a).dot(n) > 0.0
 }
 
 /// Whether moving `v` to `q` keeps every facet around it acceptable, and
