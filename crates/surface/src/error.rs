@@ -1,6 +1,7 @@
 //! [`SurfaceError`]: every way a [`Surface`](crate::Surface) call can fail.
 
 use surface_core::{PoolError, SanitizeError, StlError, WriteError};
+use surface_remesh::RemeshError;
 use surface_smooth::SmoothError;
 
 /// A failed [`Surface`](crate::Surface) call; the surface is then unchanged.
@@ -65,6 +66,9 @@ pub enum SurfaceError {
         /// 0-based index of the point in the batch.
         index: usize,
     },
+    /// Remeshing or decimation refused the options or the mesh.
+    #[error(transparent)]
+    Remesh(#[from] RemeshError),
 }
 
 /// `3.2e12-fold` or `until a coordinate overflowed`.

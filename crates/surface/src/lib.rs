@@ -8,7 +8,8 @@
 //! and warnings of the reading too), query it (volume, area,
 //! [`Surface::signed_distance`], [`Surface::winding_number`], curvature, and
 //! batches such as [`Surface::signed_distances`]), change it
-//! ([`Surface::smooth`], transforms, [`Surface::sanitize`], [`Surface::weld`])
+//! ([`Surface::smooth`], transforms, [`Surface::sanitize`], [`Surface::weld`],
+//! [`Surface::remesh`], [`Surface::decimate`])
 //! and save it ([`Surface::save_into_file`], atomically, or
 //! [`Surface::save_to_writer`]). [`convert_file`] changes a file's encoding
 //! without a `Surface`, keeping what the file stores (stored normals,
@@ -19,7 +20,8 @@
 //!
 //! The crates underneath are re-exported for direct use: [`core`] (STL I/O,
 //! pool, connectivity, measures), [`bvh`] (the tree and its queries),
-//! [`smooth`] (the smoothers and operators), and [`glam`] for the vectors.
+//! [`smooth`] (the smoothers and operators), [`remesh`] (remeshing and
+//! decimation), and [`glam`] for the vectors.
 //!
 //! ```
 //! use surface::prelude::*;
@@ -47,6 +49,7 @@ mod error;
 mod load;
 mod mutate;
 mod query;
+mod reshape;
 mod save;
 mod surface;
 
@@ -60,6 +63,7 @@ pub use surface_core::Normals;
 pub use surface_bvh as bvh;
 pub use surface_core as core;
 pub use surface_core::glam;
+pub use surface_remesh as remesh;
 pub use surface_smooth as smooth;
 
 /// The names most programs need.
@@ -72,6 +76,9 @@ pub mod prelude {
         StlError, StlFormat, VertexMap, WeldOptions, WriteError,
     };
     pub use crate::glam::{DMat3, DQuat, DVec3};
+    pub use crate::remesh::{
+        AdaptiveSize, DecimateOptions, DecimateTarget, EdgeLength, FeatureOptions, RemeshError, RemeshOptions,
+    };
     pub use crate::smooth::{
         Boundary, Curvature, CurvatureOptions, Explicit, Implicit, Mass, Method, SmoothError, SmoothOptions,
         Taubin,
