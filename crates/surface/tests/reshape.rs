@@ -30,8 +30,8 @@ fn a_remeshed_surface_answers_for_its_new_mesh() {
 #[test]
 fn a_decimated_surface_maps_each_kept_vertex_to_where_it_went() {
     let mut s = bunny();
-    let (old_count, old_positions) = (s.vertex_count(), s.positions().to_vec());
-    let diagonal = s.measures().bounding_box.unwrap().diagonal();
+    let old_count = s.vertex_count();
+    let input = bunny();
     let (report, map) = s.decimate(&DecimateOptions::to(DecimateTarget::Ratio(0.25))).unwrap();
     assert!(report.facets_after <= report.facets_before / 4 + 1);
     assert_eq!(map.old_count(), old_count);
@@ -42,8 +42,9 @@ fn a_decimated_surface_maps_each_kept_vertex_to_where_it_went() {
     assert_eq!(carried.len(), s.vertex_count());
     for (new, &old) in carried.iter().enumerate() {
         assert_eq!(map.new_index(old), Some(new));
-        // A kept vertex moves to its collapses' optimal points, near where it was.
-        assert!(old_positions[old].distance(s.positions()[new]) < 0.05 * diagonal);
+        // Each kept vertex is within the reported Hausdorff distance of the input.
+        let d = input.signed_distance(s.positions()[new]).unwrap().abs();
+        assert!(d <= report.hausdorff * (1.0 + 1e-12), "{d} > {}", report.hausdorff);
     }
 }
 
