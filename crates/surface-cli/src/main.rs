@@ -13,6 +13,7 @@ mod file;
 mod info;
 mod points;
 mod progress;
+mod reshape;
 mod smooth;
 mod timings;
 mod winding;
@@ -61,6 +62,16 @@ enum Command {
         after_help = "What is kept:\n  binary -> binary: every 50-byte record as stored (normal, corners, attribute\n    bytes) and the 80-byte header; a clean file is copied byte for byte, a lenient\n    reading that dropped facets writes the kept records and the corrected count.\n  through ASCII: normals and corners bit for bit (shortest round-trip digits;\n    a non-finite normal as NaN, inf or -inf, a NaN losing its sign and payload),\n    and every solid with its name (ASCII -> ASCII).\n  ASCII cannot carry the 2 attribute bytes of a binary record (0 once back in\n    binary) nor the header bytes past its text up to the first NUL (the solid\n    name); a binary file written from ASCII has a header of the solid names.\n  --recompute-normals writes normals computed from the corners instead.\n\nExamples:\n  surface convert part.stl -o part-ascii.stl\n  surface convert export.stl -o clean.stl --to binary --lenient\n  surface convert scan.stl -o fixed.stl --to binary --recompute-normals"
     )]
     Convert(convert::Args),
+    /// Remesh isotropically to a target edge length, keeping feature lines and corners.
+    #[command(
+        after_help = "The input must be manifold and consistently oriented (`surface info` tells); its feature lines (the boundary, and edges sharper than --feature-angle) are kept exactly, their corners fixed.\n\nExamples:\n  surface remesh scan.stl -o remeshed.stl\n  surface remesh part.stl -o out.stl --edge-length 0.5 --feature-angle 30 --json\n  surface remesh scan.stl -o out.stl --relative 1.5 --adaptive 0.25 2"
+    )]
+    Remesh(reshape::RemeshArgs),
+    /// Decimate by quadric edge collapse to a facet count, a ratio or an error bound.
+    #[command(
+        after_help = "The input must be manifold and consistently oriented; the result stays so, with its boundary kept.\n\nExamples:\n  surface decimate scan.stl -o small.stl --ratio 0.1\n  surface decimate part.stl -o out.stl --target-facets 5000 --json\n  surface decimate scan.stl -o out.stl --max-error 0.001"
+    )]
+    Decimate(reshape::DecimateArgs),
 }
 
 /// See the workspace's `Cargo.toml` for why the command does not use the
@@ -93,6 +104,8 @@ fn main() -> ExitCode {
         Command::Smooth(args) => smooth::run(&args),
         Command::Curvature(args) => curvature::run(&args),
         Command::Convert(args) => convert::run(&args),
+        Command::Remesh(args) => reshape::run_remesh(&args),
+        Command::Decimate(args) => reshape::run_decimate(&args),
     });
     match result {
         Ok(Ok(())) => ExitCode::SUCCESS,

@@ -62,11 +62,16 @@ impl Steps {
 
     /// Moves the bar to `p`; never stops the run (`SIGINT` ends the process).
     pub(crate) fn observe(&self, p: Progress) -> ControlFlow<()> {
-        if let Some(bar) = &self.0 {
-            bar.set_length(p.total as u64);
-            bar.set_position(p.done as u64);
-        }
+        self.set(p.done, p.total);
         ControlFlow::Continue(())
+    }
+
+    /// Moves the bar to `done` of `total`.
+    pub(crate) fn set(&self, done: usize, total: usize) {
+        if let Some(bar) = &self.0 {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+        }
     }
 }
 

@@ -171,7 +171,10 @@ impl VertexMap {
             if let Some(new) = *new
                 && new as usize >= self.new_count
             {
-                return Err(format!("old vertex {old} maps to {new}, beyond {}", self.new_count));
+                return Err(format!(
+                    "old vertex {old} maps to {new}, beyond {}",
+                    self.new_count
+                ));
             }
         }
         Ok(())

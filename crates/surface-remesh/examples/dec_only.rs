@@ -11,7 +11,12 @@ fn main() {
         let t1 = t.elapsed();
         drop(e);
         let t = std::time::Instant::now();
-        let d = decimate(&mesh, &DecimateOptions::to(DecimateTarget::Ratio(0.1)), &mut |_, _| {}).unwrap();
+        let d = decimate(
+            &mesh,
+            &DecimateOptions::to(DecimateTarget::Ratio(0.1)),
+            &mut |_, _| {},
+        )
+        .unwrap();
         let total = t.elapsed();
         let t = std::time::Instant::now();
         let tree = surface_bvh::Bvh::new(&mesh).unwrap();
@@ -19,7 +24,11 @@ fn main() {
         let th = t.elapsed();
         let t = std::time::Instant::now();
         let _q = Quality::of(&d.mesh, None);
-        println!("edit build {t1:?} decimate total {total:?} facets {} (hausdorff {th:?} = {h:.4}, quality {:?})", d.report.facets_after, t.elapsed());
+        println!(
+            "edit build {t1:?} decimate total {total:?} facets {} (hausdorff {th:?} = {h:.4}, quality {:?})",
+            d.report.facets_after,
+            t.elapsed()
+        );
     }
 }
 #[allow(dead_code)]

@@ -83,7 +83,9 @@ impl DecimateOptions {
         let bad = |option, requirement| Err(RemeshError::BadOption { option, requirement });
         match self.target {
             DecimateTarget::Ratio(r) if !(r > 0.0 && r <= 1.0) => bad("ratio", "in (0, 1]"),
-            DecimateTarget::MaxError(e) if !(e.is_finite() && e >= 0.0) => bad("maximum error", "finite and ≥ 0"),
+            DecimateTarget::MaxError(e) if !(e.is_finite() && e >= 0.0) => {
+                bad("maximum error", "finite and ≥ 0")
+            }
             _ => Ok(()),
         }
     }
@@ -211,10 +213,17 @@ impl Run<'_> {
         let e = &self.edit;
         // A collapse removes its half-edge's tail; a boundary edge has one
         // half-edge, so one direction only.
-        let mut allowed = [Some(h), e.twin(h)].into_iter().flatten().filter(|&g| removable_along(e, g));
+        let mut allowed = [Some(h), e.twin(h)]
+            .into_iter()
+            .flatten()
+            .filter(|&g| removable_along(e, g));
         let g = match (allowed.next(), allowed.next()) {
             (Some(a), Some(b)) => {
-                if e.tail(a) > e.tail(b) { a } else { b }
+                if e.tail(a) > e.tail(b) {
+                    a
+                } else {
+                    b
+                }
             }
             (Some(a), None) => a,
             _ => return None,
@@ -278,7 +287,11 @@ fn vertex_quadrics(edit: &EditMesh, centre: DVec3) -> Vec<Quadric> {
             continue;
         }
         let [a, b, c] = edit.facet_vertices(f);
-        let (pa, pb, pc) = (edit.position(a) - centre, edit.position(b) - centre, edit.position(c) - centre);
+        let (pa, pb, pc) = (
+            edit.position(a) - centre,
+            edit.position(b) - centre,
+            edit.position(c) - centre,
+        );
         let n = (pb - pa).cross(pc - pa).normalize_or_zero();
         if n == DVec3::ZERO {
             continue;
@@ -327,7 +340,11 @@ pub fn decimate(
     let (out, map, mut report) = loop {
         attempts += 1;
         let (out, map, report) = run(mesh, options, &locked, progress)?;
-        let crossings = if guard { crate::crossing_facets(&out)? } else { Vec::new() };
+        let crossings = if guard {
+            crate::crossing_facets(&out)?
+        } else {
+            Vec::new()
+        };
         if crossings.is_empty() || attempts == MAX_ATTEMPTS {
             let crossings = guard.then_some(crossings.len());
             break (out, map, DecimateReport { crossings, ..report });
@@ -360,7 +377,11 @@ pub fn decimate(
     report.attempts = attempts;
     report.hausdorff = h;
     report.hausdorff_relative = if diagonal > 0.0 { h / diagonal } else { 0.0 };
-    Ok(Decimated { mesh: out, map, report })
+    Ok(Decimated {
+        mesh: out,
+        map,
+        report,
+    })
 }
 
 /// The most decimations [`decimate`] runs to avoid crossings.
@@ -403,7 +424,13 @@ fn run(
         limits: &options.limits,
         edit,
     };
-    let mut heap = QuadHeap::from_vec(run.edit.edges().filter_map(|h| run.price(h, false)).map(|(e, _)| e).collect());
+    let mut heap = QuadHeap::from_vec(
+        run.edit
+            .edges()
+            .filter_map(|h| run.price(h, false))
+            .map(|(e, _)| e)
+            .collect(),
+    );
     let (mut collapses, mut worst) = (0usize, 0.0f64);
     let to_remove = before.saturating_sub(target_facets);
     let mut stop = Stop::NoValidCollapse;
@@ -431,7 +458,9 @@ fn run(
         }
         // The same state, so the same price and position as when it went in.
         let checked = entry.priced_at & CHECKED != 0;
-        let Some((_, p)) = run.price(h, checked) else { continue };
+        let Some((_, p)) = run.price(h, checked) else {
+            continue;
+        };
         if !checked && !run.edit.collapse_is_geometrically_ok(h, p, run.limits) {
             // Priced again among the positions that pass, and back in line.
             if let Some((again, _)) = run.price(h, true) {
@@ -472,10 +501,18 @@ fn run(
     let report = DecimateReport {
         facets_before: before,
         facets_after: out.facets().len(),
-        target_facets: if max_error.is_finite() { before } else { target_facets },
+        target_facets: if max_error.is_finite() {
+            before
+        } else {
+            target_facets
+        },
         collapses,
         stop,
-        max_collapse_error: if diagonal > 0.0 { worst.sqrt() / diagonal } else { 0.0 },
+        max_collapse_error: if diagonal > 0.0 {
+            worst.sqrt() / diagonal
+        } else {
+            0.0
+        },
         quality: Quality::of(&out, None),
         hausdorff: 0.0,
         hausdorff_relative: 0.0,

@@ -207,7 +207,12 @@ impl EditMesh {
     /// As [`EditMesh::to_mesh`].
     pub fn to_mesh_with_features(&self) -> Result<(Mesh, VertexMap, Vec<[u32; 2]>), RemeshError> {
         let inputs = self.origin.iter().filter(|&&o| o != NONE).count();
-        let input_count = self.origin.iter().filter(|&&o| o != NONE).map(|&o| o as usize + 1).max();
+        let input_count = self
+            .origin
+            .iter()
+            .filter(|&&o| o != NONE)
+            .map(|&o| o as usize + 1)
+            .max();
         let input_count = input_count.unwrap_or(0).max(inputs);
         let mut new_index = vec![NONE; self.positions.len()];
         let mut positions = Vec::with_capacity(self.live_vertices);
@@ -375,7 +380,11 @@ impl EditMesh {
     #[must_use]
     pub fn facet_vertices(&self, f: u32) -> [u32; 3] {
         let c = 3 * f as usize;
-        [self.corner_vertex[c], self.corner_vertex[c + 1], self.corner_vertex[c + 2]]
+        [
+            self.corner_vertex[c],
+            self.corner_vertex[c + 1],
+            self.corner_vertex[c + 2],
+        ]
     }
 
     /// The half-edges leaving `v`, in rotation order starting from its
@@ -467,12 +476,18 @@ impl EditMesh {
             return Err(format!("per-vertex arrays have lengths {lens:?}, not {n}"));
         }
         let corners = self.corner_vertex.len();
-        if self.twin.len() != corners || self.feature.len() != corners || 3 * self.facet_alive.len() != corners {
+        if self.twin.len() != corners
+            || self.feature.len() != corners
+            || 3 * self.facet_alive.len() != corners
+        {
             return Err("per-corner arrays have different lengths".to_owned());
         }
         let live = self.facet_alive.iter().filter(|&&a| a).count();
         if live != self.live_facets {
-            return Err(format!("{live} live facets counted, {} recorded", self.live_facets));
+            return Err(format!(
+                "{live} live facets counted, {} recorded",
+                self.live_facets
+            ));
         }
         let mut degree = vec![0usize; n];
         for f in 0..self.facet_alive.len() as u32 {
@@ -503,7 +518,9 @@ impl EditMesh {
                     return Err(format!("half-edge {h} and its twin {t} do not run opposite ways"));
                 }
                 if self.feature[t as usize] != self.feature[h as usize] {
-                    return Err(format!("half-edge {h} and its twin {t} disagree on the feature flag"));
+                    return Err(format!(
+                        "half-edge {h} and its twin {t} disagree on the feature flag"
+                    ));
                 }
             }
         }
@@ -518,16 +535,23 @@ impl EditMesh {
             let h = self.vertex_out[v as usize];
             if h == NONE {
                 if degree[v as usize] > 0 {
-                    return Err(format!("vertex {v} is dead but used by {} facets", degree[v as usize]));
+                    return Err(format!(
+                        "vertex {v} is dead but used by {} facets",
+                        degree[v as usize]
+                    ));
                 }
                 continue;
             }
             live_vertices += 1;
             if !self.is_halfedge_alive(h) || self.tail(h) != v {
-                return Err(format!("vertex {v}'s outgoing half-edge {h} is dead or leaves another vertex"));
+                return Err(format!(
+                    "vertex {v}'s outgoing half-edge {h} is dead or leaves another vertex"
+                ));
             }
             if self.twin[h as usize] != NONE && on_boundary[v as usize] {
-                return Err(format!("vertex {v} is on the boundary but its outgoing half-edge {h} has a twin"));
+                return Err(format!(
+                    "vertex {v} is on the boundary but its outgoing half-edge {h} has a twin"
+                ));
             }
             if self.fan_size(v) != degree[v as usize] {
                 return Err(format!("vertex {v}'s facets do not form one fan"));
@@ -537,7 +561,10 @@ impl EditMesh {
             }
         }
         if live_vertices != self.live_vertices {
-            return Err(format!("{live_vertices} live vertices counted, {} recorded", self.live_vertices));
+            return Err(format!(
+                "{live_vertices} live vertices counted, {} recorded",
+                self.live_vertices
+            ));
         }
         let mut keys: Vec<u64> = self
             .edges()
@@ -548,7 +575,11 @@ impl EditMesh {
             .collect();
         keys.sort_unstable();
         if let Some(w) = keys.windows(2).find(|w| w[0] == w[1]) {
-            return Err(format!("edge {}-{} appears more than once", w[0] >> 32, w[0] as u32));
+            return Err(format!(
+                "edge {}-{} appears more than once",
+                w[0] >> 32,
+                w[0] as u32
+            ));
         }
         Ok(())
     }

@@ -98,7 +98,10 @@ impl EditMesh {
             let total: f64 = self
                 .outgoing(v)
                 .map(|h| {
-                    let (b, c) = (self.position(self.head(h)), self.position(self.tail(crate::edit::prev(h))));
+                    let (b, c) = (
+                        self.position(self.head(h)),
+                        self.position(self.tail(crate::edit::prev(h))),
+                    );
                     (b - p).angle_between(c - p)
                 })
                 .sum();
@@ -110,7 +113,10 @@ impl EditMesh {
 
     /// Marks the feature edges `options` asks for, locking nothing; returns
     /// their number.
-    pub(crate) fn mark_feature_edges(&mut self, options: &FeatureOptions) -> Result<usize, crate::RemeshError> {
+    pub(crate) fn mark_feature_edges(
+        &mut self,
+        options: &FeatureOptions,
+    ) -> Result<usize, crate::RemeshError> {
         options.validate()?;
         let cos = options.angle_degrees.map(|a| a.to_radians().cos());
         let edges: Vec<u32> = self.edges().collect();
@@ -180,6 +186,7 @@ impl EditMesh {
     /// Whether `v` lies on a feature polyline.
     #[must_use]
     pub fn is_feature_vertex(&self, v: u32) -> bool {
-        self.outgoing(v).any(|h| self.is_feature(h) || self.is_feature(crate::edit::prev(h)))
+        self.outgoing(v)
+            .any(|h| self.is_feature(h) || self.is_feature(crate::edit::prev(h)))
     }
 }

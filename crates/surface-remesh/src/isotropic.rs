@@ -199,7 +199,9 @@ pub fn remesh(
     }
     let mut edit = EditMesh::from_mesh(mesh)?;
     let feature_edges = edit.mark_features(&options.features)?;
-    let corners = (0..edit.positions.len() as u32).filter(|&v| edit.is_locked(v)).count();
+    let corners = (0..edit.positions.len() as u32)
+        .filter(|&v| edit.is_locked(v))
+        .count();
     let mean = crate::quality::mean_edge_length(&edit);
     let target = match options.edge_length {
         EdgeLength::Absolute(l) => l,
@@ -236,7 +238,14 @@ pub fn remesh(
             counts.splits += split_long_edges(&mut edit, &mut sizing);
             counts.collapses += collapse_short_edges(&mut edit, &sizing, &limits);
             counts.flips += equalize_valences(&mut edit, &limits);
-            relax(&mut edit, &mut sizing, mesh, &tree, options.relaxation_steps, &limits);
+            relax(
+                &mut edit,
+                &mut sizing,
+                mesh,
+                &tree,
+                options.relaxation_steps,
+                &limits,
+            );
         } else {
             counts.flips += improve_angles(&mut edit, &limits);
         }
@@ -299,7 +308,9 @@ fn split_long_edges(edit: &mut EditMesh, sizing: &mut Sizing) -> usize {
         let edges = edge_pairs(edit);
         let before = splits;
         for [a, b] in edges {
-            let Some(h) = edit.find_halfedge(a, b) else { continue };
+            let Some(h) = edit.find_halfedge(a, b) else {
+                continue;
+            };
             let limit = 4.0 / 3.0 * sizing.edge_target(a, b);
             if edit.edge_length(h) > limit {
                 let mid = 0.5 * (edit.position(a) + edit.position(b));
@@ -334,12 +345,18 @@ fn collapse_respects_features(edit: &EditMesh, h: u32) -> bool {
 fn collapse_short_edges(edit: &mut EditMesh, sizing: &Sizing, limits: &EditLimits) -> usize {
     let mut collapses = 0;
     for [a, b] in edge_pairs(edit) {
-        let Some(h) = edit.find_halfedge(a, b) else { continue };
+        let Some(h) = edit.find_halfedge(a, b) else {
+            continue;
+        };
         if edit.edge_length(h) >= 4.0 / 5.0 * sizing.edge_target(a, b) {
             continue;
         }
         let reverse = edit.twin(h).unwrap_or(h);
-        let candidates = if reverse == h { [Some(h), None] } else { [Some(h), Some(reverse)] };
+        let candidates = if reverse == h {
+            [Some(h), None]
+        } else {
+            [Some(h), Some(reverse)]
+        };
         for g in candidates.into_iter().flatten() {
             let (u, v) = (edit.tail(g), edit.head(g));
             if !collapse_respects_features(edit, g) || !edit.collapse_is_topologically_ok(g) {
@@ -349,7 +366,11 @@ fn collapse_short_edges(edit: &mut EditMesh, sizing: &Sizing, limits: &EditLimit
             // shorter, so more collapses pass), unless the kept vertex is
             // bound to a feature.
             let bound = edit.is_locked(v) || edit.is_feature_vertex(v) && !edit.is_feature(g);
-            let p = if bound { edit.position(v) } else { 0.5 * (edit.position(u) + edit.position(v)) };
+            let p = if bound {
+                edit.position(v)
+            } else {
+                0.5 * (edit.position(u) + edit.position(v))
+            };
             let short = edit.neighbours(u).chain(edit.neighbours(v)).all(|w| {
                 w == v || w == u || p.distance(edit.position(w)) <= 4.0 / 3.0 * sizing.edge_target(v, w)
             });
@@ -357,9 +378,7 @@ fn collapse_short_edges(edit: &mut EditMesh, sizing: &Sizing, limits: &EditLimit
                 edit.collapse_deviation(g, p, edit.position(u))
                     .max(edit.collapse_deviation(g, p, edit.position(v)))
             };
-            if short
-                && edit.collapse_is_geometrically_ok(g, p, limits)
-                && deviation() <= limits.max_deviation
+            if short && edit.collapse_is_geometrically_ok(g, p, limits) && deviation() <= limits.max_deviation
             {
                 edit.collapse(g, p);
                 collapses += 1;
@@ -379,7 +398,9 @@ fn improve_angles(edit: &mut EditMesh, limits: &EditLimits) -> usize {
     for _ in 0..3 {
         let before = flips;
         for [a, b] in edge_pairs(edit) {
-            let Some(h) = edit.find_halfedge(a, b) else { continue };
+            let Some(h) = edit.find_halfedge(a, b) else {
+                continue;
+            };
             let Some(t) = edit.twin(h) else { continue };
             if edit.is_feature(h) {
                 continue;
@@ -415,7 +436,9 @@ fn target_valence(edit: &EditMesh, v: u32) -> i64 {
 fn equalize_valences(edit: &mut EditMesh, limits: &EditLimits) -> usize {
     let mut flips = 0;
     for [a, b] in edge_pairs(edit) {
-        let Some(h) = edit.find_halfedge(a, b) else { continue };
+        let Some(h) = edit.find_halfedge(a, b) else {
+            continue;
+        };
         if edit.is_feature(h) {
             continue;
         }

@@ -18,7 +18,11 @@ use crate::edit::{EditMesh, NONE, next, prev};
 pub fn triangle_quality(a: DVec3, b: DVec3, c: DVec3) -> f64 {
     let area2 = (b - a).cross(c - a).length();
     let sum = (b - a).length_squared() + (c - b).length_squared() + (a - c).length_squared();
-    if sum > 0.0 { 2.0 * 3f64.sqrt() * area2 / sum } else { 0.0 }
+    if sum > 0.0 {
+        2.0 * 3f64.sqrt() * area2 / sum
+    } else {
+        0.0
+    }
 }
 
 /// The geometric limits an operation must respect.
@@ -203,10 +207,15 @@ impl EditMesh {
     pub fn flip_deviation(&self, h: u32) -> f64 {
         let t = self.twin[h as usize];
         let (a, b) = (self.position(self.tail(h)), self.position(self.head(h)));
-        let (c, d) = (self.position(self.tail(prev(h))), self.position(self.tail(prev(t))));
+        let (c, d) = (
+            self.position(self.tail(prev(h))),
+            self.position(self.tail(prev(t))),
+        );
         let m = 0.5 * (a + b);
         let first = closest_point_on_triangle(m, [c, a, d]).squared_distance;
-        first.min(closest_point_on_triangle(m, [d, b, c]).squared_distance).sqrt()
+        first
+            .min(closest_point_on_triangle(m, [d, b, c]).squared_distance)
+            .sqrt()
     }
 
     /// Whether moving `u` to `p` after collapsing `h` (tail `u`, head `v`)
@@ -377,7 +386,10 @@ impl EditMesh {
     pub fn flip_is_geometrically_ok(&self, h: u32, limits: &EditLimits) -> bool {
         let t = self.twin[h as usize];
         let (a, b) = (self.position(self.tail(h)), self.position(self.head(h)));
-        let (c, d) = (self.position(self.tail(prev(h))), self.position(self.tail(prev(t))));
+        let (c, d) = (
+            self.position(self.tail(prev(h))),
+            self.position(self.tail(prev(t))),
+        );
         let old = [(b - a).cross(c - a), (a - b).cross(d - b)];
         let new = [(a - c).cross(d - c), (b - d).cross(c - d)];
         let old_n = (old[0] + old[1]).normalize_or_zero();
@@ -422,10 +434,22 @@ impl EditMesh {
         self.link_or_clear(t, tw_t2);
         self.link_or_clear(t1, tw_h1);
         self.link(h2, t2);
-        for (corner, flag) in [(h, f_h2), (h1, f_t1), (t, f_t2), (t1, f_h1), (h2, false), (t2, false)] {
+        for (corner, flag) in [
+            (h, f_h2),
+            (h1, f_t1),
+            (t, f_t2),
+            (t1, f_h1),
+            (h2, false),
+            (t2, false),
+        ] {
             self.feature[corner as usize] = flag;
         }
-        for (v, old, new) in [(a, [h, t1], h1), (b, [h1, t], t1), (c, [h2, h2], h), (d, [t2, t2], t)] {
+        for (v, old, new) in [
+            (a, [h, t1], h1),
+            (b, [h1, t], t1),
+            (c, [h2, h2], h),
+            (d, [t2, t2], t),
+        ] {
             if old.contains(&self.vertex_out[v as usize]) {
                 self.vertex_out[v as usize] = new;
             }

@@ -61,7 +61,11 @@ impl Quality {
         Self {
             edges: lengths.len(),
             min_edge: if lengths.is_empty() { 0.0 } else { min_edge },
-            mean_edge: if lengths.is_empty() { 0.0 } else { sum / lengths.len() as f64 },
+            mean_edge: if lengths.is_empty() {
+                0.0
+            } else {
+                sum / lengths.len() as f64
+            },
             max_edge,
             edges_in_band,
             min_angle_degrees: if mesh.facets().is_empty() { 0.0 } else { min_angle },
@@ -72,7 +76,11 @@ impl Quality {
 
 /// `part / whole`, 0 for an empty whole.
 fn share(part: usize, whole: usize) -> f64 {
-    if whole == 0 { 0.0 } else { part as f64 / whole as f64 }
+    if whole == 0 {
+        0.0
+    } else {
+        part as f64 / whole as f64
+    }
 }
 
 /// A triangle's smallest angle, in degrees (0 for a degenerate one).

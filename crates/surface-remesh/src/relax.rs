@@ -112,6 +112,8 @@ fn facing(input: &Mesh, f: usize, n: DVec3) -> bool {
 /// the mesh's units here).
 fn move_is_ok(edit: &EditMesh, v: u32, q: DVec3, limits: &EditLimits) -> bool {
     let cos = limits.max_normal_turn.cos();
-    edit.outgoing(v).all(|h| edit.facet_survives_move(h, v, q, cos, limits.min_quality))
-        && (limits.max_deviation.is_infinite() || edit.move_deviation(v, q, edit.position(v)) <= limits.max_deviation)
+    edit.outgoing(v)
+        .all(|h| edit.facet_survives_move(h, v, q, cos, limits.min_quality))
+        && (limits.max_deviation.is_infinite()
+            || edit.move_deviation(v, q, edit.position(v)) <= limits.max_deviation)
 }

@@ -78,7 +78,12 @@ impl Sizing {
     /// The sizing of `edit` (still the input, its corners locked) for
     /// `target`, graded away from short fixed feature edges by `grading`
     /// when given.
-    pub(crate) fn new(edit: &EditMesh, target: f64, adaptive: Option<&AdaptiveSize>, grading: Option<f64>) -> Self {
+    pub(crate) fn new(
+        edit: &EditMesh,
+        target: f64,
+        adaptive: Option<&AdaptiveSize>,
+        grading: Option<f64>,
+    ) -> Self {
         let n = edit.positions.len();
         let mut size = match adaptive {
             Some(a) => {
@@ -86,7 +91,13 @@ impl Sizing {
                 let (lo, hi) = (a.min_factor * target, a.max_factor * target);
                 max_curvature(edit)
                     .iter()
-                    .map(|&k| if k > 0.0 { (8.0 * tolerance / k).sqrt().clamp(lo, hi) } else { hi })
+                    .map(|&k| {
+                        if k > 0.0 {
+                            (8.0 * tolerance / k).sqrt().clamp(lo, hi)
+                        } else {
+                            hi
+                        }
+                    })
                     .collect()
             }
             None => vec![target; n],
@@ -228,7 +239,11 @@ fn max_curvature(edit: &EditMesh) -> Vec<f64> {
         if !(area > 0.0) {
             continue;
         }
-        let defect = if edit.is_boundary_vertex(v) { std::f64::consts::PI } else { std::f64::consts::TAU };
+        let defect = if edit.is_boundary_vertex(v) {
+            std::f64::consts::PI
+        } else {
+            std::f64::consts::TAU
+        };
         let k = (defect - angle) / area;
         let h = (laplace / (4.0 * area)).length();
         let kmax = h + (h * h - k).max(0.0).sqrt();

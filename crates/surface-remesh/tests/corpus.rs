@@ -6,7 +6,9 @@
 //! typed error.
 
 use surface_core::{Mesh, SanitizeOptions, glam::DVec3, sanitize};
-use surface_remesh::{EditMesh, DecimateOptions, DecimateTarget, RemeshError, RemeshOptions, crossing_facets, decimate, remesh};
+use surface_remesh::{
+    DecimateOptions, DecimateTarget, EditMesh, RemeshError, RemeshOptions, crossing_facets, decimate, remesh,
+};
 use surface_testkit::{Corpus, closed_oriented};
 
 /// Inputs up to this many facets (the larger ones take minutes in a debug build).
@@ -48,7 +50,12 @@ fn closed_oriented_corpus_meshes_stay_closed_oriented_and_uncrossed() {
             Err(e) if refused_for_topology(&e) => continue,
             Err(e) => panic!("{name}: {e}"),
         };
-        let decimated = decimate(&input, &DecimateOptions::to(DecimateTarget::Ratio(0.1)), &mut |_, _| {}).unwrap();
+        let decimated = decimate(
+            &input,
+            &DecimateOptions::to(DecimateTarget::Ratio(0.1)),
+            &mut |_, _| {},
+        )
+        .unwrap();
         for (what, mesh) in [("remeshed", &remeshed.mesh), ("decimated", &decimated.mesh)] {
             if topology(mesh) != (true, true, true) {
                 failures.push(format!("{name} {what}: topology {:?}", topology(mesh)));
@@ -56,16 +63,27 @@ fn closed_oriented_corpus_meshes_stay_closed_oriented_and_uncrossed() {
             if !crossed_before {
                 let crossings = crossing_facets(mesh).unwrap();
                 if !crossings.is_empty() {
-                    failures.push(format!("{name} {what}: {} crossing pairs, such as {:?}", crossings.len(), crossings[0]));
+                    failures.push(format!(
+                        "{name} {what}: {} crossing pairs, such as {:?}",
+                        crossings.len(),
+                        crossings[0]
+                    ));
                 }
             }
         }
         if let Some(miss) = uncovered_feature_point(&input, &remeshed) {
-            failures.push(format!("{name}: input feature point {miss} is off the output's feature lines"));
+            failures.push(format!(
+                "{name}: input feature point {miss} is off the output's feature lines"
+            ));
         }
         checked += 1;
     }
-    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} failures:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
     assert!(checked >= 10, "only {checked} corpus meshes checked");
 }
 
@@ -83,10 +101,13 @@ fn uncovered_feature_point(input: &Mesh, out: &surface_remesh::Remeshed) -> Opti
         let t = ((q - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
         q.distance(a + t * (b - a))
     };
-    wanted.iter().flat_map(|&[a, b]| {
-        let (a, b) = (pi[a as usize], pi[b as usize]);
-        [a, 0.5 * (a + b), b]
-    }).find(|&q| segments.iter().all(|&s| distance(q, s) > tolerance))
+    wanted
+        .iter()
+        .flat_map(|&[a, b]| {
+            let (a, b) = (pi[a as usize], pi[b as usize]);
+            [a, 0.5 * (a + b), b]
+        })
+        .find(|&q| segments.iter().all(|&s| distance(q, s) > tolerance))
 }
 
 #[test]
@@ -99,15 +120,25 @@ fn every_corpus_mesh_finishes_or_is_refused_by_name() {
         let name = entry["name"].as_str().unwrap();
         // As a user would: sanitized first, so that collapsed and duplicate
         // facets are gone; what is left may still be non-manifold.
-        let Ok(clean) = sanitize(&corpus.load(entry), &SanitizeOptions::ALL) else { continue };
+        let Ok(clean) = sanitize(&corpus.load(entry), &SanitizeOptions::ALL) else {
+            continue;
+        };
         let mesh = clean.mesh;
         for result in [
             remesh(&mesh, &RemeshOptions::MEAN_EDGE, &mut |_, _| {}).map(|r| r.mesh),
-            decimate(&mesh, &DecimateOptions::to(DecimateTarget::Ratio(0.1)), &mut |_, _| {}).map(|d| d.mesh),
+            decimate(
+                &mesh,
+                &DecimateOptions::to(DecimateTarget::Ratio(0.1)),
+                &mut |_, _| {},
+            )
+            .map(|d| d.mesh),
         ] {
             match result {
                 Ok(out) => assert!(out.connectivity().is_manifold(), "{name}"),
-                Err(e) => assert!(refused_for_topology(&e) || matches!(e, RemeshError::Empty), "{name}: {e}"),
+                Err(e) => assert!(
+                    refused_for_topology(&e) || matches!(e, RemeshError::Empty),
+                    "{name}: {e}"
+                ),
             }
         }
     }

@@ -10,7 +10,9 @@ use surface_testkit::icosphere;
 
 /// An open mesh: a square of 2 × 2 quads, 8 facets, with a boundary.
 fn grid() -> Mesh {
-    let positions = (0..9).map(|i| DVec3::new((i % 3) as f64, (i / 3) as f64, 0.0)).collect();
+    let positions = (0..9)
+        .map(|i| DVec3::new((i % 3) as f64, (i / 3) as f64, 0.0))
+        .collect();
     let mut facets = Vec::new();
     for y in 0..2u32 {
         for x in 0..2u32 {
@@ -76,7 +78,12 @@ fn apply(edit: &mut EditMesh, ops: &[Op]) {
 /// Euler characteristic.
 fn topology(mesh: &Mesh) -> (bool, bool, bool, i64) {
     let c = mesh.connectivity();
-    (c.is_closed(), c.is_oriented(), c.is_manifold(), c.euler_characteristic())
+    (
+        c.is_closed(),
+        c.is_oriented(),
+        c.is_manifold(),
+        c.euler_characteristic(),
+    )
 }
 
 proptest! {
@@ -115,7 +122,16 @@ fn splitting_keeps_the_surface_and_collapsing_back_restores_the_facet_count() {
     let (a, b) = (edit.tail(h), edit.head(h));
     let m = edit.split(h, 0.5 * (edit.position(a) + edit.position(b)));
     assert_eq!(edit.facet_count(), facets + 2);
-    let back = edit.find_halfedge(m, b).map(|g| if edit.tail(g) == m { g } else { edit.twin(g).unwrap() }).unwrap();
+    let back = edit
+        .find_halfedge(m, b)
+        .map(|g| {
+            if edit.tail(g) == m {
+                g
+            } else {
+                edit.twin(g).unwrap()
+            }
+        })
+        .unwrap();
     assert!(edit.collapse_is_topologically_ok(back));
     let p = edit.position(b);
     edit.collapse(back, p);
@@ -169,19 +185,36 @@ fn non_manifold_input_is_refused_with_the_offending_element_named() {
     .unwrap();
     assert_eq!(
         EditMesh::from_mesh(&fin).unwrap_err(),
-        RemeshError::NonManifoldEdge { edge: [0, 1], facets: 3 }
+        RemeshError::NonManifoldEdge {
+            edge: [0, 1],
+            facets: 3
+        }
     );
     // Two facets running the same way along 0-1.
-    let flipped = Mesh::from_indexed(vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z], vec![[0, 1, 2], [0, 1, 3]]).unwrap();
-    assert_eq!(EditMesh::from_mesh(&flipped).unwrap_err(), RemeshError::MisorientedEdge { edge: [0, 1] });
+    let flipped = Mesh::from_indexed(
+        vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z],
+        vec![[0, 1, 2], [0, 1, 3]],
+    )
+    .unwrap();
+    assert_eq!(
+        EditMesh::from_mesh(&flipped).unwrap_err(),
+        RemeshError::MisorientedEdge { edge: [0, 1] }
+    );
     // Two fans touching at vertex 0.
     let bowtie = Mesh::from_indexed(
         vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::NEG_X, DVec3::NEG_Y],
         vec![[0, 1, 2], [0, 3, 4]],
     )
     .unwrap();
-    assert_eq!(EditMesh::from_mesh(&bowtie).unwrap_err(), RemeshError::NonManifoldVertex { vertex: 0 });
+    assert_eq!(
+        EditMesh::from_mesh(&bowtie).unwrap_err(),
+        RemeshError::NonManifoldVertex { vertex: 0 }
+    );
     // A facet with a repeated vertex.
-    let collapsed = Mesh::from_indexed(vec![DVec3::ZERO, DVec3::X, DVec3::Y], vec![[0, 1, 2], [0, 0, 1]]).unwrap();
-    assert_eq!(EditMesh::from_mesh(&collapsed).unwrap_err(), RemeshError::CollapsedFacet { facet: 1 });
+    let collapsed =
+        Mesh::from_indexed(vec![DVec3::ZERO, DVec3::X, DVec3::Y], vec![[0, 1, 2], [0, 0, 1]]).unwrap();
+    assert_eq!(
+        EditMesh::from_mesh(&collapsed).unwrap_err(),
+        RemeshError::CollapsedFacet { facet: 1 }
+    );
 }

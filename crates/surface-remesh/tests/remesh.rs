@@ -5,8 +5,8 @@
 
 use surface_core::{Mesh, glam::DVec3};
 use surface_remesh::{
-    AdaptiveSize, DecimateOptions, DecimateTarget, EdgeLength, FeatureOptions, RemeshError, RemeshOptions, decimate,
-    remesh,
+    AdaptiveSize, DecimateOptions, DecimateTarget, EdgeLength, FeatureOptions, RemeshError, RemeshOptions,
+    decimate, remesh,
 };
 use surface_testkit::icosphere;
 
@@ -15,8 +15,18 @@ fn cube() -> Mesh {
     let positions = (0..8)
         .map(|i| DVec3::new((i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2) as f64))
         .collect();
-    let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
-    let facets = quads.iter().flat_map(|&[a, b, c, d]| [[a, b, c], [a, c, d]]).collect();
+    let quads = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ];
+    let facets = quads
+        .iter()
+        .flat_map(|&[a, b, c, d]| [[a, b, c], [a, c, d]])
+        .collect();
     Mesh::from_indexed(positions, facets).unwrap()
 }
 
@@ -37,7 +47,9 @@ fn sharp_edges(mesh: &Mesh, degrees: f64) -> Vec<[DVec3; 2]> {
     (0..c.edge_count())
         .filter(|&e| {
             let uses: Vec<u32> = c.edge_halfedges().row(e).to_vec();
-            uses.len() == 2 && normal(uses[0] as usize / 3).angle_between(normal(uses[1] as usize / 3)) > degrees.to_radians()
+            uses.len() == 2
+                && normal(uses[0] as usize / 3).angle_between(normal(uses[1] as usize / 3))
+                    > degrees.to_radians()
         })
         .map(|e| c.edges()[e].map(|v| p[v as usize]))
         .collect()
@@ -46,7 +58,12 @@ fn sharp_edges(mesh: &Mesh, degrees: f64) -> Vec<[DVec3; 2]> {
 #[test]
 fn a_remeshed_cube_keeps_its_corners_edges_and_volume_exactly() {
     let input = cube();
-    let out = remesh(&input, &RemeshOptions::with_edge_length(EdgeLength::Absolute(0.1)), &mut |_, _| {}).unwrap();
+    let out = remesh(
+        &input,
+        &RemeshOptions::with_edge_length(EdgeLength::Absolute(0.1)),
+        &mut |_, _| {},
+    )
+    .unwrap();
     let mesh = &out.mesh;
     let c = mesh.connectivity();
     assert!(c.is_closed() && c.is_oriented() && c.is_manifold());
@@ -58,7 +75,11 @@ fn a_remeshed_cube_keeps_its_corners_edges_and_volume_exactly() {
         assert_eq!(mesh.positions()[new], input.positions()[v]);
     }
     // Volume and box: every vertex stays on a face of the cube.
-    assert!((mesh.measures().volume - 1.0).abs() < 1e-12, "{}", mesh.measures().volume);
+    assert!(
+        (mesh.measures().volume - 1.0).abs() < 1e-12,
+        "{}",
+        mesh.measures().volume
+    );
     let b = mesh.measures().bounding_box.unwrap();
     assert_eq!((b.min, b.max), (DVec3::ZERO, DVec3::ONE));
     // Every input edge lies along the output's feature polylines: points
@@ -67,8 +88,14 @@ fn a_remeshed_cube_keeps_its_corners_edges_and_volume_exactly() {
     for [a, b] in sharp_edges(&input, 45.0) {
         for k in 0..=32 {
             let q = a.lerp(b, k as f64 / 32.0);
-            let d = sharp.iter().map(|&[x, y]| segment_distance(q, x, y)).fold(f64::INFINITY, f64::min);
-            assert!(d <= 1e-9 * 3f64.sqrt(), "{q} is {d} from the output's feature lines");
+            let d = sharp
+                .iter()
+                .map(|&[x, y]| segment_distance(q, x, y))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                d <= 1e-9 * 3f64.sqrt(),
+                "{q} is {d} from the output's feature lines"
+            );
         }
     }
     let q = out.report.quality;
@@ -79,7 +106,12 @@ fn a_remeshed_cube_keeps_its_corners_edges_and_volume_exactly() {
 #[test]
 fn a_remeshed_sphere_has_the_asked_edges_and_angles_and_stays_on_the_input() {
     let input = icosphere(4, 1.0);
-    let out = remesh(&input, &RemeshOptions::with_edge_length(EdgeLength::Relative(1.5)), &mut |_, _| {}).unwrap();
+    let out = remesh(
+        &input,
+        &RemeshOptions::with_edge_length(EdgeLength::Relative(1.5)),
+        &mut |_, _| {},
+    )
+    .unwrap();
     let q = out.report.quality;
     assert!(q.edges_in_band.unwrap() >= 0.95, "{q:?}");
     assert!(q.min_angle_at_least_30 >= 0.99, "{q:?}");
@@ -102,16 +134,29 @@ fn remeshing_and_decimation_are_the_same_bits_on_one_thread_and_on_several() {
     let mut input = input;
     input.set_positions(&jittered).unwrap();
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| {
             let r = remesh(&input, &RemeshOptions::MEAN_EDGE, &mut |_, _| {}).unwrap();
-            let d = decimate(&input, &DecimateOptions::to(DecimateTarget::Ratio(0.2)), &mut |_, _| {}).unwrap();
+            let d = decimate(
+                &input,
+                &DecimateOptions::to(DecimateTarget::Ratio(0.2)),
+                &mut |_, _| {},
+            )
+            .unwrap();
             (r.mesh, d.mesh)
         })
     };
     let (one, several) = (run(1), run(3));
     assert_eq!(one.0.facets(), several.0.facets());
-    let bits = |m: &Mesh| m.positions().iter().flat_map(|p| p.to_array().map(f64::to_bits)).collect::<Vec<_>>();
+    let bits = |m: &Mesh| {
+        m.positions()
+            .iter()
+            .flat_map(|p| p.to_array().map(f64::to_bits))
+            .collect::<Vec<_>>()
+    };
     assert_eq!(bits(&one.0), bits(&several.0));
     assert_eq!(one.1.facets(), several.1.facets());
     assert_eq!(bits(&one.1), bits(&several.1));
@@ -123,7 +168,11 @@ fn an_adaptive_size_makes_shorter_edges_where_the_surface_curves_more() {
     // ends and 1 at its waist, so the sizes √(8ε/κ) differ by a factor of 2
     // there (less between, the curvature being averaged over neighbours).
     let mut input = icosphere(4, 1.0);
-    let stretched: Vec<DVec3> = input.positions().iter().map(|p| DVec3::new(4.0 * p.x, p.y, p.z)).collect();
+    let stretched: Vec<DVec3> = input
+        .positions()
+        .iter()
+        .map(|p| DVec3::new(4.0 * p.x, p.y, p.z))
+        .collect();
     input.set_positions(&stretched).unwrap();
     let mut options = RemeshOptions::with_edge_length(EdgeLength::Relative(2.0));
     options.adaptive = Some(AdaptiveSize::between(0.2, 2.0));
@@ -138,14 +187,19 @@ fn an_adaptive_size_makes_shorter_edges_where_the_surface_curves_more() {
         l.iter().sum::<f64>() / l.len() as f64
     };
     let (ends, waist) = (mean(&|x| x.abs() > 3.7), mean(&|x| x.abs() < 0.5));
-    assert!(ends > 0.4 * waist && ends < 0.8 * waist, "ends {ends}, waist {waist}");
+    assert!(
+        ends > 0.4 * waist && ends < 0.8 * waist,
+        "ends {ends}, waist {waist}"
+    );
 }
 
 #[test]
 fn a_marked_edge_is_kept_like_a_sharp_one() {
     // A flat 4 × 4 grid: no edge is sharp; mark the diagonal 0-6-12 (ends
     // included) and it must stay a polyline of the result.
-    let positions = (0..25).map(|i| DVec3::new((i % 5) as f64, (i / 5) as f64, 0.0)).collect();
+    let positions = (0..25)
+        .map(|i| DVec3::new((i % 5) as f64, (i / 5) as f64, 0.0))
+        .collect();
     let mut facets = Vec::new();
     for y in 0..4u32 {
         for x in 0..4u32 {
@@ -163,12 +217,19 @@ fn a_marked_edge_is_kept_like_a_sharp_one() {
     let out = remesh(&grid, &options, &mut |_, _| {}).unwrap();
     assert_eq!(out.report.feature_edges, 16 + 2);
     let p = out.mesh.positions();
-    let on_diagonal: Vec<f64> = p.iter().filter(|q| (q.x - q.y).abs() < 1e-12 && q.x <= 2.0).map(|q| q.x).collect();
+    let on_diagonal: Vec<f64> = p
+        .iter()
+        .filter(|q| (q.x - q.y).abs() < 1e-12 && q.x <= 2.0)
+        .map(|q| q.x)
+        .collect();
     // The diagonal is split into pieces no longer than 4/3 of the target.
     let mut xs = on_diagonal.clone();
     xs.sort_by(f64::total_cmp);
     assert_eq!((xs[0], xs[xs.len() - 1]), (0.0, 2.0));
-    assert!(xs.windows(2).all(|w| (w[1] - w[0]) * 2f64.sqrt() <= 0.4 + 1e-12), "{xs:?}");
+    assert!(
+        xs.windows(2).all(|w| (w[1] - w[0]) * 2f64.sqrt() <= 0.4 + 1e-12),
+        "{xs:?}"
+    );
     // The outline (the boundary) is kept too.
     let b = out.mesh.measures().bounding_box.unwrap();
     assert_eq!((b.min, b.max), (DVec3::ZERO, DVec3::new(4.0, 4.0, 0.0)));
@@ -178,18 +239,44 @@ fn a_marked_edge_is_kept_like_a_sharp_one() {
 #[test]
 fn bad_options_are_refused_before_any_work() {
     let input = cube();
-    for length in [EdgeLength::Absolute(0.0), EdgeLength::Relative(f64::NAN), EdgeLength::Absolute(-1.0)] {
+    for length in [
+        EdgeLength::Absolute(0.0),
+        EdgeLength::Relative(f64::NAN),
+        EdgeLength::Absolute(-1.0),
+    ] {
         let err = remesh(&input, &RemeshOptions::with_edge_length(length), &mut |_, _| {}).unwrap_err();
-        assert!(matches!(err, RemeshError::BadOption { option: "edge length", .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                RemeshError::BadOption {
+                    option: "edge length",
+                    ..
+                }
+            ),
+            "{err}"
+        );
     }
-    let err = remesh(&input, &RemeshOptions::with_edge_length(EdgeLength::Absolute(1e-6)), &mut |_, _| {}).unwrap_err();
+    let err = remesh(
+        &input,
+        &RemeshOptions::with_edge_length(EdgeLength::Absolute(1e-6)),
+        &mut |_, _| {},
+    )
+    .unwrap_err();
     assert!(matches!(err, RemeshError::TooFine { .. }), "{err}");
     let mut options = RemeshOptions::MEAN_EDGE;
     options.features.angle_degrees = Some(200.0);
     assert!(remesh(&input, &options, &mut |_, _| {}).is_err());
     for ratio in [0.0, 1.5, f64::NAN] {
-        let err = decimate(&input, &DecimateOptions::to(DecimateTarget::Ratio(ratio)), &mut |_, _| {}).unwrap_err();
-        assert!(matches!(err, RemeshError::BadOption { option: "ratio", .. }), "{err}");
+        let err = decimate(
+            &input,
+            &DecimateOptions::to(DecimateTarget::Ratio(ratio)),
+            &mut |_, _| {},
+        )
+        .unwrap_err();
+        assert!(
+            matches!(err, RemeshError::BadOption { option: "ratio", .. }),
+            "{err}"
+        );
     }
 }
 
@@ -197,7 +284,12 @@ fn bad_options_are_refused_before_any_work() {
 fn decimating_a_sphere_reaches_the_target_and_stays_near_it() {
     let input = icosphere(5, 1.0);
     let target = input.facets().len() / 10;
-    let out = decimate(&input, &DecimateOptions::to(DecimateTarget::Facets(target)), &mut |_, _| {}).unwrap();
+    let out = decimate(
+        &input,
+        &DecimateOptions::to(DecimateTarget::Facets(target)),
+        &mut |_, _| {},
+    )
+    .unwrap();
     assert!(out.mesh.facets().len() <= target && out.mesh.facets().len() >= target - 2);
     let c = out.mesh.connectivity();
     assert!(c.is_closed() && c.is_oriented() && c.is_manifold() && c.euler_characteristic() == 2);
@@ -212,7 +304,9 @@ fn decimating_a_sphere_reaches_the_target_and_stays_near_it() {
 #[test]
 fn decimating_a_flat_grid_keeps_its_outline_and_plane() {
     let n = 20u32;
-    let positions = (0..(n + 1) * (n + 1)).map(|i| DVec3::new((i % (n + 1)) as f64, (i / (n + 1)) as f64, 0.0)).collect();
+    let positions = (0..(n + 1) * (n + 1))
+        .map(|i| DVec3::new((i % (n + 1)) as f64, (i / (n + 1)) as f64, 0.0))
+        .collect();
     let mut facets = Vec::new();
     for y in 0..n {
         for x in 0..n {
@@ -222,11 +316,19 @@ fn decimating_a_flat_grid_keeps_its_outline_and_plane() {
         }
     }
     let grid = Mesh::from_indexed(positions, facets).unwrap();
-    let out = decimate(&grid, &DecimateOptions::to(DecimateTarget::Ratio(0.05)), &mut |_, _| {}).unwrap();
+    let out = decimate(
+        &grid,
+        &DecimateOptions::to(DecimateTarget::Ratio(0.05)),
+        &mut |_, _| {},
+    )
+    .unwrap();
     assert!(out.mesh.facets().len() <= 40, "{:?}", out.report);
     let side = f64::from(n);
     for p in out.mesh.positions() {
-        assert!(p.z == 0.0 && (0.0..=side).contains(&p.x) && (0.0..=side).contains(&p.y), "{p}");
+        assert!(
+            p.z == 0.0 && (0.0..=side).contains(&p.x) && (0.0..=side).contains(&p.y),
+            "{p}"
+        );
     }
     assert!((out.mesh.measures().area - side * side).abs() < 1e-9 * side * side);
     assert_eq!(out.mesh.connectivity().component_count(), 1);
@@ -236,7 +338,12 @@ fn decimating_a_flat_grid_keeps_its_outline_and_plane() {
 fn an_error_bound_stops_decimation_before_the_first_collapse_past_it() {
     let input = icosphere(4, 1.0);
     let bound = 1e-3;
-    let out = decimate(&input, &DecimateOptions::to(DecimateTarget::MaxError(bound)), &mut |_, _| {}).unwrap();
+    let out = decimate(
+        &input,
+        &DecimateOptions::to(DecimateTarget::MaxError(bound)),
+        &mut |_, _| {},
+    )
+    .unwrap();
     assert!(out.report.max_collapse_error <= bound, "{:?}", out.report);
     assert!(out.mesh.facets().len() < input.facets().len());
 }
