@@ -119,20 +119,41 @@ fn quality_json(q: &Quality) -> Value {
     })
 }
 
+/// What both subcommands read, write and print.
+struct Io<'a> {
+    /// The subcommand's name.
+    command: &'static str,
+    /// The input file.
+    input: &'a Path,
+    /// The output file (`-` for standard output).
+    output: &'a Path,
+    /// The output's encoding.
+    format: StlFormat,
+    /// The reading limits.
+    limits: crate::file::Limits,
+    /// Whether to print timings.
+    timings: crate::timings::Arg,
+    /// Whether to print JSON.
+    json: bool,
+}
+
 /// Reads the input, runs `change` on it under a bar, writes the result, and
 /// prints the summary (or JSON) that `describe` makes of the report.
 fn reshape<R>(
-    command: &'static str,
-    paths: (&Path, &Path),
-    format: StlFormat,
-    limits: crate::file::Limits,
-    timings_arg: crate::timings::Arg,
+    io: &Io<'_>,
     change: impl FnOnce(&mut Surface, &crate::progress::Steps) -> Result<R, surface::SurfaceError>,
     describe: impl FnOnce(&R, &Surface) -> (Value, Vec<String>),
-    json_wanted: bool,
 ) -> Result<(), String> {
-    let (input, output) = paths;
-    let mut timings = Timings::new(command, timings_arg);
+    let Io {
+        command,
+        input,
+        output,
+        format,
+        limits,
+        json: json_wanted,
+        ..
+    } = *io;
+    let mut timings = Timings::new(command, io.timings);
     let phase = crate::progress::Phase::start("reading");
     let mut surface = crate::file::load_surface(input, limits, &mut timings)?;
     drop(phase);
@@ -199,12 +220,17 @@ fn format(ascii: bool) -> StlFormat {
 
 pub(crate) fn run_remesh(args: &RemeshArgs) -> Result<(), String> {
     let options = remesh_options(args)?;
+    let io = Io {
+        command: "remesh",
+        input: &args.input,
+        output: &args.output,
+        format: format(args.ascii),
+        limits: args.limits,
+        timings: args.timings,
+        json: args.json,
+    };
     reshape(
-        "remesh",
-        (&args.input, &args.output),
-        format(args.ascii),
-        args.limits,
-        args.timings,
+        &io,
         |surface, steps| surface.remesh_observed(&options, &mut |done, total| steps.set(done, total)),
         |(report, map), surface| {
             let value = json!({
@@ -253,7 +279,6 @@ pub(crate) fn run_remesh(args: &RemeshArgs) -> Result<(), String> {
             ];
             (value, lines)
         },
-        args.json,
     )
 }
 
@@ -268,12 +293,17 @@ pub(crate) fn run_decimate(args: &DecimateArgs) -> Result<(), String> {
     if let Some(a) = args.feature_angle {
         options.features.angle_degrees = Some(a);
     }
+    let io = Io {
+        command: "decimate",
+        input: &args.input,
+        output: &args.output,
+        format: format(args.ascii),
+        limits: args.limits,
+        timings: args.timings,
+        json: args.json,
+    };
     reshape(
-        "decimate",
-        (&args.input, &args.output),
-        format(args.ascii),
-        args.limits,
-        args.timings,
+        &io,
         |surface, steps| surface.decimate_observed(&options, &mut |done, total| steps.set(done, total)),
         |(report, _), surface| {
             let value = json!({
@@ -310,6 +340,5 @@ pub(crate) fn run_decimate(args: &DecimateArgs) -> Result<(), String> {
             ];
             (value, lines)
         },
-        args.json,
     )
 }

@@ -97,7 +97,16 @@ fn help_of_the_command_and_of_every_subcommand() {
     let commands = subcommands(&top);
     assert_eq!(
         commands,
-        ["info", "distance", "winding", "smooth", "curvature", "convert", "remesh", "decimate"]
+        [
+            "info",
+            "distance",
+            "winding",
+            "smooth",
+            "curvature",
+            "convert",
+            "remesh",
+            "decimate"
+        ]
     );
     insta::assert_snapshot!("help", top);
     for command in &commands {

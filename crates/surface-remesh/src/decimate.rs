@@ -275,7 +275,7 @@ fn removable_along(edit: &EditMesh, h: u32) -> bool {
     if edit.is_locked(u) {
         return false;
     }
-    !(edit.is_boundary_vertex(u) && !edit.is_boundary_edge(h))
+    !edit.is_boundary_vertex(u) || edit.is_boundary_edge(h)
 }
 
 /// The quadric of every vertex of `edit`: its facets' planes weighted by

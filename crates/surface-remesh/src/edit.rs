@@ -164,8 +164,8 @@ impl EditMesh {
             live_facets: facets.len(),
             live_vertices,
         };
-        for v in 0..vertices {
-            if degree[v] > 0 && edit.fan_size(v as u32) != degree[v] as usize {
+        for (v, &d) in degree.iter().enumerate() {
+            if d > 0 && edit.fan_size(v as u32) != d as usize {
                 return Err(RemeshError::NonManifoldVertex { vertex: v });
             }
         }
@@ -216,9 +216,9 @@ impl EditMesh {
         let input_count = input_count.unwrap_or(0).max(inputs);
         let mut new_index = vec![NONE; self.positions.len()];
         let mut positions = Vec::with_capacity(self.live_vertices);
-        for v in 0..self.positions.len() {
+        for (v, slot) in new_index.iter_mut().enumerate() {
             if self.vertex_out[v] != NONE {
-                new_index[v] = positions.len() as u32;
+                *slot = positions.len() as u32;
                 positions.push(self.positions[v]);
             }
         }
@@ -234,10 +234,9 @@ impl EditMesh {
             }
         }
         let mut new_of_old = vec![None; input_count];
-        for v in 0..self.positions.len() {
-            let o = self.origin[v];
-            if o != NONE && new_index[v] != NONE {
-                new_of_old[o as usize] = Some(new_index[v]);
+        for (&o, &new) in self.origin.iter().zip(&new_index) {
+            if o != NONE && new != NONE {
+                new_of_old[o as usize] = Some(new);
             }
         }
         let mut features: Vec<[u32; 2]> = self

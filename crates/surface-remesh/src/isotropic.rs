@@ -211,7 +211,7 @@ pub fn remesh(
     let expected = area / (3f64.sqrt() / 4.0 * target * target);
     let smallest = options.adaptive.as_ref().map_or(1.0, |a| a.min_factor);
     let expected_worst = expected / (smallest * smallest);
-    if !(expected_worst <= options.max_facets as f64) {
+    if expected_worst.is_nan() || expected_worst > options.max_facets as f64 {
         return Err(RemeshError::TooFine {
             length: target * smallest,
             expected: expected_worst,
@@ -337,7 +337,7 @@ fn collapse_respects_features(edit: &EditMesh, h: u32) -> bool {
     if edit.is_feature_vertex(u) && !edit.is_feature(h) {
         return false;
     }
-    !(edit.is_boundary_vertex(u) && !edit.is_boundary_edge(h))
+    !edit.is_boundary_vertex(u) || edit.is_boundary_edge(h)
 }
 
 /// Collapses the edges shorter than 4/5 of their target, where every edge

@@ -58,7 +58,9 @@ impl Quadric {
     pub(crate) fn minimum(&self) -> Option<DVec3> {
         let det = self.a.determinant();
         let scale = self.a.x_axis.x + self.a.y_axis.y + self.a.z_axis.z;
-        if !(scale > 0.0) || !(det.abs() > 1e-9 * (scale / 3.0).powi(3)) {
+        // (NaN fails both comparisons, so an undefined matrix is refused too.)
+        let defined = scale > 0.0 && det.abs() > 1e-9 * (scale / 3.0).powi(3);
+        if !defined {
             return None;
         }
         let x = self.a.inverse() * -self.b;

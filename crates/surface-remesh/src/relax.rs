@@ -87,7 +87,7 @@ fn target(edit: &EditMesh, input: &Mesh, tree: &Bvh, v: u32) -> Target {
         sum += area * (p + b + c) / 3.0;
         weight += area;
     }
-    if !(weight > 0.0) {
+    if weight.is_nan() || weight <= 0.0 {
         return Target::Stay;
     }
     let d = sum / weight - p;

@@ -209,7 +209,7 @@ fn barycentric(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> [f64; 3] {
     let (d00, d01, d11) = (v0.dot(v0), v0.dot(v1), v1.dot(v1));
     let (d20, d21) = (v2.dot(v0), v2.dot(v1));
     let denom = d00 * d11 - d01 * d01;
-    if !(denom > 0.0) {
+    if denom.is_nan() || denom <= 0.0 {
         return [1.0 / 3.0; 3];
     }
     let v = ((d11 * d20 - d01 * d21) / denom).clamp(0.0, 1.0);
@@ -236,7 +236,7 @@ fn max_curvature(edit: &EditMesh) -> Vec<f64> {
             // Cotangents of the angles at c (opposite p-b) and at b (opposite p-c).
             laplace += cot(p - c, b - c) * (b - p) + cot(p - b, c - b) * (c - p);
         }
-        if !(area > 0.0) {
+        if area.is_nan() || area <= 0.0 {
             continue;
         }
         let defect = if edit.is_boundary_vertex(v) {

@@ -143,24 +143,29 @@ fn splitting_keeps_the_surface_and_collapsing_back_restores_the_facet_count() {
 }
 
 #[test]
-fn a_flip_twice_is_the_same_mesh() {
+fn flipping_an_edge_and_then_its_flip_gives_back_the_mesh() {
     let sphere = icosphere(1, 1.0);
     let mut edit = EditMesh::from_mesh(&sphere).unwrap();
     let h = edit.edges().nth(7).unwrap();
     let (a, b) = (edit.tail(h), edit.head(h));
+    assert!(edit.flip_is_topologically_ok(h));
     edit.flip(h);
+    edit.validate().unwrap();
     assert!(edit.find_halfedge(a, b).is_none());
-    let g = edit.edges().find(|&g| {
-        let (x, y) = (edit.tail(g), edit.head(g));
-        !(edit.find_halfedge(a, b).is_some()) && edit.flip_is_topologically_ok(g) && {
+    // The new diagonal, flipped again, restores the edge a-b and the surface.
+    let diagonal = edit
+        .edges()
+        .find(|&g| {
             let mut copy = edit.clone();
-            copy.flip(g);
-            copy.find_halfedge(a, b).is_some() && (x, y) != (a, b)
-        }
-    });
-    edit.flip(g.unwrap());
+            copy.flip_is_topologically_ok(g) && {
+                copy.flip(g);
+                copy.find_halfedge(a, b).is_some()
+            }
+        })
+        .unwrap();
+    edit.flip(diagonal);
     let (mesh, _) = edit.to_mesh().unwrap();
-    assert_eq!(mesh.measures().volume, sphere.measures().volume);
+    assert!((mesh.measures().volume - sphere.measures().volume).abs() < 1e-15);
     assert_eq!(topology(&mesh), (true, true, true, 2));
 }
 
