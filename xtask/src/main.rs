@@ -25,6 +25,7 @@ mod foreign;
 mod noise;
 mod plot;
 mod render;
+mod reshape_figures;
 mod tidy;
 mod whole;
 
@@ -290,6 +291,9 @@ fn make_doc_images(check: bool) -> Result<(), String> {
         None => println!("no corpus at ../shared/corpus (or SURFACE_CORPUS): the CAD figures are skipped"),
     }
     figures.push(("docs/images/bunny-curvature.png".into(), curvature_figure(&clean)));
+    let corpus =
+        std::env::var_os("SURFACE_CORPUS").map_or_else(|| root.join("../shared/corpus"), PathBuf::from);
+    figures.extend(reshape_figures::figures(&corpus, &clean)?);
     let mut stale = Vec::new();
     for (path, bytes) in &figures {
         let full = root.join(path);

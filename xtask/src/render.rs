@@ -19,6 +19,16 @@ pub(crate) struct View {
 
 const SUPER: u32 = 3;
 
+/// A segment drawn over a rendering.
+pub(crate) struct Line {
+    /// Its ends, in the mesh's coordinates.
+    pub(crate) ends: [DVec3; 2],
+    /// Its colour.
+    pub(crate) colour: [f64; 3],
+    /// Drawn three samples wide instead of one.
+    pub(crate) bold: bool,
+}
+
 impl View {
     /// A view that frames `mesh` with a margin, turned `yaw` radians about +y.
     pub(crate) fn framing(mesh: &Mesh, yaw: f64, width: u32, height: u32) -> Self {
@@ -53,6 +63,19 @@ impl View {
 
     /// RGB bytes of `mesh` seen from this view, facet `i` in `colour(i)`.
     pub(crate) fn render_coloured(&self, mesh: &Mesh, colour: &dyn Fn(usize) -> [f64; 3]) -> Vec<u8> {
+        self.render_with_lines(mesh, colour, &[])
+    }
+
+    /// RGB bytes of `mesh` seen from this view, facet `i` in `colour(i)`,
+    /// with the visible parts of `lines` (segments and their colours) drawn
+    /// over it, a supersample wide, and three wide for the colours given as
+    /// `bold`.
+    pub(crate) fn render_with_lines(
+        &self,
+        mesh: &Mesh,
+        colour: &dyn Fn(usize) -> [f64; 3],
+        lines: &[Line],
+    ) -> Vec<u8> {
         let (w, h) = (self.width * SUPER, self.height * SUPER);
         let s = self.scale / f64::from(SUPER);
         let mut depth = vec![f64::NEG_INFINITY; (w * h) as usize];
@@ -101,6 +124,28 @@ impl View {
                     if z > depth[at] {
                         depth[at] = z;
                         shade[at] = Some(lit);
+                    }
+                }
+            }
+        }
+        for line in lines {
+            let (a, b) = (to_screen(line.ends[0]), to_screen(line.ends[1]));
+            let steps = (2.0 * (b.x - a.x).abs().max((b.y - a.y).abs())).ceil().max(1.0) as u32;
+            let reach: i64 = if line.bold { 1 } else { 0 };
+            for k in 0..=steps {
+                let q = a.lerp(b, f64::from(k) / f64::from(steps));
+                for dy in -reach..=reach {
+                    for dx in -reach..=reach {
+                        let (px, py) = (q.x.floor() as i64 + dx, q.y.floor() as i64 + dy);
+                        if px < 0 || py < 0 || px >= i64::from(w) || py >= i64::from(h) {
+                            continue;
+                        }
+                        let at = (py as u32 * w + px as u32) as usize;
+                        // Visible where no facet lies in front by more than
+                        // two samples' width (the line's own facets lie at it).
+                        if q.z >= depth[at] - 2.0 * s {
+                            shade[at] = Some(line.colour);
+                        }
                     }
                 }
             }

@@ -246,6 +246,7 @@ pub(crate) fn run_remesh(args: &RemeshArgs) -> Result<(), String> {
                 "flips": report.flips,
                 "iterations": report.iterations,
                 "undone_for_crossings": report.undone_for_crossings,
+                "frozen_for_crossings": report.frozen_for_crossings,
                 "quality": quality_json(&report.quality),
                 "hausdorff": report.hausdorff,
                 "hausdorff_relative": report.hausdorff_relative,

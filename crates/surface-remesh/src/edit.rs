@@ -79,6 +79,10 @@ pub struct EditMesh {
     pub(crate) feature: Vec<bool>,
     /// Per vertex, whether it must not move or be removed (a feature corner).
     pub(crate) locked: Vec<bool>,
+    /// Per vertex, whether its whole neighbourhood is left alone: locked,
+    /// and no edge at it is split or flipped (a region where an edit made
+    /// facets cross). Every frozen vertex is locked.
+    pub(crate) frozen: Vec<bool>,
     /// Per vertex, the index of the input vertex it is (kept through moves),
     /// or `NONE` for a vertex an edit created.
     pub(crate) origin: Vec<u32>,
@@ -160,6 +164,7 @@ impl EditMesh {
             facet_alive: vec![true; facets.len()],
             feature: vec![false; corners],
             locked: vec![false; vertices],
+            frozen: vec![false; vertices],
             origin: (0..vertices as u32).collect(),
             live_facets: facets.len(),
             live_vertices,
@@ -363,6 +368,19 @@ impl EditMesh {
         self.locked[v as usize] = locked;
     }
 
+    /// Whether vertex `v` is frozen: locked, and no edge at it split or
+    /// flipped.
+    #[must_use]
+    pub fn is_frozen(&self, v: u32) -> bool {
+        self.frozen[v as usize]
+    }
+
+    /// Freezes vertex `v` (which locks it too).
+    pub fn freeze(&mut self, v: u32) {
+        self.frozen[v as usize] = true;
+        self.locked[v as usize] = true;
+    }
+
     /// The input vertex that `v` is, `None` for a created vertex.
     #[must_use]
     pub fn origin(&self, v: u32) -> Option<u32> {
@@ -470,7 +488,12 @@ impl EditMesh {
     /// A message naming the first broken invariant.
     pub fn validate(&self) -> Result<(), String> {
         let n = self.positions.len();
-        let lens = [self.vertex_out.len(), self.locked.len(), self.origin.len()];
+        let lens = [
+            self.vertex_out.len(),
+            self.locked.len(),
+            self.origin.len(),
+            self.frozen.len(),
+        ];
         if lens.iter().any(|&l| l != n) {
             return Err(format!("per-vertex arrays have lengths {lens:?}, not {n}"));
         }

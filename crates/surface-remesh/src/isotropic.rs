@@ -10,6 +10,7 @@
 //! (see `features.rs`). Every pass visits a snapshot of the edges, so every
 //! loop is bounded.
 
+use glam::DVec3;
 use surface_bvh::Bvh;
 use surface_core::{Mesh, VertexMap};
 
@@ -140,8 +141,11 @@ pub struct RemeshReport {
     /// Iterations completed (fewer than asked when one was undone).
     pub iterations: usize,
     /// Whether an iteration (or the final angle pass) was undone because it
-    /// made facets cross where the input had none; the run stopped there.
+    /// still made facets cross after its retries; the run stopped there.
     pub undone_for_crossings: bool,
+    /// Vertices frozen (left as they were, with their edges) because an
+    /// iteration made facets cross near them; the iteration ran again.
+    pub frozen_for_crossings: usize,
     /// Edge lengths and angles of the result, with the share of edges in
     /// [0.8, 1.33] × the target.
     pub quality: Quality,
@@ -227,38 +231,47 @@ pub fn remesh(
     };
     let mut sizing = Sizing::new(&edit, target, options.adaptive.as_ref(), options.grading);
     let mut counts = Counts::default();
-    // Each iteration (and the final pass) is undone when it makes facets
-    // cross where the input had none, and the run stops there.
     let guard = options.prevent_crossings && crate::crossing_facets_with(mesh, &tree).is_empty();
     let mut iterations = 0;
     let mut undone = false;
-    for iteration in 0..=options.iterations {
+    let mut frozen = 0;
+    let run = Pass {
+        input: mesh,
+        tree: &tree,
+        limits: &limits,
+        relaxation_steps: options.relaxation_steps,
+    };
+    // Each iteration, then the final angle pass.
+    'passes: for iteration in 0..=options.iterations {
+        let last = iteration == options.iterations;
         let snapshot = guard.then(|| (edit.clone(), sizing.clone(), counts));
-        if iteration < options.iterations {
-            counts.splits += split_long_edges(&mut edit, &mut sizing);
-            counts.collapses += collapse_short_edges(&mut edit, &sizing, &limits);
-            counts.flips += equalize_valences(&mut edit, &limits);
-            relax(
-                &mut edit,
-                &mut sizing,
-                mesh,
-                &tree,
-                options.relaxation_steps,
-                &limits,
-            );
-        } else {
-            counts.flips += improve_angles(&mut edit, &limits);
+        for attempt in 0..=MAX_RETRIES {
+            run.apply(&mut edit, &mut sizing, &mut counts, last);
+            debug_assert_eq!(edit.validate(), Ok(()));
+            let Some((before, before_sizing, before_counts)) = &snapshot else {
+                break;
+            };
+            let (now, _) = edit.to_mesh()?;
+            let crossings = crate::crossing_facets(&now)?;
+            if crossings.is_empty() {
+                break;
+            }
+            // Facets cross where the input had none: back to before the
+            // pass, the region of the crossings frozen, and again; after
+            // the last retry, the run stops there.
+            let points: Vec<DVec3> = crossings
+                .iter()
+                .flatten()
+                .flat_map(|&f| now.facets()[f as usize].map(|v| now.positions()[v as usize]))
+                .collect();
+            (edit, sizing, counts) = (before.clone(), before_sizing.clone(), *before_counts);
+            if attempt == MAX_RETRIES {
+                undone = true;
+                break 'passes;
+            }
+            frozen += freeze_near(&mut edit, &points)?;
         }
-        debug_assert_eq!(edit.validate(), Ok(()));
-        if let Some((e, s, c)) = snapshot
-            && !crate::crossing_facets(&edit.to_mesh()?.0)?.is_empty()
-        {
-            (edit, counts) = (e, c);
-            drop(s);
-            undone = true;
-            break;
-        }
-        if iteration < options.iterations {
+        if !last {
             iterations += 1;
             progress(iterations, options.iterations);
         }
@@ -277,6 +290,7 @@ pub fn remesh(
         flips: counts.flips,
         iterations,
         undone_for_crossings: undone,
+        frozen_for_crossings: frozen,
         quality,
         hausdorff: h,
         hausdorff_relative: if diagonal > 0.0 { h / diagonal } else { 0.0 },
@@ -287,6 +301,74 @@ pub fn remesh(
         features,
         report,
     })
+}
+
+/// What one pass of a run works with.
+struct Pass<'a> {
+    /// The input, which relaxation projects onto.
+    input: &'a Mesh,
+    /// The input's tree.
+    tree: &'a Bvh,
+    /// The limits of every edit, the deviation in the mesh's units.
+    limits: &'a EditLimits,
+    /// Relaxation steps per iteration.
+    relaxation_steps: usize,
+}
+
+impl Pass<'_> {
+    /// One iteration (split, collapse, flip, relax), or with `last` the
+    /// final angle-improving flips.
+    fn apply(&self, edit: &mut EditMesh, sizing: &mut Sizing, counts: &mut Counts, last: bool) {
+        if last {
+            counts.flips += improve_angles(edit, self.limits);
+            return;
+        }
+        counts.splits += split_long_edges(edit, sizing);
+        counts.collapses += collapse_short_edges(edit, sizing, self.limits);
+        counts.flips += equalize_valences(edit, self.limits);
+        relax(
+            edit,
+            sizing,
+            self.input,
+            self.tree,
+            self.relaxation_steps,
+            self.limits,
+        );
+    }
+}
+
+/// How many times a pass that made facets cross is tried again, each time
+/// with more of the mesh frozen, before the run stops.
+const MAX_RETRIES: usize = 4;
+
+/// Freezes the vertices of the facets of `edit` nearest to `points`, and
+/// their neighbours two edges out; returns how many were frozen anew.
+fn freeze_near(edit: &mut EditMesh, points: &[DVec3]) -> Result<usize, RemeshError> {
+    let (mesh, _) = edit.to_mesh()?;
+    let live: Vec<u32> = (0..edit.positions.len() as u32)
+        .filter(|&v| edit.is_vertex_alive(v))
+        .collect();
+    let tree = Bvh::new(&mesh).map_err(|e| RemeshError::Tree(e.to_string()))?;
+    let mut ring: Vec<u32> = Vec::new();
+    for &p in points {
+        if let Some(c) = tree.closest_point(p) {
+            ring.extend(mesh.facets()[c.facet].map(|v| live[v as usize]));
+        }
+    }
+    for _ in 0..2 {
+        let more: Vec<u32> = ring
+            .iter()
+            .flat_map(|&v| edit.neighbours(v).collect::<Vec<_>>())
+            .collect();
+        ring.extend(more);
+    }
+    ring.sort_unstable();
+    ring.dedup();
+    let fresh = ring.iter().filter(|&&v| !edit.is_frozen(v)).count();
+    for v in ring {
+        edit.freeze(v);
+    }
+    Ok(fresh)
 }
 
 /// Every edge as its two vertices: a snapshot that stays meaningful while
@@ -311,6 +393,9 @@ fn split_long_edges(edit: &mut EditMesh, sizing: &mut Sizing) -> usize {
             let Some(h) = edit.find_halfedge(a, b) else {
                 continue;
             };
+            if edit.is_frozen(a) || edit.is_frozen(b) {
+                continue;
+            }
             let limit = 4.0 / 3.0 * sizing.edge_target(a, b);
             if edit.edge_length(h) > limit {
                 let mid = 0.5 * (edit.position(a) + edit.position(b));
@@ -331,7 +416,7 @@ fn split_long_edges(edit: &mut EditMesh, sizing: &mut Sizing) -> usize {
 /// own polyline when the tail lies on one.
 fn collapse_respects_features(edit: &EditMesh, h: u32) -> bool {
     let u = edit.tail(h);
-    if edit.is_locked(u) {
+    if edit.is_locked(u) || edit.is_frozen(edit.head(h)) {
         return false;
     }
     if edit.is_feature_vertex(u) && !edit.is_feature(h) {
@@ -402,7 +487,7 @@ fn improve_angles(edit: &mut EditMesh, limits: &EditLimits) -> usize {
                 continue;
             };
             let Some(t) = edit.twin(h) else { continue };
-            if edit.is_feature(h) {
+            if edit.is_feature(h) || edit.is_frozen(a) || edit.is_frozen(b) {
                 continue;
             }
             let (pa, pb) = (edit.position(a), edit.position(b));
@@ -439,7 +524,7 @@ fn equalize_valences(edit: &mut EditMesh, limits: &EditLimits) -> usize {
         let Some(h) = edit.find_halfedge(a, b) else {
             continue;
         };
-        if edit.is_feature(h) {
+        if edit.is_feature(h) || edit.is_frozen(a) || edit.is_frozen(b) {
             continue;
         }
         let Some(t) = edit.twin(h) else { continue };

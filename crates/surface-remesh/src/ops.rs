@@ -69,6 +69,7 @@ impl EditMesh {
         let m = self.positions.len() as u32;
         self.positions.push(p);
         self.locked.push(false);
+        self.frozen.push(false);
         self.origin.push(NONE);
         self.vertex_out.push(NONE);
         self.live_vertices += 1;
