@@ -30,21 +30,26 @@ pub fn crossing_facets(mesh: &Mesh) -> Result<Vec<[u32; 2]>, RemeshError> {
 pub fn crossing_facets_with(mesh: &Mesh, tree: &Bvh) -> Vec<[u32; 2]> {
     let facets = mesh.facets();
     let p = mesh.positions();
-    let mut pairs: Vec<[u32; 2]> = (0..facets.len())
+    let c = mesh.connectivity();
+    // Each edge once, against every facet it pierces that shares no vertex
+    // with the facets on either side of it.
+    let mut pairs: Vec<[u32; 2]> = (0..c.edge_count())
         .into_par_iter()
-        .flat_map_iter(|f| {
-            let t = facets[f];
+        .with_min_len(1024)
+        .flat_map_iter(|e| {
+            let [a, b] = c.edges()[e];
             let mut hits: Vec<RayHit> = Vec::new();
+            tree.all_hits(&Ray::segment(p[a as usize], p[b as usize]), &mut hits);
+            let sides = c.edge_halfedges().row(e);
             let mut found = Vec::new();
-            for k in 0..3 {
-                let (a, b) = (t[k], t[(k + 1) % 3]);
-                hits.clear();
-                tree.all_hits(&Ray::segment(p[a as usize], p[b as usize]), &mut hits);
-                for hit in &hits {
-                    let g = facets[hit.facet];
+            for hit in &hits {
+                let g = facets[hit.facet];
+                for &h in sides {
+                    let f = h / 3;
+                    let t = facets[f as usize];
                     if !g.contains(&t[0]) && !g.contains(&t[1]) && !g.contains(&t[2]) {
-                        let (x, y) = (f as u32, hit.facet as u32);
-                        found.push([x.min(y), x.max(y)]);
+                        let y = hit.facet as u32;
+                        found.push([f.min(y), f.max(y)]);
                     }
                 }
             }

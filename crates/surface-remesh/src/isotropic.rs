@@ -230,52 +230,29 @@ pub fn remesh(
         ..options.limits
     };
     let mut sizing = Sizing::new(&edit, target, options.adaptive.as_ref(), options.grading);
-    let mut counts = Counts::default();
     let guard = options.prevent_crossings && crate::crossing_facets_with(mesh, &tree).is_empty();
-    let mut iterations = 0;
-    let mut undone = false;
-    let mut frozen = 0;
     let run = Pass {
         input: mesh,
         tree: &tree,
         limits: &limits,
         relaxation_steps: options.relaxation_steps,
     };
-    // Each iteration, then the final angle pass.
-    'passes: for iteration in 0..=options.iterations {
-        let last = iteration == options.iterations;
-        let snapshot = guard.then(|| (edit.clone(), sizing.clone(), counts));
-        for attempt in 0..=MAX_RETRIES {
-            run.apply(&mut edit, &mut sizing, &mut counts, last);
-            debug_assert_eq!(edit.validate(), Ok(()));
-            let Some((before, before_sizing, before_counts)) = &snapshot else {
-                break;
-            };
-            let (now, _) = edit.to_mesh()?;
-            let crossings = crate::crossing_facets(&now)?;
-            if crossings.is_empty() {
-                break;
-            }
-            // Facets cross where the input had none: back to before the
-            // pass, the region of the crossings frozen, and again; after
-            // the last retry, the run stops there.
-            let points: Vec<DVec3> = crossings
-                .iter()
-                .flatten()
-                .flat_map(|&f| now.facets()[f as usize].map(|v| now.positions()[v as usize]))
-                .collect();
-            (edit, sizing, counts) = (before.clone(), before_sizing.clone(), *before_counts);
-            if attempt == MAX_RETRIES {
-                undone = true;
-                break 'passes;
-            }
-            frozen += freeze_near(&mut edit, &points)?;
-        }
-        if !last {
-            iterations += 1;
-            progress(iterations, options.iterations);
-        }
+    // Optimistically without a check per pass (most inputs never cross);
+    // when the result crosses, again from the start, checking every pass.
+    let start = guard.then(|| (edit.clone(), sizing.clone()));
+    let mut outcome = run.all(&mut edit, &mut sizing, options.iterations, false, progress)?;
+    if let Some((e, s)) = start
+        && !crate::crossing_facets(&edit.to_mesh()?.0)?.is_empty()
+    {
+        (edit, sizing) = (e, s);
+        outcome = run.all(&mut edit, &mut sizing, options.iterations, true, &mut |_, _| {})?;
     }
+    let Outcome {
+        counts,
+        iterations,
+        undone,
+        frozen,
+    } = outcome;
     let (out, map, features) = edit.to_mesh_with_features()?;
     let quality = Quality::of(&out, Some(target));
     let h = hausdorff(mesh, &tree, &out)?;
@@ -315,7 +292,70 @@ struct Pass<'a> {
     relaxation_steps: usize,
 }
 
+/// What a run of passes did.
+struct Outcome {
+    /// The edits.
+    counts: Counts,
+    /// Iterations completed.
+    iterations: usize,
+    /// Whether a pass was undone for crossings and the run stopped.
+    undone: bool,
+    /// Vertices frozen for crossings.
+    frozen: usize,
+}
+
 impl Pass<'_> {
+    /// `iterations` iterations and the final angle pass; with `check`, each
+    /// pass that makes facets cross is undone and run again with the region
+    /// of the crossings frozen, and after the last retry the run stops.
+    fn all(
+        &self,
+        edit: &mut EditMesh,
+        sizing: &mut Sizing,
+        iterations: usize,
+        check: bool,
+        progress: &mut dyn FnMut(usize, usize),
+    ) -> Result<Outcome, RemeshError> {
+        let mut out = Outcome {
+            counts: Counts::default(),
+            iterations: 0,
+            undone: false,
+            frozen: 0,
+        };
+        'passes: for iteration in 0..=iterations {
+            let last = iteration == iterations;
+            let snapshot = check.then(|| (edit.clone(), sizing.clone(), out.counts));
+            for attempt in 0..=MAX_RETRIES {
+                self.apply(edit, sizing, &mut out.counts, last);
+                debug_assert_eq!(edit.validate(), Ok(()));
+                let Some((before, before_sizing, before_counts)) = &snapshot else {
+                    break;
+                };
+                let (now, _) = edit.to_mesh()?;
+                let crossings = crate::crossing_facets(&now)?;
+                if crossings.is_empty() {
+                    break;
+                }
+                let points: Vec<DVec3> = crossings
+                    .iter()
+                    .flatten()
+                    .flat_map(|&f| now.facets()[f as usize].map(|v| now.positions()[v as usize]))
+                    .collect();
+                (*edit, *sizing, out.counts) = (before.clone(), before_sizing.clone(), *before_counts);
+                if attempt == MAX_RETRIES {
+                    out.undone = true;
+                    break 'passes;
+                }
+                out.frozen += freeze_near(edit, &points)?;
+            }
+            if !last {
+                out.iterations += 1;
+                progress(out.iterations, iterations);
+            }
+        }
+        Ok(out)
+    }
+
     /// One iteration (split, collapse, flip, relax), or with `last` the
     /// final angle-improving flips.
     fn apply(&self, edit: &mut EditMesh, sizing: &mut Sizing, counts: &mut Counts, last: bool) {
