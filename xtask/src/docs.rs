@@ -17,7 +17,16 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The subcommands whose help is read.
-const SUBCOMMANDS: &[&str] = &["info", "distance", "winding", "smooth", "curvature", "convert"];
+const SUBCOMMANDS: &[&str] = &[
+    "info",
+    "distance",
+    "winding",
+    "smooth",
+    "curvature",
+    "convert",
+    "remesh",
+    "decimate",
+];
 /// Options every subcommand has, which need no mention in the docs.
 const UNIVERSAL: &[&str] = &["--help", "--version"];
 

@@ -128,8 +128,9 @@ pub struct DecimateReport {
     /// `hausdorff` divided by the input's bounding-box diagonal.
     pub hausdorff_relative: f64,
     /// Pairs of facets of the result that cross, counted when
-    /// `prevent_crossings` is on and the input had none (`Some(0)` unless
-    /// every run left some); `None` when not counted.
+    /// `prevent_crossings` is on (`Some(0)` unless every run left some);
+    /// `None` when not counted (the option off, or the input crossing
+    /// itself).
     pub crossings: Option<usize>,
     /// How many decimations ran (more than one when the first left
     /// crossings).
@@ -334,17 +335,24 @@ pub fn decimate(
         return Err(RemeshError::Empty);
     }
     let tree = Bvh::new(mesh).map_err(|e| RemeshError::Tree(e.to_string()))?;
-    let guard = options.prevent_crossings && crate::crossing_facets_with(mesh, &tree).is_empty();
+    // Whether the input crosses is asked only when a result does.
+    let mut input_uncrossed: Option<bool> = None;
     let mut locked = vec![false; mesh.positions().len()];
     let mut attempts = 0;
     let (out, map, mut report) = loop {
         attempts += 1;
         let (out, map, report) = run(mesh, options, &locked, progress)?;
-        let crossings = if guard {
+        let mut crossings = if options.prevent_crossings {
             crate::crossing_facets(&out)?
         } else {
             Vec::new()
         };
+        if !crossings.is_empty()
+            && !*input_uncrossed.get_or_insert_with(|| crate::crossing_facets_with(mesh, &tree).is_empty())
+        {
+            crossings.clear();
+        }
+        let guard = options.prevent_crossings && input_uncrossed != Some(false);
         if crossings.is_empty() || attempts == MAX_ATTEMPTS {
             let crossings = guard.then_some(crossings.len());
             break (out, map, DecimateReport { crossings, ..report });

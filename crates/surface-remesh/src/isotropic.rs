@@ -230,7 +230,6 @@ pub fn remesh(
         ..options.limits
     };
     let mut sizing = Sizing::new(&edit, target, options.adaptive.as_ref(), options.grading);
-    let guard = options.prevent_crossings && crate::crossing_facets_with(mesh, &tree).is_empty();
     let run = Pass {
         input: mesh,
         tree: &tree,
@@ -239,10 +238,12 @@ pub fn remesh(
     };
     // Optimistically without a check per pass (most inputs never cross);
     // when the result crosses, again from the start, checking every pass.
-    let start = guard.then(|| (edit.clone(), sizing.clone()));
+    // (Whether the input itself crosses is asked only then.)
+    let start = options.prevent_crossings.then(|| (edit.clone(), sizing.clone()));
     let mut outcome = run.all(&mut edit, &mut sizing, options.iterations, false, progress)?;
     if let Some((e, s)) = start
         && !crate::crossing_facets(&edit.to_mesh()?.0)?.is_empty()
+        && crate::crossing_facets_with(mesh, &tree).is_empty()
     {
         (edit, sizing) = (e, s);
         outcome = run.all(&mut edit, &mut sizing, options.iterations, true, &mut |_, _| {})?;
