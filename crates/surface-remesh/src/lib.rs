@@ -41,6 +41,11 @@
 
 #![deny(missing_docs)]
 
+// The README's example runs as a doctest too, so that it cannot drift from the code.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
+
 mod decimate;
 mod edit;
 mod error;
