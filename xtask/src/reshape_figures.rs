@@ -46,7 +46,8 @@ pub(crate) fn figures(corpus: &Path, bunny: &Mesh) -> Result<Vec<Figure>, String
     let mut out = Vec::new();
     let part = corpus.join("meshes/trimesh-box.stl");
     if part.exists() {
-        let stl = surface::core::read_stl(&part, surface::core::ReadOptions::STRICT).map_err(|e| e.to_string())?;
+        let stl =
+            surface::core::read_stl(&part, surface::core::ReadOptions::STRICT).map_err(|e| e.to_string())?;
         let input = Mesh::from_stl(&stl, &surface::core::WeldOptions::EXACT).map_err(|e| e.to_string())?;
         let options = RemeshOptions::MEAN_EDGE;
         let mut edit = EditMesh::from_mesh(&input).map_err(|e| e.to_string())?;
@@ -68,22 +69,32 @@ pub(crate) fn figures(corpus: &Path, bunny: &Mesh) -> Result<Vec<Figure>, String
             ("remesh-cad-after", &remeshed.mesh, &remeshed.features),
         ] {
             let rgb = view.render_with_lines(mesh, &|_| SURFACE, &lines(mesh, features));
-            out.push((format!("docs/images/{name}.png"), png(view.width, view.height, &rgb)));
+            out.push((
+                format!("docs/images/{name}.png"),
+                png(view.width, view.height, &rgb),
+            ));
         }
     } else {
         println!("no corpus: the remeshing figures are skipped");
     }
     let view = View::framing(bunny, 0.45, 360, 360);
     for (name, ratio) in [("bunny-decimated-10", 0.1), ("bunny-decimated-1", 0.01)] {
-        let d = decimate(bunny, &DecimateOptions::to(DecimateTarget::Ratio(ratio)), &mut |_, _| {})
-            .map_err(|e| e.to_string())?;
+        let d = decimate(
+            bunny,
+            &DecimateOptions::to(DecimateTarget::Ratio(ratio)),
+            &mut |_, _| {},
+        )
+        .map_err(|e| e.to_string())?;
         println!(
             "bunny decimated to {ratio}: {} facets, Hausdorff {:.3}% of the diagonal",
             d.report.facets_after,
             100.0 * d.report.hausdorff_relative
         );
         let rgb = view.render_with_lines(&d.mesh, &|_| [0.86, 0.72, 0.55], &lines(&d.mesh, &[]));
-        out.push((format!("docs/images/{name}.png"), png(view.width, view.height, &rgb)));
+        out.push((
+            format!("docs/images/{name}.png"),
+            png(view.width, view.height, &rgb),
+        ));
     }
     Ok(out)
 }
