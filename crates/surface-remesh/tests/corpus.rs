@@ -1,5 +1,6 @@
 //! Remeshing and decimation over the shared corpus: every closed oriented
-//! manifold input stays closed, oriented and manifold; no crossing is
+//! manifold input (all sizes, up to 100k facets) stays closed, oriented and
+//! manifold; no crossing is
 //! introduced where the input had none; every input feature edge stays on
 //! the output's feature polylines; and every input, slivers and
 //! near-degenerate parts included, either finishes or is refused with a
@@ -11,7 +12,8 @@ use surface_remesh::{
 };
 use surface_testkit::{Corpus, closed_oriented};
 
-/// Inputs up to this many facets (the larger ones take minutes in a debug build).
+/// Inputs of the every-mesh test up to this many facets (the larger ones take minutes in a
+/// debug build); the closed oriented ones are all tested.
 const MAX_FACETS: u64 = 20_000;
 
 fn topology(mesh: &Mesh) -> (bool, bool, bool) {
@@ -36,7 +38,7 @@ fn closed_oriented_corpus_meshes_stay_closed_oriented_and_uncrossed() {
     let mut checked = 0;
     let mut failures = Vec::new();
     for entry in corpus.meshes() {
-        if !closed_oriented(entry) || entry["stats"]["faces"].as_u64().unwrap_or(u64::MAX) > MAX_FACETS {
+        if !closed_oriented(entry) {
             continue;
         }
         let name = entry["name"].as_str().unwrap();
@@ -45,7 +47,7 @@ fn closed_oriented_corpus_meshes_stay_closed_oriented_and_uncrossed() {
             continue;
         }
         let crossed_before = !crossing_facets(&input).unwrap().is_empty();
-        let remeshed = match remesh(&input, &RemeshOptions::MEAN_EDGE, &mut |_, _| {}) {
+        let remeshed = match remesh(&input, &options_for(&input), &mut |_, _| {}) {
             Ok(r) => r,
             Err(e) if refused_for_topology(&e) => continue,
             Err(e) => panic!("{name}: {e}"),
@@ -85,6 +87,24 @@ fn closed_oriented_corpus_meshes_stay_closed_oriented_and_uncrossed() {
         failures.join("\n")
     );
     assert!(checked >= 10, "only {checked} corpus meshes checked");
+}
+
+/// `RemeshOptions::MEAN_EDGE`, with the target lengthened where the mean edge
+/// would make more than twice the input's facets (CAD parts whose tiny
+/// features make the mean edge short: `trimesh-counter_unitsmm` would grow
+/// from 84k to 930k facets), so the test's time stays bounded.
+fn options_for(input: &Mesh) -> RemeshOptions {
+    let c = input.connectivity();
+    let p = input.positions();
+    let mean = c
+        .edges()
+        .iter()
+        .map(|&[a, b]| p[a as usize].distance(p[b as usize]))
+        .sum::<f64>()
+        / c.edge_count() as f64;
+    let expected = input.measures().area / (3f64.sqrt() / 4.0 * mean * mean);
+    let factor = (expected / (2.0 * input.facets().len() as f64)).sqrt().max(1.0);
+    RemeshOptions::with_edge_length(surface_remesh::EdgeLength::Relative(factor))
 }
 
 /// A point of an input feature edge (sharper than 45°, as
