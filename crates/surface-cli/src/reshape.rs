@@ -12,6 +12,40 @@ use surface::remesh::{
 
 use crate::timings::{Stage, Timings};
 
+/// The options both subcommands share, after their own.
+#[derive(clap::Args)]
+struct Common {
+    /// Write ASCII STL instead of binary.
+    #[arg(long)]
+    ascii: bool,
+    /// Print one JSON object instead of a summary.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    limits: crate::file::Limits,
+    #[command(flatten)]
+    timings: crate::timings::Arg,
+}
+
+impl Common {
+    /// What `command` reads from `input`, writes to `output` and prints.
+    fn io<'a>(&self, command: &'static str, input: &'a Path, output: &'a Path) -> Io<'a> {
+        Io {
+            command,
+            input,
+            output,
+            format: if self.ascii {
+                StlFormat::Ascii
+            } else {
+                StlFormat::Binary
+            },
+            limits: self.limits,
+            timings: self.timings,
+            json: self.json,
+        }
+    }
+}
+
 /// Arguments of `surface remesh`.
 #[derive(clap::Args)]
 pub(crate) struct RemeshArgs {
@@ -41,16 +75,8 @@ pub(crate) struct RemeshArgs {
     /// Size the edges by curvature, between MIN and MAX times the target length.
     #[arg(long, num_args = 2, value_names = ["MIN", "MAX"], allow_negative_numbers = true)]
     adaptive: Option<Vec<f64>>,
-    /// Write ASCII STL instead of binary.
-    #[arg(long)]
-    ascii: bool,
-    /// Print one JSON object instead of a summary.
-    #[arg(long)]
-    json: bool,
     #[command(flatten)]
-    limits: crate::file::Limits,
-    #[command(flatten)]
-    timings: crate::timings::Arg,
+    common: Common,
 }
 
 /// Arguments of `surface decimate`.
@@ -74,16 +100,8 @@ pub(crate) struct DecimateArgs {
     /// Keep creases sharper than DEG degrees by constraint planes (default 70); 180 for none.
     #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     feature_angle: Option<f64>,
-    /// Write ASCII STL instead of binary.
-    #[arg(long)]
-    ascii: bool,
-    /// Print one JSON object instead of a summary.
-    #[arg(long)]
-    json: bool,
     #[command(flatten)]
-    limits: crate::file::Limits,
-    #[command(flatten)]
-    timings: crate::timings::Arg,
+    common: Common,
 }
 
 /// The remeshing options the arguments ask for.
@@ -196,6 +214,21 @@ fn reshape<R>(
     Ok(())
 }
 
+/// The summary's lines on angles and on the distance to the input.
+fn angle_and_distance_lines(q: &Quality, hausdorff: f64, relative: f64) -> [String; 2] {
+    [
+        format!(
+            "angles   {:.1}% of facets with every angle >= 30 degrees; smallest {:.2} degrees",
+            100.0 * q.min_angle_at_least_30,
+            q.min_angle_degrees
+        ),
+        format!(
+            "distance Hausdorff {hausdorff:.6} ({:.4}% of the box diagonal)",
+            100.0 * relative
+        ),
+    ]
+}
+
 /// The flag that sets the library's option named `option`.
 fn flag_of(option: &str) -> &'static str {
     match option {
@@ -209,26 +242,9 @@ fn flag_of(option: &str) -> &'static str {
     }
 }
 
-/// The output encoding asked for.
-fn format(ascii: bool) -> StlFormat {
-    if ascii {
-        StlFormat::Ascii
-    } else {
-        StlFormat::Binary
-    }
-}
-
 pub(crate) fn run_remesh(args: &RemeshArgs) -> Result<(), String> {
     let options = remesh_options(args)?;
-    let io = Io {
-        command: "remesh",
-        input: &args.input,
-        output: &args.output,
-        format: format(args.ascii),
-        limits: args.limits,
-        timings: args.timings,
-        json: args.json,
-    };
+    let io = args.common.io("remesh", &args.input, &args.output);
     reshape(
         &io,
         |surface, steps| surface.remesh_observed(&options, &mut |done, total| steps.set(done, total)),
@@ -253,7 +269,7 @@ pub(crate) fn run_remesh(args: &RemeshArgs) -> Result<(), String> {
                 "closed": surface.is_closed(),
             });
             let q = &report.quality;
-            let lines = vec![
+            let mut lines = vec![
                 format!("facets   {} -> {}", report.facets_before, report.facets_after),
                 format!(
                     "edges    target {:.6}: {:.1}% within [0.8, 1.33] x target; {:.4} .. {:.4}, mean {:.4}",
@@ -264,20 +280,15 @@ pub(crate) fn run_remesh(args: &RemeshArgs) -> Result<(), String> {
                     q.mean_edge
                 ),
                 format!(
-                    "angles   {:.1}% of facets with every angle >= 30 degrees; smallest {:.2} degrees",
-                    100.0 * q.min_angle_at_least_30,
-                    q.min_angle_degrees
-                ),
-                format!(
                     "features {} edges and {} corners kept",
                     report.feature_edges, report.corners
                 ),
-                format!(
-                    "distance Hausdorff {:.6} ({:.4}% of the box diagonal)",
-                    report.hausdorff,
-                    100.0 * report.hausdorff_relative
-                ),
             ];
+            lines.extend(angle_and_distance_lines(
+                q,
+                report.hausdorff,
+                report.hausdorff_relative,
+            ));
             (value, lines)
         },
     )
@@ -294,15 +305,7 @@ pub(crate) fn run_decimate(args: &DecimateArgs) -> Result<(), String> {
     if let Some(a) = args.feature_angle {
         options.features.angle_degrees = Some(a);
     }
-    let io = Io {
-        command: "decimate",
-        input: &args.input,
-        output: &args.output,
-        format: format(args.ascii),
-        limits: args.limits,
-        timings: args.timings,
-        json: args.json,
-    };
+    let io = args.common.io("decimate", &args.input, &args.output);
     reshape(
         &io,
         |surface, steps| surface.decimate_observed(&options, &mut |done, total| steps.set(done, total)),
@@ -323,22 +326,15 @@ pub(crate) fn run_decimate(args: &DecimateArgs) -> Result<(), String> {
                 "closed": surface.is_closed(),
             });
             let q = &report.quality;
-            let lines = vec![
-                format!(
-                    "facets   {} -> {} (asked {}; stopped: {:?})",
-                    report.facets_before, report.facets_after, report.target_facets, report.stop
-                ),
-                format!(
-                    "angles   {:.1}% of facets with every angle >= 30 degrees; smallest {:.2} degrees",
-                    100.0 * q.min_angle_at_least_30,
-                    q.min_angle_degrees
-                ),
-                format!(
-                    "distance Hausdorff {:.6} ({:.4}% of the box diagonal)",
-                    report.hausdorff,
-                    100.0 * report.hausdorff_relative
-                ),
-            ];
+            let mut lines = vec![format!(
+                "facets   {} -> {} (asked {}; stopped: {:?})",
+                report.facets_before, report.facets_after, report.target_facets, report.stop
+            )];
+            lines.extend(angle_and_distance_lines(
+                q,
+                report.hausdorff,
+                report.hausdorff_relative,
+            ));
             (value, lines)
         },
     )

@@ -8,27 +8,7 @@ use surface_remesh::{
     AdaptiveSize, DecimateOptions, DecimateTarget, EdgeLength, FeatureOptions, RemeshError, RemeshOptions,
     decimate, remesh,
 };
-use surface_testkit::icosphere;
-
-/// The unit cube, outward, two facets per side.
-fn cube() -> Mesh {
-    let positions = (0..8)
-        .map(|i| DVec3::new((i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2) as f64))
-        .collect();
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    let facets = quads
-        .iter()
-        .flat_map(|&[a, b, c, d]| [[a, b, c], [a, c, d]])
-        .collect();
-    Mesh::from_indexed(positions, facets).unwrap()
-}
+use surface_testkit::{icosphere, unit_cube as cube};
 
 /// The distance from `p` to the segment `ab`.
 fn segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {

@@ -269,6 +269,31 @@ pub fn icosphere(levels: u32, radius: f64) -> Mesh {
     Mesh::from_indexed(p.into_iter().map(|q| q * radius).collect(), f).expect("a valid mesh")
 }
 
+/// The unit cube [0, 1]³, outward oriented, two facets per side (12 facets,
+/// 8 vertices: vertex `i` at `(i & 1, i >> 1 & 1, i >> 2)`).
+///
+/// # Panics
+/// Never.
+#[must_use]
+pub fn unit_cube() -> Mesh {
+    let positions = (0..8u32)
+        .map(|i| DVec3::new(f64::from(i & 1), f64::from(i >> 1 & 1), f64::from(i >> 2)))
+        .collect();
+    let quads = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ];
+    let facets = quads
+        .iter()
+        .flat_map(|&[a, b, c, d]| [[a, b, c], [a, c, d]])
+        .collect();
+    Mesh::from_indexed(positions, facets).expect("a valid mesh")
+}
+
 /// Whether the catalog says the mesh is closed and consistently oriented.
 #[must_use]
 pub fn closed_oriented(entry: &Value) -> bool {

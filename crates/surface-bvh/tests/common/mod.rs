@@ -48,27 +48,18 @@ pub(crate) fn query_points(mesh: &Mesh, boxed: usize, near: usize, seed: u64) ->
     points
 }
 
-/// The unit cube [0, 1]³, outward oriented; `without` facets left out.
+/// The unit cube [0, 1]³ of `surface_testkit::unit_cube`, outward oriented;
+/// `without` facets left out.
 pub(crate) fn cube(without: &[usize]) -> Mesh {
-    let positions = (0..8)
-        .map(|i| DVec3::new((i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2) as f64))
-        .collect();
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    let facets = quads
+    let whole = surface_testkit::unit_cube();
+    let facets = whole
+        .facets()
         .iter()
-        .flat_map(|&[a, b, c, d]| [[a, b, c], [a, c, d]])
         .enumerate()
         .filter(|(i, _)| !without.contains(i))
-        .map(|(_, f)| f)
+        .map(|(_, &f)| f)
         .collect();
-    Mesh::from_indexed(positions, facets).expect("valid")
+    Mesh::from_indexed(whole.positions().to_vec(), facets).expect("valid")
 }
 
 #[allow(unused_imports, reason = "each test binary uses a different subset")]
