@@ -12,9 +12,12 @@
 //! and collapses are taken cheapest first from a binary heap with lazy
 //! updates: an entry whose endpoints changed since it was priced is
 //! skipped when it comes up. A collapse is refused when it breaks the link
-//! condition, folds or spoils a facet ([`EditLimits`]), or leaves a feature
-//! polyline; ties go to the lower half-edge index, so the run is
-//! deterministic.
+//! condition, folds or spoils a facet ([`EditLimits`]), or takes a boundary
+//! vertex off the boundary (creases are kept by their constraint planes
+//! alone); ties go to the lower half-edge index, so the run is
+//! deterministic. A refused collapse is priced again only when one of its
+//! ends changes, so a run can stop short of its target with collapses that
+//! a later change around them made possible.
 
 use std::cmp::Ordering;
 
@@ -37,9 +40,11 @@ pub enum DecimateTarget {
     Facets(usize),
     /// At this share of the input's facets (in (0, 1]).
     Ratio(f64),
-    /// Before the first collapse whose root-mean-square distance to the
-    /// planes of the facets it replaces would exceed this share of the
-    /// input's bounding-box diagonal.
+    /// Before the first collapse whose error would exceed this share of the
+    /// input's bounding-box diagonal: the root-mean-square distance to the
+    /// planes gathered into its two vertices (those of every facet they
+    /// replaced, and the boundary and crease constraint planes, each
+    /// weighing 50 facets' planes).
     MaxError(f64),
 }
 
@@ -143,8 +148,9 @@ pub struct DecimateReport {
 pub struct Decimated {
     /// The result.
     pub mesh: Mesh,
-    /// Where each input vertex went (`None` for those collapsed away); the
-    /// kept vertices moved to their collapses' positions.
+    /// Where each input vertex went (`None` for those collapsed away, and
+    /// for input vertices no facet used); the kept vertices moved to their
+    /// collapses' positions.
     pub map: VertexMap,
     /// What was done.
     pub report: DecimateReport,
@@ -279,8 +285,8 @@ fn removable_along(edit: &EditMesh, h: u32) -> bool {
     !edit.is_boundary_vertex(u) || edit.is_boundary_edge(h)
 }
 
-/// The quadric of every vertex of `edit`: its facets' planes weighted by
-/// area, plus the constraint planes of its feature edges.
+/// The quadric of every vertex of `edit`: its facets' planes, one weight
+/// each, plus the constraint planes of its feature edges.
 fn vertex_quadrics(edit: &EditMesh, centre: DVec3) -> Vec<Quadric> {
     let mut q = vec![Quadric::default(); edit.positions.len()];
     for f in 0..edit.facet_alive.len() as u32 {

@@ -79,9 +79,9 @@ pub struct EditMesh {
     pub(crate) feature: Vec<bool>,
     /// Per vertex, whether it must not move or be removed (a feature corner).
     pub(crate) locked: Vec<bool>,
-    /// Per vertex, whether its whole neighbourhood is left alone: locked,
-    /// and no edge at it is split or flipped (a region where an edit made
-    /// facets cross). Every frozen vertex is locked.
+    /// Per vertex, whether its facets are left alone (a region where an
+    /// edit made facets cross): it is locked, and no split, flip or
+    /// collapse changes a facet at it. Every frozen vertex is locked.
     pub(crate) frozen: Vec<bool>,
     /// Per vertex, the index of the input vertex it is (kept through moves),
     /// or `NONE` for a vertex an edit created.
@@ -195,7 +195,7 @@ impl EditMesh {
     }
 
     /// The compacted mesh and, for each input vertex, where it went (`None`
-    /// for the removed ones). Live vertices keep their relative order,
+    /// for the removed ones, and for input vertices no facet used). Live vertices keep their relative order,
     /// created ones follow; facets keep their relative order.
     ///
     /// # Errors
@@ -363,9 +363,9 @@ impl EditMesh {
         self.locked[v as usize]
     }
 
-    /// Locks or unlocks vertex `v`.
+    /// Locks or unlocks vertex `v` (a frozen vertex stays locked).
     pub fn set_locked(&mut self, v: u32, locked: bool) {
-        self.locked[v as usize] = locked;
+        self.locked[v as usize] = locked || self.frozen[v as usize];
     }
 
     /// Whether vertex `v` is frozen: locked, and no edge at it split or
@@ -580,6 +580,9 @@ impl EditMesh {
             }
             if !self.positions[v as usize].is_finite() {
                 return Err(format!("vertex {v} has a non-finite position"));
+            }
+            if self.frozen[v as usize] && !self.locked[v as usize] {
+                return Err(format!("vertex {v} is frozen but not locked"));
             }
         }
         if live_vertices != self.live_vertices {

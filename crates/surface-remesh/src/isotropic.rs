@@ -163,8 +163,9 @@ pub struct Remeshed {
     /// The result.
     pub mesh: Mesh,
     /// Where each input vertex went: kept corners and surviving vertices
-    /// map to their new index (moved, except corners), collapsed ones to
-    /// `None`; split vertices are [`VertexMap::created`].
+    /// map to their new index (moved, except corners), collapsed ones (and
+    /// input vertices no facet used) to `None`; split vertices are
+    /// [`VertexMap::created`].
     pub map: VertexMap,
     /// The result's feature edges (boundary, sharp and marked edges kept
     /// as polylines), as vertex pairs, lower index first, sorted.
@@ -434,7 +435,7 @@ fn split_long_edges(edit: &mut EditMesh, sizing: &mut Sizing) -> usize {
             let Some(h) = edit.find_halfedge(a, b) else {
                 continue;
             };
-            if edit.is_frozen(a) || edit.is_frozen(b) {
+            if touches_frozen(edit, h) {
                 continue;
             }
             let limit = 4.0 / 3.0 * sizing.edge_target(a, b);
@@ -452,12 +453,23 @@ fn split_long_edges(edit: &mut EditMesh, sizing: &mut Sizing) -> usize {
     splits
 }
 
+/// Whether an edit of the edge of `h` (a split or a flip) would change the
+/// facets of a frozen vertex: one at either end, or opposite it in either
+/// facet.
+fn touches_frozen(edit: &EditMesh, h: u32) -> bool {
+    let opposite = |g: u32| edit.tail(crate::edit::prev(g));
+    edit.is_frozen(edit.tail(h))
+        || edit.is_frozen(edit.head(h))
+        || edit.is_frozen(opposite(h))
+        || edit.twin(h).is_some_and(|t| edit.is_frozen(opposite(t)))
+}
+
 /// Whether the tail of `h` may be removed by collapsing `h`, as far as
 /// features and the boundary say: an unlocked tail, and along the edge's
 /// own polyline when the tail lies on one.
 fn collapse_respects_features(edit: &EditMesh, h: u32) -> bool {
     let u = edit.tail(h);
-    if edit.is_locked(u) || edit.is_frozen(edit.head(h)) {
+    if edit.is_locked(u) || edit.is_frozen(edit.head(h)) || edit.neighbours(u).any(|w| edit.is_frozen(w)) {
         return false;
     }
     if edit.is_feature_vertex(u) && !edit.is_feature(h) {
@@ -528,7 +540,7 @@ fn improve_angles(edit: &mut EditMesh, limits: &EditLimits) -> usize {
                 continue;
             };
             let Some(t) = edit.twin(h) else { continue };
-            if edit.is_feature(h) || edit.is_frozen(a) || edit.is_frozen(b) {
+            if edit.is_feature(h) || touches_frozen(edit, h) {
                 continue;
             }
             let (pa, pb) = (edit.position(a), edit.position(b));
@@ -565,7 +577,7 @@ fn equalize_valences(edit: &mut EditMesh, limits: &EditLimits) -> usize {
         let Some(h) = edit.find_halfedge(a, b) else {
             continue;
         };
-        if edit.is_feature(h) || edit.is_frozen(a) || edit.is_frozen(b) {
+        if edit.is_feature(h) || touches_frozen(edit, h) {
             continue;
         }
         let Some(t) = edit.twin(h) else { continue };

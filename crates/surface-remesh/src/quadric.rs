@@ -17,8 +17,8 @@ pub(crate) struct Quadric {
     b: DVec3,
     /// `Σ w d²`.
     c: f64,
-    /// The facet area summed in (constraint planes add none), to turn the
-    /// quadric's value into a mean squared distance.
+    /// The weight of the facet planes summed in (constraint planes add
+    /// none), to turn the quadric's value into a mean squared distance.
     pub(crate) area: f64,
 }
 
