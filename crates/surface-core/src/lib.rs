@@ -60,6 +60,7 @@ mod sanitize;
 pub mod stl;
 mod vertex_map;
 mod weld;
+mod weld_exact;
 
 pub use connectivity::{Connectivity, EdgeKind};
 pub use csr::Csr;
@@ -70,9 +71,9 @@ pub use mesh::{Mesh, TopologyId};
 pub use sanitize::{SanitizeError, SanitizeOptions, SanitizeReport, Sanitized, sanitize};
 pub use stl::{
     Compression, Normals, ReadOptions, ReadWarning, RecordsWriteOptions, Recovery, Solid, StlError,
-    StlErrorKind, StlFile, StlFormat, StlRecord, StlRecords, WriteError, read_stl, read_stl_as,
+    StlErrorKind, StlFile, StlFormat, StlRecord, StlRecords, WeldedBinary, WriteError, read_stl, read_stl_as,
     read_stl_bytes, read_stl_bytes_as, read_stl_from, read_stl_records, read_stl_with_compression,
-    write_pool, write_stl, write_stl_records,
+    read_welded_binary, write_pool, write_stl, write_stl_records,
 };
 pub use vertex_map::VertexMap;
 pub use weld::{PoolError, VertexPool, WeldOptions};

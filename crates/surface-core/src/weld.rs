@@ -18,7 +18,7 @@ use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
 use crate::Facet;
-use crate::par::DisjointWriter;
+use crate::weld_exact::{CHUNK, Corners, F32Corners, F64Corners, first_equal_corner, number_vertices};
 
 /// How corners are merged into vertices; use a preset.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -101,132 +101,6 @@ pub enum PoolError {
     },
 }
 
-/// A per-corner welding key: bitwise coordinates with −0.0 mapped to +0.0.
-trait Key: Copy + Eq + Send + Sync {
-    fn hash(self) -> u64;
-}
-
-impl Key for [u32; 3] {
-    fn hash(self) -> u64 {
-        let lo = u64::from(self[0]) | (u64::from(self[1]) << 32);
-        mix(mix(lo) ^ u64::from(self[2]))
-    }
-}
-
-impl Key for [u64; 3] {
-    fn hash(self) -> u64 {
-        mix(mix(mix(self[0]) ^ self[1]) ^ self[2])
-    }
-}
-
-/// A 64-bit finaliser (from the SplitMix64 generator): every input bit affects
-/// every output bit.
-fn mix(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-fn key32(v: Vec3) -> [u32; 3] {
-    // Adding +0.0 maps −0.0 to +0.0 and leaves every other value alone.
-    (v + Vec3::ZERO).to_array().map(f32::to_bits)
-}
-
-fn key64(v: DVec3) -> [u64; 3] {
-    (v + DVec3::ZERO).to_array().map(f64::to_bits)
-}
-
-const BUCKET_BITS: u32 = 10;
-const CHUNK: usize = 1 << 16;
-
-/// For each corner, the first corner with an equal key (itself if none precedes it).
-///
-/// Corners are scattered with their keys into buckets (a stable counting sort by
-/// the hash's top bits, in parallel over fixed chunks), so that each bucket is
-/// resolved from memory it owns, in cache, rather than by random reads of the
-/// facet array.
-fn first_equal_corner<K: Key>(n: usize, key: impl Fn(usize) -> K + Sync) -> Vec<u32> {
-    let buckets = 1usize << BUCKET_BITS;
-    let bucket_of = |h: u64| (h >> (64 - BUCKET_BITS)) as usize;
-    let chunks = n.div_ceil(CHUNK);
-    let chunk_range = |k: usize| k * CHUNK..((k + 1) * CHUNK).min(n);
-    // Per-chunk histograms.
-    let mut partial: Vec<Vec<u32>> = (0..chunks)
-        .into_par_iter()
-        .map(|k| {
-            let mut counts = vec![0u32; buckets];
-            for c in chunk_range(k) {
-                counts[bucket_of(key(c).hash())] += 1;
-            }
-            counts
-        })
-        .collect();
-    // Bucket starts, and for each chunk the slot where its run of each bucket
-    // begins (chunks in order within a bucket: the scatter is stable).
-    let mut start = vec![0u32; buckets + 1];
-    let mut running = 0u32;
-    for b in 0..buckets {
-        start[b] = running;
-        for counts in &mut partial {
-            let here = counts[b];
-            counts[b] = running;
-            running += here;
-        }
-    }
-    start[buckets] = running;
-    let mut sorted: Vec<(K, u32)> = Vec::with_capacity(n);
-    {
-        let writer = DisjointWriter::new(&mut sorted.spare_capacity_mut()[..n]);
-        partial.into_par_iter().enumerate().for_each(|(k, mut cursor)| {
-            for c in chunk_range(k) {
-                let kc = key(c);
-                let slot = &mut cursor[bucket_of(kc.hash())];
-                // SAFETY: the writer's `# Safety` contract (disjoint indices):
-                // each chunk owns the slots cursor[b] .. of its own runs,
-                // which tile 0..n across chunks and buckets.
-                unsafe { writer.write(*slot as usize, (kc, c as u32)) };
-                *slot += 1;
-            }
-        });
-    }
-    // SAFETY: every slot of 0..n was written exactly once above.
-    unsafe { sorted.set_len(n) };
-    // Resolve each bucket in corner order.
-    let mut first: Vec<u32> = Vec::with_capacity(n);
-    {
-        let writer = DisjointWriter::new(&mut first.spare_capacity_mut()[..n]);
-        (0..buckets).into_par_iter().for_each(|b| {
-            let members = &sorted[start[b] as usize..start[b + 1] as usize];
-            let size = (members.len() * 2).next_power_of_two().max(4);
-            let mask = size - 1;
-            // Slots hold a member's local index + 1; 0 is empty.
-            let mut table = vec![0u32; size];
-            for (local, &(k, c)) in members.iter().enumerate() {
-                let mut i = (k.hash() as usize) & mask;
-                let f = loop {
-                    let t = table[i];
-                    if t == 0 {
-                        table[i] = local as u32 + 1;
-                        break c;
-                    }
-                    let (other, first) = members[t as usize - 1];
-                    if other == k {
-                        break first;
-                    }
-                    i = (i + 1) & mask;
-                };
-                // SAFETY: the writer's `# Safety` contract (disjoint indices):
-                // each corner is in exactly one bucket, once.
-                unsafe { writer.write(c as usize, f) };
-            }
-        });
-    }
-    // SAFETY: every corner 0..n was written exactly once above.
-    unsafe { first.set_len(n) };
-    first
-}
-
 impl VertexPool {
     /// Welds the facets of an STL file (`f32` corners) exactly.
     ///
@@ -238,10 +112,7 @@ impl VertexPool {
         if let Some(facet) = facets.iter().position(|t| !t.iter().all(|v| v.is_finite())) {
             return Err(PoolError::NonFinite { facet });
         }
-        let corner = |c: usize| facets[c / 3][c % 3];
-        let first = first_equal_corner(facets.len() * 3, |c| key32(corner(c)));
-        let pool = Self::from_first(&first, |c| corner(c).as_dvec3());
-        pool.then_tolerance(options)
+        Self::weld_exact(&F32Corners(facets)).then_tolerance(options)
     }
 
     /// Welds `f64` facets exactly (bitwise-equal `f64` coordinates): FOSSIL's
@@ -255,10 +126,7 @@ impl VertexPool {
         if let Some(facet) = facets.iter().position(|f| !f.is_finite()) {
             return Err(PoolError::NonFinite { facet });
         }
-        let corner = |c: usize| facets[c / 3].vertices[c % 3];
-        let first = first_equal_corner(facets.len() * 3, |c| key64(corner(c)));
-        let pool = Self::from_first(&first, corner);
-        pool.then_tolerance(options)
+        Self::weld_exact(&F64Corners(facets)).then_tolerance(options)
     }
 
     /// A pool from positions and indices as given (no welding).
@@ -284,59 +152,22 @@ impl VertexPool {
         Ok(Self { positions, facets })
     }
 
-    /// Numbers vertices in order of first appearance, in parallel over fixed
-    /// chunks: each chunk's new vertices take a contiguous range of numbers.
-    fn from_first(first: &[u32], position: impl Fn(usize) -> DVec3 + Sync) -> Self {
-        let n = first.len();
-        let chunk_range = |k: usize| k * CHUNK..((k + 1) * CHUNK).min(n);
-        let chunks = n.div_ceil(CHUNK);
-        let news: Vec<usize> = (0..chunks)
-            .into_par_iter()
-            .map(|k| chunk_range(k).filter(|&c| first[c] as usize == c).count())
-            .collect();
-        let total: usize = news.iter().sum();
-        let mut positions = vec![DVec3::ZERO; total];
-        let mut vertex_of = vec![0u32; n];
-        {
-            // Split both outputs by chunk: chunk k owns its corners and its
-            // range of new vertex numbers.
-            let mut pos_rest: &mut [DVec3] = &mut positions;
-            let mut vid_rest: &mut [u32] = &mut vertex_of;
-            let mut pieces = Vec::with_capacity(chunks);
-            let mut base = 0usize;
-            for (k, &count) in news.iter().enumerate() {
-                let (p, pr) = pos_rest.split_at_mut(count);
-                let (v, vr) = vid_rest.split_at_mut(chunk_range(k).len());
-                pieces.push((k, base, p, v));
-                pos_rest = pr;
-                vid_rest = vr;
-                base += count;
-            }
-            pieces.into_par_iter().for_each(|(k, base, pos, vid)| {
-                let mut next = 0;
-                for (c, slot) in chunk_range(k).zip(vid.iter_mut()) {
-                    if first[c] as usize == c {
-                        *slot = (base + next) as u32;
-                        pos[next] = position(c);
-                        next += 1;
-                    }
-                }
-            });
-        }
-        // Corners that repeat an earlier one take its number (`vertex_of` is
-        // set for first corners only).
-        let number = |c: usize| vertex_of[first[c] as usize];
-        let facets = (0..n / 3)
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .map(|k| [number(3 * k), number(3 * k + 1), number(3 * k + 2)])
-            .collect();
-        let pool = Self { positions, facets };
-        debug_assert_eq!(pool.validate(), Ok(()));
-        pool
+    /// Welds corners that read without failing (in memory, always).
+    fn weld_exact(corners: &impl Corners) -> Self {
+        Self::try_weld_exact(corners).expect("corners in memory always read")
     }
 
-    fn then_tolerance(self, options: &WeldOptions) -> Result<Self, PoolError> {
+    /// Welds `corners` exactly; `None` when they could not be read.
+    pub(crate) fn try_weld_exact(corners: &impl Corners) -> Option<Self> {
+        let first = first_equal_corner(corners)?;
+        let (positions, facets) = number_vertices(corners, first)?;
+        let pool = Self { positions, facets };
+        debug_assert_eq!(pool.validate(), Ok(()));
+        Some(pool)
+    }
+
+    /// Applies the tolerance of `options`, if any, to an exactly welded pool.
+    pub(crate) fn then_tolerance(self, options: &WeldOptions) -> Result<Self, PoolError> {
         match options.relative_tolerance {
             None => Ok(self),
             Some(r) => {
@@ -521,6 +352,12 @@ impl VertexPool {
         }
         Ok(())
     }
+}
+
+/// The checks of a weld of `facets` facets with `options`, before any work.
+pub(crate) fn check_weld(options: &WeldOptions, facets: usize) -> Result<(), PoolError> {
+    check_tolerance(options)?;
+    check_count("facets", facets)
 }
 
 fn check_count(what: &'static str, count: usize) -> Result<(), PoolError> {

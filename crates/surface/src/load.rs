@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use glam::Vec3;
 use surface_core::{
     Compression, Mesh, PoolError, ReadOptions, ReadWarning, Solid, StlFile, StlFormat, VertexPool,
-    WeldOptions, read_stl_with_compression,
+    WeldOptions, WeldedBinary, read_stl_with_compression, read_welded_binary,
 };
 
 use crate::{Surface, SurfaceError};
@@ -135,9 +135,11 @@ pub struct Loaded {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[non_exhaustive]
 pub struct LoadTimings {
-    /// Reading and parsing the file (and decompressing it).
+    /// Reading and parsing the file (and decompressing it). Zero for a
+    /// binary file, which the weld reads where it lies.
     pub read: Duration,
-    /// Merging corners into vertices (or numbering them, unwelded).
+    /// Merging corners into vertices (or numbering them, unwelded); for a
+    /// binary file, reading its records too.
     pub weld: Duration,
     /// Deriving edges, incidences and components.
     pub connectivity: Duration,
@@ -166,6 +168,15 @@ impl Surface {
     /// [`SurfaceError::Mesh`] for a bad weld tolerance or too many facets.
     pub fn load(path: impl AsRef<Path>, options: &LoadOptions) -> Result<Loaded, SurfaceError> {
         let path = path.as_ref();
+        // A binary file is welded where it lies (reading and welding are
+        // one stage then, timed as the weld); anything else, or a binary
+        // file with a problem to report, is read first.
+        let start = Instant::now();
+        if let Some(weld) = &options.weld
+            && let Some(welded) = read_welded_binary(path, options.format, weld)
+        {
+            return Self::loaded_in_place(welded?, start.elapsed());
+        }
         let start = Instant::now();
         let (stl, compression) = read_stl_with_compression(path, options.format, options.read)?;
         let read = start.elapsed();
@@ -197,6 +208,33 @@ impl Surface {
             facets_read,
             timings: LoadTimings {
                 read,
+                weld,
+                connectivity,
+            },
+        })
+    }
+
+    /// What [`Surface::load`] returns for a binary file welded where it lies
+    /// (the same surface, solids and numbering as reading it first).
+    fn loaded_in_place(welded: WeldedBinary, weld: Duration) -> Result<Loaded, SurfaceError> {
+        let WeldedBinary {
+            pool, name, facets, ..
+        } = welded;
+        let start = Instant::now();
+        let mesh = Mesh::from_pool(pool);
+        let connectivity = start.elapsed();
+        Ok(Loaded {
+            surface: Self::from_mesh(name.clone(), mesh)?,
+            format: StlFormat::Binary,
+            solids: vec![Solid {
+                name,
+                facets: 0..facets,
+            }],
+            warnings: Vec::new(),
+            compression: Compression::None,
+            facets_read: facets,
+            timings: LoadTimings {
+                read: Duration::ZERO,
                 weld,
                 connectivity,
             },

@@ -27,7 +27,7 @@ pub(super) fn exact_binary_len(count: u32) -> Option<u64> {
     Some(84 + 50 * u64::from(count))
 }
 
-fn header_name(bytes: &[u8]) -> String {
+pub(super) fn header_name(bytes: &[u8]) -> String {
     let header = &bytes[..HEADER];
     let end = header.iter().position(|&b| b == 0).unwrap_or(HEADER);
     String::from_utf8_lossy(&header[..end]).trim().to_string()

@@ -59,6 +59,7 @@
 mod ascii;
 mod ascii_chunks;
 mod binary;
+mod binary_file;
 mod detect;
 mod input;
 mod records;
@@ -75,6 +76,7 @@ use std::path::{Path, PathBuf};
 use detect::{Detected, detect, without_bom};
 use glam::Vec3;
 
+pub use binary_file::{WeldedBinary, read_welded_binary};
 pub use input::Compression;
 pub use records::{
     Normals, RecordsWriteOptions, StlRecord, StlRecords, read_stl_records, read_stl_records_as,

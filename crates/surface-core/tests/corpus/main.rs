@@ -3,6 +3,7 @@
 //! reader). Skips with a message when the corpus is absent, unless
 //! `SURFACE_REQUIRE_CORPUS=1` (set by `.ci/run`), which makes absence a failure.
 
+mod in_place;
 mod malformed;
 mod meshes;
 mod round_trip;
