@@ -132,11 +132,12 @@ impl Bvh {
         let tree = if boxes.is_empty() {
             Bvh2::default()
         } else {
-            // obvhs's quickest preset: at ico8 (1.3M facets) it builds in
-            // 0.26 s against `fast_build`'s 0.46-0.70 s, and 100k signed
-            // queries near the surface take the same time (0.46-0.50 s
-            // against 0.48 s) with the same answers.
+            // obvhs's quickest preset without its reinsertion pass: at ico8
+            // (1.3M facets) the build takes 0.27 s against 0.32 s with it
+            // (0.46-0.70 s with `fast_build`), and 100k signed queries near
+            // the surface take the same time with the same answers.
             let mut params = BvhBuildParams::very_fast_build();
+            params.reinsertion_batch_ratio = 0.0;
             params.max_prims_per_leaf = MAX_LEAF;
             params.collapse_traversal_cost = 1.0;
             let mut core_time = std::time::Duration::ZERO;
