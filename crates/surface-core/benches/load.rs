@@ -13,8 +13,8 @@ use std::time::Duration;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use glam::DVec3;
 use surface_core::{
-    Connectivity, Facet, ReadOptions, StlFormat, VertexPool, WeldOptions, read_stl, stl::write_pool_to,
-    write_stl,
+    Connectivity, Facet, ReadOptions, StlFormat, VertexPool, WeldOptions, read_stl, read_welded_binary,
+    stl::write_pool_to, write_stl,
 };
 
 fn inputs() -> Vec<(String, PathBuf)> {
@@ -65,6 +65,15 @@ fn load(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("weld", &name), &stl, |b, s| {
             b.iter(|| VertexPool::weld_f32(&s.facets, &WeldOptions::EXACT).expect("welds"));
         });
+        // Reading and welding as one stage: the records welded where they
+        // lie (what `Surface::load` does with a binary file).
+        group.bench_with_input(BenchmarkId::new("weld_in_place", &name), &path, |b, p| {
+            b.iter(|| {
+                read_welded_binary(p, None, &WeldOptions::EXACT)
+                    .expect("a clean binary file")
+                    .expect("welds")
+            });
+        });
         group.bench_with_input(BenchmarkId::new("connectivity", &name), &pool, |b, p| {
             b.iter(|| Connectivity::new(p));
         });
@@ -81,10 +90,10 @@ fn load(c: &mut Criterion) {
         });
         group.bench_with_input(BenchmarkId::new("read_weld_connect", &name), &path, |b, p| {
             b.iter(|| {
-                let stl = read_stl(p, ReadOptions::STRICT).expect("reads");
-                let pool = VertexPool::weld_f32(&stl.facets, &WeldOptions::EXACT).expect("welds");
-                drop(stl);
-                Connectivity::new(&pool)
+                let welded = read_welded_binary(p, None, &WeldOptions::EXACT)
+                    .expect("a clean binary file")
+                    .expect("welds");
+                Connectivity::new(&welded.pool)
             });
         });
     }
