@@ -393,7 +393,102 @@ pub(crate) fn vertex_neighbours(c: &Connectivity) -> Csr {
 }
 
 /// Facet components through shared edges, numbered by their lowest facet.
+///
+/// A concurrent union-find over the edges, in parallel: each set's root is
+/// its lowest facet (a root is only ever linked under a lower root, by a
+/// compare-and-swap that fails if another thread linked it first), and
+/// paths are halved as they are walked (a parent only ever moves to an
+/// ancestor). The sets, and so the labels, are those of any order of the
+/// unions: [`components_reference`] is the plain sequential version.
 fn components(nf: usize, edge_halfedges: &Csr) -> (Vec<u32>, usize) {
+    use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
+    let parent: Vec<AtomicU32> = (0..nf as u32).into_par_iter().map(AtomicU32::new).collect();
+    let find = |mut v: u32| loop {
+        let p = parent[v as usize].load(Relaxed);
+        if p == v {
+            return v;
+        }
+        let q = parent[p as usize].load(Relaxed);
+        if q != p {
+            // Halving: `q` is an ancestor of `v` too.
+            parent[v as usize].store(q, Relaxed);
+        }
+        v = q;
+    };
+    let union = |a: u32, b: u32| loop {
+        let (ra, rb) = (find(a), find(b));
+        if ra == rb {
+            return;
+        }
+        let (lo, hi) = (ra.min(rb), ra.max(rb));
+        if parent[hi as usize]
+            .compare_exchange(hi, lo, Relaxed, Relaxed)
+            .is_ok()
+        {
+            return;
+        }
+    };
+    (0..edge_halfedges.rows())
+        .into_par_iter()
+        .with_min_len(1 << 14)
+        .for_each(|e| {
+            if let Some((&first, rest)) = edge_halfedges.row(e).split_first() {
+                for &h in rest {
+                    union(first / 3, h / 3);
+                }
+            }
+        });
+    // Each facet's root, then the roots (each set's lowest facet) numbered
+    // in order, chunk by chunk, then each facet labelled by its root.
+    let mut label: Vec<u32> = (0..nf as u32)
+        .into_par_iter()
+        .with_min_len(1 << 14)
+        .map(find)
+        .collect();
+    drop(parent);
+    const LABEL_CHUNK: usize = 1 << 16;
+    let roots: Vec<u32> = label
+        .par_chunks(LABEL_CHUNK)
+        .enumerate()
+        .map(|(k, chunk)| {
+            let base = k * LABEL_CHUNK;
+            chunk
+                .iter()
+                .enumerate()
+                .filter(|&(i, &r)| r as usize == base + i)
+                .count() as u32
+        })
+        .collect();
+    let mut starts = Vec::with_capacity(roots.len());
+    let mut count = 0u32;
+    for r in roots {
+        starts.push(count);
+        count += r;
+    }
+    let mut number = vec![0u32; nf];
+    number
+        .par_chunks_mut(LABEL_CHUNK)
+        .zip(label.par_chunks(LABEL_CHUNK))
+        .zip(starts)
+        .enumerate()
+        .for_each(|(k, ((numbers, roots), mut next))| {
+            for (i, (slot, &r)) in numbers.iter_mut().zip(roots).enumerate() {
+                if r as usize == k * LABEL_CHUNK + i {
+                    *slot = next;
+                    next += 1;
+                }
+            }
+        });
+    label
+        .par_iter_mut()
+        .with_min_len(1 << 14)
+        .for_each(|r| *r = number[*r as usize]);
+    (label, count as usize)
+}
+
+/// [`components`] the plain way: a sequential union-find.
+#[cfg(test)]
+fn components_reference(nf: usize, edge_halfedges: &Csr) -> (Vec<u32>, usize) {
     let mut parent: Vec<u32> = (0..nf as u32).collect();
     fn find(parent: &mut [u32], mut v: u32) -> u32 {
         while parent[v as usize] != v {
@@ -438,6 +533,33 @@ mod tests {
     fn tetra() -> VertexPool {
         let p = vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z];
         VertexPool::from_indexed(p, vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]]).unwrap()
+    }
+
+    #[test]
+    fn parallel_components_are_the_sequential_ones() {
+        // Random facets over few vertices: many components, fins, repeats;
+        // and over many vertices: many singletons. Enough facets for the
+        // parallel passes to split.
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = |n: u32| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % u64::from(n)) as u32
+        };
+        for (vertices, facets) in [(40_000, 100_000), (400_000, 100_000), (30, 5_000), (3, 10)] {
+            let faces: Vec<[u32; 3]> = (0..facets)
+                .map(|_| [next(vertices), next(vertices), next(vertices)])
+                .collect();
+            let positions = (0..vertices)
+                .map(|i| DVec3::new(f64::from(i), 0.0, 0.0))
+                .collect();
+            let pool = VertexPool::from_indexed(positions, faces).unwrap();
+            let c = Connectivity::new(&pool);
+            let reference = components_reference(pool.facet_count(), c.edge_halfedges());
+            assert_eq!((c.facet_components().to_vec(), c.component_count()), reference);
+            assert!(reference.1 > 1);
+        }
     }
 
     #[test]
