@@ -93,6 +93,67 @@ where
     write_with_names(path.as_ref(), write, &mut temporary_name)
 }
 
+/// A file whose written bytes the kernel is asked to start sending to the
+/// disk every [`WriteBehind::STRIDE`] bytes, so that the disk works while
+/// the rest is encoded and the closing sync waits only for the tail (on
+/// Linux; elsewhere a plain file). The sync alone makes the save durable.
+struct WriteBehind {
+    file: File,
+    /// Bytes written so far.
+    written: u64,
+    /// Bytes already handed to the kernel's write-back.
+    started: u64,
+}
+
+impl WriteBehind {
+    const STRIDE: u64 = 8 << 20;
+
+    fn new(file: File) -> Self {
+        Self {
+            file,
+            written: 0,
+            started: 0,
+        }
+    }
+
+    /// Starts write-back of the bytes written since the last call (a hint:
+    /// its failure is the sync's to report).
+    fn start_write_back(&mut self) {
+        #[cfg(target_os = "linux")]
+        {
+            use std::os::fd::AsRawFd;
+            let (from, len) = (self.started, self.written - self.started);
+            // SAFETY: a system call on a file descriptor this value owns, with
+            // no memory passed; it neither reads nor writes the process's
+            // memory.
+            unsafe {
+                libc::sync_file_range(
+                    self.file.as_raw_fd(),
+                    from as libc::off64_t,
+                    len as libc::off64_t,
+                    libc::SYNC_FILE_RANGE_WRITE,
+                );
+            }
+        }
+        self.started = self.written;
+    }
+}
+
+impl Write for WriteBehind {
+    fn write(&mut self, bytes: &[u8]) -> io::Result<usize> {
+        let n = self.file.write(bytes)?;
+        self.written += n as u64;
+        if self.written - self.started >= Self::STRIDE {
+            self.start_write_back();
+        }
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.file.flush()
+    }
+}
+
 /// [`write_atomically`] with the temporary names drawn from `names`.
 fn write_with_names<E, F>(path: &Path, write: F, names: &mut dyn FnMut(&Path) -> PathBuf) -> Result<(), E>
 where
@@ -120,9 +181,9 @@ where
     // Removes the temporary file on every way out but a rename: an error,
     // and a panic in `write` too.
     let mut guard = Temporary(Some(tmp));
-    let mut out = BufWriter::with_capacity(1 << 20, file);
+    let mut out = BufWriter::with_capacity(1 << 20, WriteBehind::new(file));
     write(&mut out)?;
-    let file = out.into_inner().map_err(|e| fail(e.into_error()))?;
+    let file = out.into_inner().map_err(|e| fail(e.into_error()))?.file;
     file.sync_all().map_err(fail)?;
     if let Some(mode) = mode {
         // Exactly, whatever the umask; best effort: some file systems
