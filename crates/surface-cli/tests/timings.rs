@@ -48,8 +48,18 @@ fn every_subcommand_reports_its_stages() {
     let (out_stl, out_csv) = (out_stl.to_str().unwrap(), out_csv.to_str().unwrap());
 
     let t = timings(&surface(&["info", bunny, "--json", "--timings"]), "info");
-    assert!(t["read_seconds"].as_f64().unwrap() > 0.0, "{t}");
+    // A binary file is read by the weld itself.
+    assert_eq!(t["read_seconds"].as_f64(), Some(0.0), "{t}");
+    assert!(t["weld_seconds"].as_f64().unwrap() > 0.0, "{t}");
     assert!(t["measures_seconds"].as_f64().unwrap() > 0.0, "{t}");
+    // Text is read first, then welded.
+    let ascii = dir.path("bunny-ascii.stl");
+    surface(&["convert", bunny, "-o", ascii.to_str().unwrap(), "--to", "ascii"]);
+    let t = timings(
+        &surface(&["info", ascii.to_str().unwrap(), "--json", "--timings"]),
+        "info",
+    );
+    assert!(t["read_seconds"].as_f64().unwrap() > 0.0, "{t}");
     assert_eq!(t["facets"], 3674, "{t}");
 
     let t = timings(&surface(&["smooth", bunny, "-o", out_stl, "--timings"]), "smooth");

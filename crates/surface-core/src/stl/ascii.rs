@@ -117,6 +117,36 @@ impl Line<'_> {
     }
 }
 
+/// The coordinates of a line that is `vertex` (in lower case) and three
+/// numbers, each starting with a digit, a sign or a point, between any
+/// whitespace; `None` for any other line, which the grammar then reads (and
+/// reports on). The most common line, read without the general tokenizer.
+fn plain_vertex(text: &Line<'_>) -> Option<[f32; 3]> {
+    let raw = text.raw;
+    let start = raw.iter().position(|b| !b.is_ascii_whitespace())?;
+    let rest = raw[start..].strip_prefix(b"vertex")?;
+    let mut at = 0;
+    let mut xyz = [0f32; 3];
+    for x in &mut xyz {
+        let skip = rest[at..].iter().position(|b| !b.is_ascii_whitespace())?;
+        // At least one space before each number.
+        if skip == 0 {
+            return None;
+        }
+        at += skip;
+        if !matches!(rest[at], b'0'..=b'9' | b'-' | b'+' | b'.') {
+            return None;
+        }
+        let len = rest[at..]
+            .iter()
+            .position(u8::is_ascii_whitespace)
+            .unwrap_or(rest.len() - at);
+        *x = text.number(&rest[at..at + len])?;
+        at += len;
+    }
+    rest[at..].iter().all(u8::is_ascii_whitespace).then_some(xyz)
+}
+
 /// The lines of `body` (split at `\n`), each with its text when `body` is
 /// UTF-8.
 fn lines(body: &[u8]) -> impl Iterator<Item = Line<'_>> {
@@ -216,6 +246,17 @@ impl<S: Sink> Parser<S> {
     /// Reads one line. Keywords may follow each other on a line (some writers
     /// put a whole facet on one); each takes its arguments from the same line.
     fn line(&mut self, line: usize, text: Line<'_>) -> Result<(), StlErrorKind> {
+        if let State::InLoop(n @ 0..=2) = self.state
+            && let Some(xyz) = plain_vertex(&text)
+        {
+            // What the grammar below does with this line.
+            self.corners[n] = Vec3::from_array(xyz);
+            if !self.corners[n].is_finite() && self.non_finite_line.is_none() {
+                self.non_finite_line = Some(line);
+            }
+            self.state = State::InLoop(n + 1);
+            return Ok(());
+        }
         let raw = text.raw;
         let mut tokens = raw
             .split(u8::is_ascii_whitespace)
@@ -625,6 +666,33 @@ mod tests {
                 line: Some(2)
             })
         ));
+    }
+
+    #[test]
+    fn plain_vertex_lines_are_read_and_others_left_to_the_grammar() {
+        let line = |t: &'static str| Line {
+            raw: t.as_bytes(),
+            text: Some(t),
+        };
+        for (text, expected) in [
+            ("      vertex 1 2 3", Some([1.0, 2.0, 3.0])),
+            ("vertex\t-1.5e2 +0.25 .5\r", Some([-150.0, 0.25, 0.5])),
+            ("vertex 1 2 3   ", Some([1.0, 2.0, 3.0])),
+            ("vertex 1e40 2 3", Some([f32::INFINITY, 2.0, 3.0])),
+            ("VERTEX 1 2 3", None),
+            ("vertex 1 2", None),
+            ("vertex 1 2 3 4", None),
+            ("vertex 1 2 3 endloop", None),
+            ("vertex nan 2 3", None),
+            ("vertex 1 2 3x", None),
+            ("vertex1 2 3", None),
+            ("vertexes 1 2 3", None),
+            ("vertex 1,2 3 4", None),
+            ("endloop", None),
+            ("", None),
+        ] {
+            assert_eq!(plain_vertex(&line(text)), expected, "{text:?}");
+        }
     }
 
     #[test]

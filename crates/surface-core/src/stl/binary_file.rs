@@ -137,12 +137,18 @@ pub fn read_welded_binary(
     if format == Some(StlFormat::Ascii) {
         return None;
     }
+    // Only a regular file, looked at before it is opened: anything else (a
+    // pipe, a device) is opened and read once, by the reader.
+    if !std::fs::metadata(path).ok()?.is_file() {
+        return None;
+    }
     let mut file = File::open(path).ok()?;
     let (size, _) = input::bounds(&file, ReadOptions::STRICT).ok()?;
+    let size = size.filter(|&len| len >= HEAD as u64)?;
     let mut head = [0u8; HEAD];
     file.read_exact(&mut head).ok()?;
     let count = binary::declared_count(&head);
-    if size? != binary::exact_binary_len(count)? {
+    if size != binary::exact_binary_len(count)? {
         return None;
     }
     let facets = count as usize;
