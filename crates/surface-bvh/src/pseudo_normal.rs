@@ -118,27 +118,36 @@ impl PseudoNormals {
                 })
             })
             .collect();
-        let incident = mesh.vertex_facets();
-        let vertex: Vec<DVec3> = (0..positions.len())
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .map(|v| {
-                let mut sum = DVec3::ZERO;
-                for &f in incident.row(v) {
-                    let corners = facets[f as usize];
-                    let Some(k) = corners.iter().position(|&c| c as usize == v) else {
-                        continue;
-                    };
-                    if corners.iter().filter(|&&c| c as usize == v).count() > 1 {
+        // Each vertex's sum in ascending facet order, as a walk over the
+        // facets gives it: every thread walks all the facets and adds to its
+        // own range of vertices only. No vertex → facets rows are needed, and
+        // the sums are the same bits for any number of ranges.
+        let ranges = rayon::current_num_threads().clamp(1, 64);
+        let span = positions.len().div_ceil(ranges).max(1);
+        let mut vertex = vec![DVec3::ZERO; positions.len()];
+        vertex.par_chunks_mut(span).enumerate().for_each(|(r, sums)| {
+            let lo = r * span;
+            let hi = lo + sums.len();
+            for (f, corners) in facets.iter().enumerate() {
+                if !corners.iter().any(|&c| (lo..hi).contains(&(c as usize))) {
+                    continue;
+                }
+                let repeated =
+                    corners[0] == corners[1] || corners[1] == corners[2] || corners[0] == corners[2];
+                let p = corners.map(|c| positions[c as usize]);
+                for (k, &v) in corners.iter().enumerate() {
+                    let v = v as usize;
+                    // A vertex used twice by a facet takes nothing from it.
+                    if !(lo..hi).contains(&v)
+                        || (repeated && corners.iter().filter(|&&c| c as usize == v).count() > 1)
+                    {
                         continue;
                     }
-                    let p = corners.map(|c| positions[c as usize]);
                     let alpha = angle_at(p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
-                    sum += alpha * face[f as usize];
+                    sums[v - lo] += alpha * face[f];
                 }
-                sum
-            })
-            .collect();
+            }
+        });
         let normals = Self {
             face,
             side,
