@@ -25,8 +25,20 @@ impl Csr {
 
     /// Builds rows by counting: `row_of(item)` gives each item's row (or
     /// `None` to leave it out), items are visited in order `0..items` and kept
-    /// in that order within each row.
-    pub(crate) fn from_counting(
+    /// in that order within each row, whose entry is `value_of(item)`. A
+    /// stable counting sort, in parallel, the same for any thread count.
+    ///
+    /// ```
+    /// use surface_core::Csr;
+    ///
+    /// // Items 0..6 by their remainder mod 3, item 4 left out.
+    /// let rows = Csr::from_counting(3, 6, |i| (i != 4).then_some((i % 3) as u32), |i| i as u32);
+    /// assert_eq!((rows.row(0), rows.row(1), rows.row(2)), (&[0, 3][..], &[1][..], &[2, 5][..]));
+    /// ```
+    ///
+    /// # Panics
+    /// If `row_of` gives a row `>= rows`.
+    pub fn from_counting(
         rows: usize,
         items: usize,
         row_of: impl Fn(usize) -> Option<u32> + Sync,

@@ -12,7 +12,7 @@
 //! one wedge: on the 655k-vertex icosphere, all but 1.5k facets are fused.
 
 use rayon::prelude::*;
-use surface_core::Mesh;
+use surface_core::{Csr, Mesh};
 
 use super::wavefront::TILE;
 use super::{
@@ -198,7 +198,17 @@ impl Uniform {
         // ascending facet order, with its other two corners (in its row) in
         // winding order; it tests one or two of them in its update and puts
         // their corners first in its row.
-        let facets_of = mesh.vertex_facets();
+        // A vertex's own facets, ascending: each facet but a collapsed one
+        // has one owner, its lowest corner.
+        let owned_by = Csr::from_counting(
+            n,
+            ranked.len(),
+            |f| {
+                let r = &ranked[f];
+                (!is_collapsed(r)).then(|| r[0].min(r[1]).min(r[2]))
+            },
+            |f| f as u32,
+        );
         let pieces: Vec<OwnedPiece> = split_rows(&offsets, &mut neighbours)
             .into_par_iter()
             .map(|(start, end, rows)| {
@@ -213,23 +223,18 @@ impl Uniform {
                 };
                 let (mut mine, mut from) = (Vec::new(), Vec::new());
                 for (k, &old) in olds.iter().enumerate() {
-                    // Two steps of random reads: the facet rows, then the facets.
-                    if let Some(&far) = olds.get(k + 2 * PREFETCH) {
-                        prefetch_row(facets_of, far);
-                    }
-                    if let Some(&near) = olds.get(k + PREFETCH) {
-                        for &f in facets_of.row(near as usize) {
+                    let i = (start + k) as u32;
+                    // The owned facets are read at random: ask for those a
+                    // few vertices ahead.
+                    if start + k + PREFETCH < end {
+                        for &f in owned_by.row(start + k + PREFETCH) {
                             prefetch(&ranked[f as usize]);
                         }
                     }
-                    let i = (start + k) as u32;
                     mine.clear();
                     from.clear();
-                    for &f in facets_of.row(old as usize) {
+                    for &f in owned_by.row(i as usize) {
                         let r = ranked[f as usize];
-                        if is_collapsed(&r) || r[0].min(r[1]).min(r[2]) != i {
-                            continue;
-                        }
                         let at = r.iter().position(|&v| v == i).expect("the owner is a corner");
                         mine.push([r[(at + 1) % 3], r[(at + 2) % 3]].map(slot));
                         from.push(f);
