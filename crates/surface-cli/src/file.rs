@@ -27,6 +27,23 @@ pub(crate) struct Limits {
     pub(crate) max_bytes: u64,
 }
 
+/// The options of every subcommand that writes a surface, after its own:
+/// the format of the output, JSON or a summary, the input's limit and the
+/// timings line.
+#[derive(Clone, Copy, Debug, clap::Args)]
+pub(crate) struct Common {
+    /// Write ASCII STL instead of binary.
+    #[arg(long)]
+    pub(crate) ascii: bool,
+    /// Print one JSON object instead of a summary.
+    #[arg(long)]
+    pub(crate) json: bool,
+    #[command(flatten)]
+    pub(crate) limits: Limits,
+    #[command(flatten)]
+    pub(crate) timings: crate::timings::Arg,
+}
+
 /// `1000000`, `64K`, `512M`, `8G`, `1T` (powers of 1024, any case) as bytes.
 fn parse_bytes(text: &str) -> Result<u64, String> {
     let bad = || format!("`{text}` is not a number of bytes such as 1000000, 512M or 8G");

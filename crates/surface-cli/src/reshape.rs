@@ -10,22 +10,8 @@ use surface::remesh::{
     AdaptiveSize, DecimateOptions, DecimateTarget, EdgeLength, Quality, RemeshError, RemeshOptions,
 };
 
+use crate::file::Common;
 use crate::timings::{Stage, Timings};
-
-/// The options both subcommands share, after their own.
-#[derive(clap::Args)]
-struct Common {
-    /// Write ASCII STL instead of binary.
-    #[arg(long)]
-    ascii: bool,
-    /// Print one JSON object instead of a summary.
-    #[arg(long)]
-    json: bool,
-    #[command(flatten)]
-    limits: crate::file::Limits,
-    #[command(flatten)]
-    timings: crate::timings::Arg,
-}
 
 impl Common {
     /// What `command` reads from `input`, writes to `output` and prints.

@@ -65,16 +65,8 @@ pub(crate) struct Args {
     /// Leave the volume as the filter leaves it, even on a closed surface.
     #[arg(long)]
     no_preserve_volume: bool,
-    /// Write ASCII STL instead of binary.
-    #[arg(long)]
-    ascii: bool,
-    /// Print one JSON object instead of a summary.
-    #[arg(long)]
-    json: bool,
     #[command(flatten)]
-    limits: crate::file::Limits,
-    #[command(flatten)]
-    timings: crate::timings::Arg,
+    common: crate::file::Common,
 }
 
 fn method(args: &Args) -> Method {
@@ -151,9 +143,9 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         Boundary::Free
     });
     options.feature_angle = args.feature_angle;
-    let mut timings = Timings::new("smooth", args.timings);
+    let mut timings = Timings::new("smooth", args.common.timings);
     let phase = crate::progress::Phase::start("reading");
-    let mut surface = crate::file::load_surface(&args.input, args.limits, &mut timings)?;
+    let mut surface = crate::file::load_surface(&args.input, args.common.limits, &mut timings)?;
     drop(phase);
     let before = timings.time(Stage::Measures, || surface.measures().clone());
     let c = surface.mesh().connectivity();
@@ -194,7 +186,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         .map_err(explain_surface)?;
     let seconds = timings.spent(Stage::Algorithm).as_secs_f64();
     drop(steps);
-    let format = if args.ascii {
+    let format = if args.common.ascii {
         StlFormat::Ascii
     } else {
         StlFormat::Binary
@@ -229,7 +221,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             println!("{line}");
         }
     };
-    if args.json {
+    if args.common.json {
         say(format!(
             "{}",
             json!({
